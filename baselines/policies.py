@@ -1,0 +1,53 @@
+"""Lower references: a random policy and pure pursuit."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from baselines.decode import check_observations, decode
+from hunting_env.config import HuntingConfig
+
+
+@dataclass
+class RandomPolicy:
+    """Uniform normalised actions in ``[-1, 1]^2`` from its own seeded generator."""
+
+    seed: int | None = None
+    rng: np.random.Generator = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.rng = np.random.default_rng(self.seed)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        obs = check_observations(obs)
+        return self.rng.uniform(-1.0, 1.0, obs.shape[:-1] + (2,)).astype(np.float32)
+
+
+@dataclass
+class PurePursuitPolicy:
+    """Head straight for the prey's position, ignoring the formation.
+
+    Steers with ``omega = -k_heading (theta - beta)`` and drives the speed towards the prey's
+    speed plus ``k_speed (r - r0)``, so it closes in and then trails the prey at about ``r0``.
+    The prey's speed is rebuilt from the observation
+    (``v_p (cos, sin)(theta_p - beta) = (r' + v cos alpha, r beta' + v sin alpha)``).
+    """
+
+    config: HuntingConfig
+    k_heading: float = 2.0
+    k_speed: float = 0.5
+    k_accel: float = 1.0
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        d = decode(obs, self.config)
+        cfg = self.config
+        prey_speed = np.hypot(
+            d.r_dot + d.speed * np.cos(d.alpha), d.tangential + d.speed * np.sin(d.alpha)
+        )
+        target = np.clip(prey_speed + self.k_speed * d.err_r, cfg.v_min, cfg.v_max)
+        accel = self.k_accel * (target - d.speed)
+        omega = -self.k_heading * d.alpha
+        u = np.stack([accel / cfg.a_max, omega / cfg.omega_max], axis=-1)
+        return np.clip(u, -1.0, 1.0).astype(np.float32)

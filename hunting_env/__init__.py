@@ -1,0 +1,36 @@
+"""hunting-env: cooperative hunting of a fleeing prey by car-like pursuers, as a PettingZoo and
+Gymnasium benchmark, with the Lyapunov cooperative controller of the source paper as baseline.
+
+>>> import hunting_env
+>>> env = hunting_env.parallel_env(n_pursuers=3, prey_mode="reactive")
+>>> observations, infos = env.reset(seed=0)
+"""
+
+from hunting_env.batched import INFO_KEYS, BatchedHunting, BatchStep
+from hunting_env.config import PREY_MODES, SCENARIOS, HuntingConfig
+from hunting_env.envs import env, parallel_env, raw_env
+from hunting_env.gym_views import CentralizedHuntingEnv, SinglePursuerHuntingEnv, register_envs
+from hunting_env.observation import OBS_DIM, OBS_FIELDS
+from hunting_env.parallel_env import HuntingParallelEnv
+
+__version__ = "0.1.0"
+
+register_envs()
+
+__all__ = [
+    "INFO_KEYS",
+    "OBS_DIM",
+    "OBS_FIELDS",
+    "PREY_MODES",
+    "SCENARIOS",
+    "BatchStep",
+    "BatchedHunting",
+    "CentralizedHuntingEnv",
+    "HuntingConfig",
+    "HuntingParallelEnv",
+    "SinglePursuerHuntingEnv",
+    "env",
+    "parallel_env",
+    "raw_env",
+    "register_envs",
+]

@@ -1,0 +1,205 @@
+"""``B`` hunting episodes stepped together, with seeding, time limits and auto-reset in one place.
+
+This is the one stateful layer over the pure functions of ``sim.py``; the PettingZoo
+environment (``B = 1``), the Gymnasium views and the vector environment all step through it.
+
+Seeding: each episode slot owns a ``numpy.random.Generator``. Slot ``k`` seeded with ``seed``
+uses ``default_rng(seed + k)`` (SB3's convention for vectorised environments), draws its starting
+state from it at every reset, and draws the key of its in-episode noise from it too (``noise.py``).
+A seeded episode is therefore the same bit for bit whether it runs alone or in any slot of a
+batch of any size.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from hunting_env.config import HuntingConfig
+from hunting_env.observation import OBS_DIM, observation_bounds, observe
+from hunting_env.reward import formation_error, reward
+from hunting_env.sim import (
+    HuntingState,
+    Measurement,
+    draws_per_episode,
+    initial_state,
+    is_captured,
+    measure,
+    transition,
+)
+
+INFO_KEYS = ("distance_error", "bearing_error", "formation_error", "captured", "is_success", "time")
+"""Keys of the per-step information, the same at reset and at every step."""
+
+
+class BatchStep(NamedTuple):
+    """What one batched step returns; every array has the batch axis first."""
+
+    obs: np.ndarray
+    """``(B, n, OBS_DIM)`` float32; for auto-reset slots, the first observation of the new episode."""
+    rewards: np.ndarray
+    """``(B, n)`` float64."""
+    terminated: np.ndarray
+    """``(B,)`` bool: the prey was captured."""
+    truncated: np.ndarray
+    """``(B,)`` bool: ``max_cycles`` steps passed without capture."""
+    infos: dict[str, np.ndarray]
+    """:data:`INFO_KEYS` to ``(B, n)`` or ``(B,)`` arrays (of the new episode where auto-reset)."""
+    final_obs: np.ndarray | None
+    """With auto-reset, ``(B, n, OBS_DIM)`` last observations of the episodes that ended."""
+    final_infos: dict[str, np.ndarray] | None
+    """With auto-reset, the infos of the episodes that ended, at their last step."""
+
+
+class BatchedHunting:
+    """``num_envs`` independent episodes of one :class:`HuntingConfig`.
+
+    Args:
+        cfg: the task.
+        num_envs: the batch size ``B``.
+        autoreset: reset an episode as soon as it ends (vector-environment semantics), returning
+            its last observation in ``final_obs``.
+        seed: passed to :meth:`seed`.
+    """
+
+    def __init__(
+        self,
+        cfg: HuntingConfig,
+        num_envs: int = 1,
+        autoreset: bool = False,
+        seed: int | Sequence[int | None] | None = None,
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs={num_envs!r} is invalid; allowed: an integer >= 1")
+        self.cfg = cfg
+        self.num_envs = int(num_envs)
+        self.autoreset = autoreset
+        self.obs_low, self.obs_high = observation_bounds(cfg)
+        self._generators: list[np.random.Generator] = []
+        self.seed(seed)
+        self.state: HuntingState | None = None
+        self._meas: Measurement | None = None
+
+    # --- seeding and reset ---------------------------------------------------------------------
+    def seed(self, seed: int | Sequence[int | None] | None = None) -> None:
+        """Seed every slot: an int ``s`` gives slot ``k`` the seed ``s + k``; a sequence gives one
+        seed (or ``None`` for fresh entropy) per slot; ``None`` seeds all from fresh entropy."""
+        if seed is None or isinstance(seed, (int, np.integer)):
+            seeds: list[int | None] = [
+                None if seed is None else int(seed) + k for k in range(self.num_envs)
+            ]
+        else:
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"got {len(seeds)} seeds for {self.num_envs} episodes")
+        for value in seeds:
+            if value is not None and (
+                isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0
+            ):
+                raise ValueError(f"seed={value!r} is invalid; allowed: a non-negative integer or None")
+        self._generators = [np.random.default_rng(value) for value in seeds]
+
+    def use_generators(self, generators: Sequence[np.random.Generator]) -> None:
+        """Draw each slot's episodes from the given generators (e.g. Gymnasium's ``np_random``)."""
+        if len(generators) != self.num_envs:
+            raise ValueError(f"got {len(generators)} generators for {self.num_envs} episodes")
+        self._generators = list(generators)
+
+    def reset(self, indices: np.ndarray | None = None) -> np.ndarray:
+        """Start new episodes in the slots ``indices`` (all when ``None``); returns the
+        observations ``(B, n, OBS_DIM)`` of every slot."""
+        if indices is None or self.state is None:
+            indices = np.arange(self.num_envs)
+            fresh = self._draw_initial_state(indices)
+            self.state = fresh
+        else:
+            indices = np.asarray(indices, dtype=np.int64)
+            if indices.size:
+                fresh = self._draw_initial_state(indices)
+                self.state = HuntingState(
+                    *(_replace_rows(old, new, indices) for old, new in zip(self.state, fresh))
+                )
+        self._meas = measure(self.state, self.cfg)
+        return self._observe()
+
+    def _draw_initial_state(self, indices: np.ndarray) -> HuntingState:
+        count = draws_per_episode(self.cfg)
+        uniforms = np.empty((len(indices), count))
+        keys = np.empty(len(indices), dtype=np.uint64)
+        for row, slot in enumerate(indices):
+            rng = self._generators[slot]
+            uniforms[row] = rng.random(count)
+            keys[row] = rng.integers(0, np.iinfo(np.uint64).max, dtype=np.uint64, endpoint=True)
+        return initial_state(self.cfg, uniforms, keys)
+
+    # --- stepping ------------------------------------------------------------------------------
+    def step(self, actions: np.ndarray) -> BatchStep:
+        """Advance every slot by one step with normalised actions ``(B, n, 2)``.
+
+        Out-of-range actions are clipped to ``[-1, 1]``; validating them (NaN, shape) is the
+        caller's job, since the API layers know the agents' names for the error message.
+        """
+        if self.state is None:
+            raise RuntimeError("step() called before reset()")
+        cfg = self.cfg
+        self.state, self._meas = transition(self.state, actions, cfg)
+        captured = is_captured(self.state, cfg)
+        rewards = reward(self._meas, actions, captured, cfg)
+        truncated = (self.state.step >= cfg.max_cycles) & ~captured
+        obs = self._observe()
+        infos = self.infos()
+        final_obs = final_infos = None
+        if self.autoreset:
+            done = np.flatnonzero(captured | truncated)
+            if done.size:
+                final_obs, final_infos = obs.copy(), infos
+                obs = self.reset(done)
+                infos = self.infos()
+        return BatchStep(obs, rewards, captured, truncated, infos, final_obs, final_infos)
+
+    # --- reading the state ---------------------------------------------------------------------
+    def _observe(self) -> np.ndarray:
+        return observe(self._meas, self.state.pursuers[..., 3], self.cfg)
+
+    def infos(self) -> dict[str, np.ndarray]:
+        """Information about the current state of every slot (keys :data:`INFO_KEYS`)."""
+        captured = is_captured(self.state, self.cfg)
+        return {
+            "distance_error": self._meas.err_r.copy(),
+            "bearing_error": self._meas.err_beta.copy(),
+            "formation_error": formation_error(self._meas, self.cfg).mean(axis=-1),
+            "captured": captured,
+            "is_success": captured.copy(),
+            "time": self.state.step * self.cfg.dt,
+        }
+
+    def observations(self) -> np.ndarray:
+        """The current observations ``(B, n, OBS_DIM)``."""
+        return self._observe()
+
+    def global_state(self) -> np.ndarray:
+        """``(B, n * OBS_DIM + 1)`` float32 for centralised critics: every pursuer's observation
+        followed by the prey's current turn rate over its bound (0 when the bound is 0)."""
+        obs = self._observe()
+        turn = self.state.controls[:, -1, 1] / max(self.cfg.prey_omega_max, 1e-12)
+        return np.concatenate(
+            [obs.reshape(self.num_envs, -1), np.clip(turn, -1.0, 1.0)[:, None]], axis=1
+        ).astype(np.float32)
+
+    def global_state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of :meth:`global_state`, ``(n * OBS_DIM + 1,)`` each."""
+        n = self.cfg.n_pursuers
+        low = np.concatenate([np.tile(self.obs_low, n), [-1.0]]).astype(np.float32)
+        high = np.concatenate([np.tile(self.obs_high, n), [1.0]]).astype(np.float32)
+        return low, high
+
+
+def _replace_rows(old: np.ndarray, new: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    out = old.copy()
+    out[rows] = new
+    return out
+
+
+__all__ = ["INFO_KEYS", "OBS_DIM", "BatchStep", "BatchedHunting"]

@@ -1,0 +1,343 @@
+"""The one frozen, validated configuration of a hunting task, and the named scenarios.
+
+Every parameter of the simulator, the observation, the reward and the episode lives in
+:class:`HuntingConfig`. It is checked once, in ``__post_init__``; an invalid value raises a
+``ValueError`` that names the field, the value and what is allowed. Derived quantities are
+properties, never stored copies.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+PREY_MODES = ("straight", "reactive", "reactive_noisy", "random", "mixed")
+"""Prey behaviours: ``straight`` (paper case A), ``reactive`` (eq. 26, paper case B),
+``reactive_noisy`` (eq. 26 plus random turn disturbances), ``random`` (random piecewise-constant
+turns) and ``mixed`` (one of the first four drawn uniformly per episode)."""
+
+BASE_PREY_MODES = PREY_MODES[:-1]
+"""The prey behaviours a ``mixed`` episode draws from, in the order of their integer codes."""
+
+SLOT_ASSIGNMENTS = ("fixed", "nearest")
+START_MODES = ("random", "fixed")
+REWARD_SHARING = ("individual", "team")
+
+
+@dataclass(frozen=True)
+class HuntingConfig:
+    """All parameters of a cooperative hunting task (see ``SPEC.md`` for the model).
+
+    Lengths are in metres, times in seconds, angles in radians.
+    """
+
+    # --- team and timing -------------------------------------------------------------------
+    n_pursuers: int = 3
+    """Number of pursuers ``n`` (2 to 32)."""
+    dt: float = 0.1
+    """Control period: each action is held for ``dt`` seconds."""
+    substeps: int = 1
+    """Integration substeps per control period (RK4 each); prey steering is updated per substep."""
+    max_cycles: int = 500
+    """Steps before the episode is truncated."""
+
+    # --- pursuer limits (ours: the paper has none) -----------------------------------------
+    a_max: float = 10.0
+    """Acceleration bound ``|a| <= a_max`` (m/s^2); an action of +-1 maps to +-a_max."""
+    omega_max: float = 3.0
+    """Turn-rate bound ``|omega| <= omega_max`` (rad/s); an action of +-1 maps to +-omega_max."""
+    v_min: float = 0.0
+    """Lowest pursuer speed (m/s); negative values allow reversing."""
+    v_max: float = 20.0
+    """Highest pursuer speed (m/s)."""
+
+    # --- desired encirclement (eq. 1) -------------------------------------------------------
+    r0: float = 10.0
+    """Radius of the desired circle around the prey."""
+    slot_assignment: str = "nearest"
+    """``fixed``: pursuer ``i`` takes slot ``i``; ``nearest``: the assignment, made at reset,
+    that minimises the total angular travel."""
+    slot_offset: float = 0.0
+    """``phi_0``: the bearing of slot 0; slot ``k`` is at ``phi_0 + 2 pi k / n``."""
+
+    # --- the prey --------------------------------------------------------------------------
+    prey_mode: str = "reactive"
+    """One of :data:`PREY_MODES`."""
+    prey_speed: float = 10.0
+    """The prey's constant speed ``v_p``."""
+    prey_k_omega: float = 1.0
+    """Steering gain ``K_omega`` of the reactive escape (eq. 26), in 1/s."""
+    prey_omega_max: float = 1.0
+    """Bound on the prey's turn rate ``|omega_p|`` from every behaviour combined."""
+    prey_turn_rate: float = 0.5
+    """Largest random turn rate of the ``random`` and ``reactive_noisy`` behaviours (rad/s)."""
+    prey_turn_switch_rate: float = 0.5
+    """Mean number of random-turn changes per second (a Poisson process)."""
+
+    # --- starting state --------------------------------------------------------------------
+    start: str = "random"
+    """``random``: pursuers at random bearings and distances, random headings, speed 0;
+    ``fixed``: the positions given in ``initial_pursuers`` and ``initial_prey``."""
+    start_distance_min: float = 20.0
+    """Closest random start distance of a pursuer from the prey."""
+    start_distance_max: float = 60.0
+    """Farthest random start distance of a pursuer from the prey."""
+    initial_pursuers: tuple[tuple[float, float, float, float], ...] | None = None
+    """For ``start='fixed'``: one ``(x, y, theta, v)`` per pursuer."""
+    initial_prey: tuple[float, float, float] | None = None
+    """For ``start='fixed'``: the prey's ``(x, y, theta)``; ``None`` draws a random heading
+    at the origin."""
+
+    # --- capture test ----------------------------------------------------------------------
+    capture_tol_r: float = 1.0
+    """Capture needs every ``|r_i - r0| <= capture_tol_r`` ..."""
+    capture_tol_beta: float = 0.1
+    """... and every ``|wrap(beta_i - phi_i)| <= capture_tol_beta`` ..."""
+    capture_hold_time: float = 1.0
+    """... held for this many seconds without a break."""
+
+    # --- reward ----------------------------------------------------------------------------
+    reward_error_weight: float = 1.0
+    """Weight of the shaping term ``-(min(|e_r|/r0, 10) + |e_beta|/pi)``."""
+    reward_precision_weight: float = 1.0
+    """Weight of the precision bonus ``exp(-(e_r/tol_r)^2/2 - (e_beta/tol_beta)^2/2)``."""
+    reward_control_weight: float = 0.01
+    """Weight of the control cost ``-|action|^2`` (normalised actions)."""
+    capture_bonus: float = 100.0
+    """Paid to every pursuer on the step the prey is captured."""
+    reward_sharing: str = "individual"
+    """``individual``: each pursuer gets its own terms; ``team``: all get the team mean."""
+
+    # --- observation -----------------------------------------------------------------------
+    obs_distance_clip: float = 50.0
+    """Distances are observed up to ``obs_distance_clip * r0``; farther ones read as that."""
+
+    def __post_init__(self) -> None:
+        _require_int(self, "n_pursuers", 2, 32)
+        _require_int(self, "substeps", 1, 1000)
+        _require_int(self, "max_cycles", 1, 10_000_000)
+        for name in ("dt", "a_max", "omega_max", "r0", "capture_tol_r", "capture_tol_beta"):
+            _require_float(self, name, low=0.0, strict=True)
+        _require_float(self, "dt", high=10.0)
+        _require_float(self, "obs_distance_clip", low=1.0, strict=True)
+        _require_float(self, "start_distance_min", low=0.0)
+        _require_float(self, "prey_k_omega", low=0.0)
+        _require_float(self, "prey_turn_switch_rate", low=0.0)
+        _require_float(self, "v_min")
+        _require_float(self, "v_max", low=self.v_min, strict=True)
+        _require_float(self, "v_max", low=0.0, strict=True)
+        _require_float(self, "prey_speed", low=0.0)
+        _require_float(self, "prey_omega_max", low=0.0)
+        _require_float(self, "prey_turn_rate", low=0.0)
+        _require_float(self, "slot_offset")
+        _require_float(self, "start_distance_max", low=self.start_distance_min)
+        _require_float(self, "capture_hold_time", low=0.0)
+        _require_float(self, "capture_tol_beta", high=math.pi)
+        for name in (
+            "reward_error_weight",
+            "reward_precision_weight",
+            "reward_control_weight",
+            "capture_bonus",
+        ):
+            _require_float(self, name, low=0.0)
+        _require_choice(self, "slot_assignment", SLOT_ASSIGNMENTS)
+        _require_choice(self, "prey_mode", PREY_MODES)
+        _require_choice(self, "start", START_MODES)
+        _require_choice(self, "reward_sharing", REWARD_SHARING)
+        self._check_initial_state()
+
+    def _check_initial_state(self) -> None:
+        # Lists (from YAML or JSON) become tuples, so that the config stays hashable.
+        if self.initial_pursuers is not None:
+            object.__setattr__(
+                self, "initial_pursuers", tuple(tuple(row) for row in self.initial_pursuers)
+            )
+        if self.initial_prey is not None:
+            object.__setattr__(self, "initial_prey", tuple(self.initial_prey))
+        if self.start == "fixed" and self.initial_pursuers is None:
+            raise ValueError(
+                "HuntingConfig.initial_pursuers is None, but start='fixed' needs one "
+                "(x, y, theta, v) per pursuer"
+            )
+        if self.initial_pursuers is not None:
+            rows = self.initial_pursuers
+            if len(rows) != self.n_pursuers or any(len(row) != 4 for row in rows):
+                raise ValueError(
+                    f"HuntingConfig.initial_pursuers={rows!r} must hold n_pursuers="
+                    f"{self.n_pursuers} rows of (x, y, theta, v)"
+                )
+            _require_finite_tuple("initial_pursuers", [value for row in rows for value in row])
+            speeds = [row[3] for row in rows]
+            if any(not self.v_min <= speed <= self.v_max for speed in speeds):
+                raise ValueError(
+                    f"HuntingConfig.initial_pursuers speeds {speeds} must lie in "
+                    f"[v_min, v_max] = [{self.v_min}, {self.v_max}]"
+                )
+        if self.initial_prey is not None:
+            if len(self.initial_prey) != 3:
+                raise ValueError(
+                    f"HuntingConfig.initial_prey={self.initial_prey!r} must be (x, y, theta)"
+                )
+            _require_finite_tuple("initial_prey", self.initial_prey)
+
+    # --- derived quantities -----------------------------------------------------------------
+    @property
+    def episode_duration(self) -> float:
+        """Simulated seconds before truncation: ``max_cycles * dt``."""
+        return self.max_cycles * self.dt
+
+    @property
+    def speed_scale(self) -> float:
+        """Largest possible relative speed, ``max(|v_min|, v_max) + v_p``: it normalises rates."""
+        return max(abs(self.v_min), self.v_max) + self.prey_speed
+
+    @property
+    def slot_spacing(self) -> float:
+        """Angle between neighbouring slots, ``2 pi / n`` (eq. 1, corrected)."""
+        return 2.0 * math.pi / self.n_pursuers
+
+    @property
+    def capture_hold_steps(self) -> int:
+        """Consecutive steps in the capture condition that make a capture: the first, plus
+        enough to span ``capture_hold_time``."""
+        return 1 + math.ceil(self.capture_hold_time / self.dt - 1e-9)
+
+    @property
+    def prey_mode_codes(self) -> frozenset[int]:
+        """Codes (indices into :data:`BASE_PREY_MODES`) of the behaviours that can occur."""
+        if self.prey_mode == "mixed":
+            return frozenset(range(len(BASE_PREY_MODES)))
+        return frozenset({BASE_PREY_MODES.index(self.prey_mode)})
+
+    @property
+    def uses_random_turns(self) -> bool:
+        """Whether the random-turn process can drive the prey."""
+        return self.prey_mode in ("reactive_noisy", "random", "mixed")
+
+    @property
+    def prey_turn_switch_probability(self) -> float:
+        """Chance per step that the random turn is redrawn (Poisson process of the given rate)."""
+        return -math.expm1(-self.prey_turn_switch_rate * self.dt)
+
+    @functools.cached_property
+    def body_speed_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Speed limits ``(n + 1,)`` of the pursuers and the prey (whose speed is constant)."""
+        v_min = np.full(self.n_pursuers + 1, self.v_min)
+        v_max = np.full(self.n_pursuers + 1, self.v_max)
+        v_min[-1] = v_max[-1] = self.prey_speed
+        return v_min, v_max
+
+    def replace(self, **changes: Any) -> HuntingConfig:
+        """A copy with ``changes`` applied (validated); unknown names raise ``ValueError``."""
+        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
+        if unknown:
+            raise ValueError(
+                f"unknown HuntingConfig field(s) {unknown}; allowed: {sorted(field_names())}"
+            )
+        if "n_pursuers" in changes and "initial_pursuers" not in changes:
+            if self.initial_pursuers is not None and changes["n_pursuers"] != self.n_pursuers:
+                raise ValueError(
+                    f"n_pursuers={changes['n_pursuers']} does not match the "
+                    f"{len(self.initial_pursuers)} initial_pursuers of this configuration; "
+                    "pass initial_pursuers too, or start from a random-start scenario"
+                )
+        return dataclasses.replace(self, **changes)
+
+    # --- the paper's experiment (section IV) -------------------------------------------------
+    @classmethod
+    def paper_case_a(cls, **changes: Any) -> HuntingConfig:
+        """The paper's case A: a straight-running prey from the paper's initial state."""
+        return cls(**{**_PAPER_SETUP, "prey_mode": "straight", **changes})
+
+    @classmethod
+    def paper_case_b(cls, **changes: Any) -> HuntingConfig:
+        """The paper's case B: the reactive prey of eq. 26 from the paper's initial state."""
+        return cls(**{**_PAPER_SETUP, "prey_mode": "reactive", **changes})
+
+    @classmethod
+    def from_scenario(cls, name: str, **changes: Any) -> HuntingConfig:
+        """The named scenario of :data:`SCENARIOS`, with ``changes`` applied."""
+        if name not in SCENARIOS:
+            raise ValueError(f"unknown scenario {name!r}; allowed: {sorted(SCENARIOS)}")
+        return cls(**{**SCENARIOS[name], **changes})
+
+
+_PAPER_SETUP: dict[str, Any] = {
+    "n_pursuers": 3,
+    "start": "fixed",
+    # Section IV: pursuers at rest at (-30, 40), (0, 50), (50, 0) m, headings 0, 0, pi.
+    "initial_pursuers": (
+        (-30.0, 40.0, 0.0, 0.0),
+        (0.0, 50.0, 0.0, 0.0),
+        (50.0, 0.0, math.pi, 0.0),
+    ),
+    # Prey at the origin, 10 m/s, heading pi/3.
+    "initial_prey": (0.0, 0.0, math.pi / 3.0),
+    "prey_speed": 10.0,
+    "max_cycles": 600,  # 60 s at dt = 0.1
+}
+
+SCENARIOS: dict[str, dict[str, Any]] = {
+    "paper_case_a": {**_PAPER_SETUP, "prey_mode": "straight"},
+    "paper_case_b": {**_PAPER_SETUP, "prey_mode": "reactive"},
+    "straight": {"prey_mode": "straight"},
+    "reactive": {"prey_mode": "reactive"},
+    "reactive_noisy": {"prey_mode": "reactive_noisy"},
+    "random": {"prey_mode": "random"},
+    "mixed": {"prey_mode": "mixed"},
+    "fast_prey": {"prey_mode": "reactive_noisy", "prey_speed": 14.0},
+    "six_pursuers": {"prey_mode": "reactive", "n_pursuers": 6},
+}
+"""Named configurations: the paper's two cases and randomised training/evaluation starts."""
+
+
+def field_names() -> set[str]:
+    """The names of every :class:`HuntingConfig` field."""
+    return {f.name for f in dataclasses.fields(HuntingConfig)}
+
+
+def _require_int(cfg: HuntingConfig, name: str, low: int, high: int) -> None:
+    value = getattr(cfg, name)
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise ValueError(
+            f"HuntingConfig.{name}={value!r} is invalid; allowed: an integer in [{low}, {high}]"
+        )
+
+
+def _require_float(
+    cfg: HuntingConfig,
+    name: str,
+    low: float = -math.inf,
+    high: float = math.inf,
+    strict: bool = False,
+) -> None:
+    value = getattr(cfg, name)
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if ok:
+        ok = (value > low if strict else value >= low) and value <= high
+    if not ok:
+        bracket = "(" if strict else "["
+        raise ValueError(
+            f"HuntingConfig.{name}={value!r} is invalid; allowed: a finite number in "
+            f"{bracket}{low}, {high}]"
+        )
+
+
+def _require_choice(cfg: HuntingConfig, name: str, choices: tuple[str, ...]) -> None:
+    value = getattr(cfg, name)
+    if value not in choices:
+        raise ValueError(f"HuntingConfig.{name}={value!r} is invalid; allowed: {list(choices)}")
+
+
+def _require_finite_tuple(name: str, values: Any) -> None:
+    try:
+        finite = all(math.isfinite(float(value)) for value in values)
+    except (TypeError, ValueError):
+        finite = False
+    if not finite:
+        raise ValueError(f"HuntingConfig.{name} must hold finite numbers, got {values!r}")

@@ -1,0 +1,219 @@
+"""Gymnasium single-agent views of the hunting task, registered for ``gymnasium.make``.
+
+* ``hunting_env/HuntingCentralized-v0``: one agent controls every pursuer.
+* ``hunting_env/HuntingSinglePursuer-v0``: one learning pursuer; its teammates are driven by a
+  policy passed in (the paper's cooperative Lyapunov law by default).
+
+Both step the same batched core as the PettingZoo environment (``B = 1``), and seed it from
+Gymnasium's ``np_random``, so ``reset(seed=s)`` here starts the same episode as
+``parallel_env().reset(seed=s)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from hunting_env.batched import INFO_KEYS, BatchedHunting
+from hunting_env.config import HuntingConfig
+from hunting_env.observation import OBS_DIM
+from hunting_env.parallel_env import make_config
+from hunting_env.validation import batch_actions
+
+TeammatePolicy = Callable[[np.ndarray], np.ndarray]
+"""Maps observations ``(k, OBS_DIM)`` float32 to normalised actions ``(k, 2)``."""
+
+
+class _HuntingGymBase(gym.Env):
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        config: HuntingConfig | None = None,
+        scenario: str | None = None,
+        render_mode: str | None = None,
+        **overrides: Any,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode={render_mode!r} is invalid; allowed: "
+                f"{self.metadata['render_modes']} or None"
+            )
+        self.config = make_config(config, scenario, overrides)
+        self.render_mode = render_mode
+        self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
+        self.sim = BatchedHunting(self.config, num_envs=1)
+        self._renderer = None
+        self._frames_trail: list[np.ndarray] = []
+
+    def _reset_sim(self, seed: int | None, options: dict | None) -> np.ndarray:
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"reset options {sorted(options)} are not supported; pass None")
+        # One generator: Gymnasium's np_random drives the episode's starting state and noise.
+        self.sim.use_generators([self.np_random])
+        obs = self.sim.reset()[0]
+        self._frames_trail = [self.sim.state.bodies[0, :, :2].copy()]
+        return obs
+
+    def _info(self) -> dict[str, Any]:
+        info = self.sim.infos()
+        return {key: info[key][0].copy() if info[key].ndim > 1 else info[key][0].item() for key in INFO_KEYS}
+
+    def _step_sim(self, actions: np.ndarray):
+        if self.sim.state is None:
+            raise RuntimeError("step() called before reset()")
+        out = self.sim.step(actions[None])
+        self._frames_trail = (self._frames_trail + [self.sim.state.bodies[0, :, :2].copy()])[-60:]
+        return out
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array'")
+            return None
+        if self._renderer is None:
+            from hunting_env.render import Renderer
+
+            self._renderer = Renderer(self.config, self.render_mode)
+        info = self.sim.infos()
+        return self._renderer.draw(
+            bodies=self.sim.state.bodies[0],
+            slots=self.sim.state.slots[0],
+            trails=np.stack(self._frames_trail),
+            time=float(info["time"][0]),
+            formation_error=float(info["formation_error"][0]),
+            captured=bool(info["captured"][0]),
+        )
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+class CentralizedHuntingEnv(_HuntingGymBase):
+    """One agent controls all ``n`` pursuers.
+
+    ## Action Space
+    ``Box(-1, 1, (2 n,), float32)``: pursuer ``i``'s normalised ``(a, omega)`` at ``[2i, 2i+1]``.
+
+    ## Observation Space
+    ``Box((n * 12,), float32)``: the pursuers' PettingZoo observations, concatenated in order.
+
+    ## Rewards
+    The mean of the pursuers' rewards (see ``HuntingParallelEnv``).
+
+    ## Episode End
+    As ``HuntingParallelEnv``: termination on capture, truncation after ``max_cycles``.
+    """
+
+    def __init__(self, config: HuntingConfig | None = None, **kwargs: Any) -> None:
+        super().__init__(config, **kwargs)
+        n = self.config.n_pursuers
+        self.observation_space = spaces.Box(
+            np.tile(self.sim.obs_low, n), np.tile(self.sim.obs_high, n), dtype=np.float32
+        )
+        self.action_space = spaces.Box(-1.0, 1.0, (2 * n,), dtype=np.float32)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        return self._reset_sim(seed, options).reshape(-1), self._info()
+
+    def step(self, action: Any):
+        n = self.config.n_pursuers
+        actions = batch_actions(action, (n, 2), who="action")
+        out = self._step_sim(actions)
+        return (
+            out.obs[0].reshape(-1),
+            float(out.rewards[0].mean()),
+            bool(out.terminated[0]),
+            bool(out.truncated[0]),
+            self._info(),
+        )
+
+
+class SinglePursuerHuntingEnv(_HuntingGymBase):
+    """One learning pursuer among scripted teammates.
+
+    ## Action Space
+    ``Box(-1, 1, (2,), float32)``: the learner's normalised ``(a, omega)``.
+
+    ## Observation Space
+    ``Box((12,), float32)``: the learner's PettingZoo observation.
+
+    ## Rewards
+    The learner's own reward (see ``HuntingParallelEnv``).
+
+    ## Arguments
+    * ``learner``: index of the learning pursuer (default 0).
+    * ``teammate_policy``: a callable from observations ``(n-1, 12)`` to actions ``(n-1, 2)``.
+      ``None`` (default) uses ``baselines.CooperativeLyapunovPolicy(config)``, the paper's law
+      (eq. 23), which needs the ``baselines`` package of this distribution.
+    """
+
+    def __init__(
+        self,
+        config: HuntingConfig | None = None,
+        learner: int = 0,
+        teammate_policy: TeammatePolicy | None = None,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(config, **kwargs)
+        n = self.config.n_pursuers
+        if isinstance(learner, bool) or not isinstance(learner, (int, np.integer)) or not 0 <= learner < n:
+            raise ValueError(f"learner={learner!r} is invalid; allowed: an integer in [0, {n - 1}]")
+        self.learner = int(learner)
+        if teammate_policy is None:
+            from baselines.lyapunov import CooperativeLyapunovPolicy
+
+            teammate_policy = CooperativeLyapunovPolicy(self.config)
+        if not callable(teammate_policy):
+            raise ValueError("teammate_policy must be callable: observations (k, 12) -> actions (k, 2)")
+        self.teammate_policy = teammate_policy
+        self._teammates = np.array([i for i in range(n) if i != self.learner])
+        self.observation_space = spaces.Box(self.sim.obs_low, self.sim.obs_high, dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+        self._last_obs: np.ndarray | None = None
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        self._last_obs = self._reset_sim(seed, options)
+        return self._last_obs[self.learner].copy(), self._info()
+
+    def step(self, action: Any):
+        if self._last_obs is None:
+            raise RuntimeError("step() called before reset()")
+        n = self.config.n_pursuers
+        actions = np.zeros((n, 2))
+        actions[self.learner] = batch_actions(action, (2,), who="action")
+        teammate_actions = batch_actions(
+            self.teammate_policy(self._last_obs[self._teammates]),
+            (n - 1, 2),
+            who="teammate_policy's actions",
+        )
+        actions[self._teammates] = teammate_actions
+        out = self._step_sim(actions)
+        self._last_obs = out.obs[0]
+        return (
+            self._last_obs[self.learner].copy(),
+            float(out.rewards[0, self.learner]),
+            bool(out.terminated[0]),
+            bool(out.truncated[0]),
+            self._info(),
+        )
+
+
+def register_envs() -> None:
+    """Register the views with Gymnasium (idempotent)."""
+    for name, entry in (
+        ("HuntingCentralized-v0", "CentralizedHuntingEnv"),
+        ("HuntingSinglePursuer-v0", "SinglePursuerHuntingEnv"),
+    ):
+        env_id = f"hunting_env/{name}"
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point=f"hunting_env.gym_views:{entry}")
+
+
+__all__ = ["OBS_DIM", "CentralizedHuntingEnv", "SinglePursuerHuntingEnv", "register_envs"]

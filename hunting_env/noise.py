@@ -1,0 +1,33 @@
+"""Counter-based random numbers for the noise inside an episode.
+
+Each episode draws one 64-bit key at reset from its own generator; the uniforms it needs at step
+``k`` are a hash of ``(key, k, stream)``. An episode's noise therefore depends on its key alone,
+not on how many other episodes share the batch or in which order they are stepped: the same
+seeded episode is the same whether it runs alone in a ``ParallelEnv`` or in a slot of a large
+batch. The hash is SplitMix64's finaliser, vectorised with numpy's wrapping ``uint64`` arithmetic.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX2 = np.uint64(0x94D049BB133111EB)
+_STREAM = np.uint64(0xD1B54A32D192ED03)
+_TO_UNIT = 1.0 / float(1 << 53)
+
+
+def _splitmix64(z: np.ndarray) -> np.ndarray:
+    z = (z ^ (z >> np.uint64(30))) * _MIX1
+    z = (z ^ (z >> np.uint64(27))) * _MIX2
+    return z ^ (z >> np.uint64(31))
+
+
+def counter_uniform(key: np.ndarray, counter: np.ndarray, stream: int) -> np.ndarray:
+    """Uniforms in ``[0, 1)``, one per episode, from ``uint64`` keys and integer counters."""
+    with np.errstate(over="ignore"):
+        z = key + (counter.astype(np.uint64) + np.uint64(1)) * _GOLDEN
+        z = z + np.uint64(stream) * _STREAM
+        bits = _splitmix64(z) >> np.uint64(11)
+    return bits.astype(np.float64) * _TO_UNIT

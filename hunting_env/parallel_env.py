@@ -1,0 +1,237 @@
+"""The PettingZoo parallel environment of cooperative hunting."""
+
+from __future__ import annotations
+
+import functools
+import warnings
+from collections import deque
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from hunting_env.batched import INFO_KEYS, BatchedHunting
+from hunting_env.config import HuntingConfig
+from hunting_env.validation import actions_by_agent
+
+RESET_OPTIONS: tuple[str, ...] = ()
+"""Reset options the environment understands (none yet); others are ignored with a warning."""
+TRAIL_LENGTH = 60
+"""Positions kept per body for the rendered trails."""
+
+
+def make_config(config: HuntingConfig | None, scenario: str | None, overrides: dict) -> HuntingConfig:
+    """The configuration from a base ``config`` or a ``scenario`` name, with ``overrides``."""
+    if config is not None and scenario is not None:
+        raise ValueError("pass either config or scenario, not both")
+    if config is not None and not isinstance(config, HuntingConfig):
+        raise ValueError(f"config must be a HuntingConfig, got {type(config).__name__}")
+    if scenario is not None:
+        return HuntingConfig.from_scenario(scenario).replace(**overrides)
+    return (config or HuntingConfig()).replace(**overrides)
+
+
+class HuntingParallelEnv(ParallelEnv):
+    """Cooperative hunting: ``n`` car-like pursuers encircle a fleeing prey.
+
+    ====================  ==========================================================
+    Import                ``import hunting_env; env = hunting_env.parallel_env()``
+    Agents                ``pursuer_0 ... pursuer_{n-1}`` (``n = 3`` by default)
+    Action shape          ``(2,)`` per pursuer
+    Action values         ``Box(-1, 1, (2,), float32)``
+    Observation shape     ``(12,)`` per pursuer
+    Observation values    ``Box``, bounded; layout in ``hunting_env.observation``
+    State shape           ``(12 n + 1,)``
+    ====================  ==========================================================
+
+    ## Description
+
+    The pursuers are unicycles with state ``(x, y, theta, v)`` driven by an acceleration and a
+    turn rate; they must take up equally spaced slots on a circle of radius ``r0`` around a prey
+    that runs at constant speed and steers to escape (straight, reactive as in eq. 26 of the
+    paper, reactive with random disturbances, or random turns). The scripted baseline is the
+    paper's Lyapunov cooperative controller (``baselines.lyapunov``), which acts through the
+    same observations and actions as a learned policy.
+
+    ## Action Space
+
+    Per pursuer ``Box(-1, 1, (2,), float32)``: ``(a / a_max, omega / omega_max)``. Finite values
+    outside ``[-1, 1]`` are clipped; NaN or infinite values, wrong shapes, non-numeric dtypes,
+    missing or unknown agents raise ``ValueError``. Speed is kept in ``[v_min, v_max]``.
+
+    ## Observation Space
+
+    Per pursuer, 12 float32 values, egocentric and normalised (see ``hunting_env.observation``
+    for the table): its distance and line-of-sight error to its slot, the range rate and
+    tangential rate, its speed, its heading relative to the line of sight, the team's mean
+    formation error and ``1/n``. Everything the cooperative law needs, and nothing else.
+
+    ## Rewards
+
+    Per pursuer: ``-(min(|e_r|/r0, 10) + |e_beta|/pi)`` shaping, plus a Gaussian precision bonus
+    around zero error, minus ``0.01 |action|^2``, plus ``capture_bonus`` (100) for every pursuer
+    at capture. Weights are config fields; ``reward_sharing='team'`` pays each the team mean.
+    See ``hunting_env.reward``.
+
+    ## Starting State
+
+    Random by default: prey at the origin with a uniform heading; pursuers at uniform bearings
+    and distances in ``[20, 60]`` m, uniform headings, speed 0. ``HuntingConfig.paper_case_a()``
+    and ``paper_case_b()`` give the paper's initial state. Slots are assigned at reset
+    (``slot_assignment``: ``nearest`` by default, or ``fixed``).
+
+    ## Episode End
+
+    Termination: capture, i.e. every pursuer within ``capture_tol_r`` (1 m) of ``r0`` and
+    ``capture_tol_beta`` (0.1 rad) of its slot, held for ``capture_hold_time`` (1 s). All agents
+    end together. Truncation: after ``max_cycles`` steps (500, i.e. 50 s at ``dt = 0.1``).
+
+    ## Arguments
+
+    ``parallel_env(config=None, scenario=None, render_mode=None, **overrides)``: a
+    ``HuntingConfig`` or a scenario name (``HuntingConfig.from_scenario``), and any config
+    field as a keyword, e.g. ``parallel_env(n_pursuers=6, prey_mode="straight")``.
+
+    ## Version History
+
+    * v0: initial release.
+    """
+
+    metadata = {
+        "name": "hunting_v0",
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 10,
+        "is_parallelizable": True,
+    }
+
+    def __init__(
+        self,
+        config: HuntingConfig | None = None,
+        scenario: str | None = None,
+        render_mode: str | None = None,
+        **overrides: Any,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode={render_mode!r} is invalid; allowed: "
+                f"{self.metadata['render_modes']} or None"
+            )
+        self.config = make_config(config, scenario, overrides)
+        self.render_mode = render_mode
+        self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
+        self.possible_agents = [f"pursuer_{i}" for i in range(self.config.n_pursuers)]
+        self.agents: list[str] = []
+        self.sim = BatchedHunting(self.config, num_envs=1)
+        low, high = self.sim.obs_low, self.sim.obs_high
+        self._observation_space = spaces.Box(low, high, dtype=np.float32)
+        self._action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+        state_low, state_high = self.sim.global_state_bounds()
+        self.state_space = spaces.Box(state_low, state_high, dtype=np.float32)
+        self._trails: deque[np.ndarray] = deque(maxlen=TRAIL_LENGTH)
+        self._renderer = None
+
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent: str) -> spaces.Box:
+        self._check_agent(agent)
+        return self._observation_space
+
+    @functools.lru_cache(maxsize=None)
+    def action_space(self, agent: str) -> spaces.Box:
+        self._check_agent(agent)
+        return self._action_space
+
+    def _check_agent(self, agent: str) -> None:
+        if agent not in self.possible_agents:
+            raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
+
+    def reset(
+        self, seed: int | None = None, options: dict | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
+        if options:
+            unknown = sorted(set(options) - set(RESET_OPTIONS))
+            if unknown:
+                # PettingZoo's own API test passes arbitrary options, so these are not errors.
+                warnings.warn(
+                    f"reset options {unknown} are not used; known options: {list(RESET_OPTIONS)}",
+                    stacklevel=2,
+                )
+        if seed is not None:
+            self.sim.seed(seed)
+        obs = self.sim.reset()[0]
+        self.agents = self.possible_agents[:]
+        self._trails.clear()
+        self._record_trail()
+        return self._per_agent(obs), self._infos()
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+        batch = actions_by_agent(actions, self.agents, self.possible_agents)
+        out = self.sim.step(batch[None])
+        terminated, truncated = bool(out.terminated[0]), bool(out.truncated[0])
+        agents = self.agents
+        observations = self._per_agent(out.obs[0])
+        rewards = {agent: float(out.rewards[0, i]) for i, agent in enumerate(agents)}
+        terminations = dict.fromkeys(agents, terminated)
+        truncations = dict.fromkeys(agents, truncated)
+        infos = self._infos()
+        if terminated or truncated:
+            self.agents = []
+        self._record_trail()
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def state(self) -> np.ndarray:
+        """The global state (every pursuer's observation and the prey's turn rate)."""
+        if self.sim.state is None:
+            raise RuntimeError("state() called before reset()")
+        return self.sim.global_state()[0]
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            warnings.warn("render() called without a render_mode; pass render_mode='rgb_array'")
+            return None
+        if self.sim.state is None:
+            raise RuntimeError("render() called before reset()")
+        if self._renderer is None:
+            from hunting_env.render import Renderer
+
+            self._renderer = Renderer(self.config, self.render_mode)
+        info = self.sim.infos()
+        return self._renderer.draw(
+            bodies=self.sim.state.bodies[0],
+            slots=self.sim.state.slots[0],
+            trails=np.stack(self._trails),
+            time=float(info["time"][0]),
+            formation_error=float(info["formation_error"][0]),
+            captured=bool(info["captured"][0]),
+        )
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def _per_agent(self, obs: np.ndarray) -> dict[str, np.ndarray]:
+        return {agent: obs[i] for i, agent in enumerate(self.possible_agents)}
+
+    def _infos(self) -> dict[str, dict[str, Any]]:
+        info = self.sim.infos()
+        shared = {key: info[key][0].item() for key in INFO_KEYS if info[key].ndim == 1}
+        return {
+            agent: {
+                "distance_error": float(info["distance_error"][0, i]),
+                "bearing_error": float(info["bearing_error"][0, i]),
+                **shared,
+            }
+            for i, agent in enumerate(self.possible_agents)
+        }
+
+    def _record_trail(self) -> None:
+        if self.render_mode is not None:
+            self._trails.append(self.sim.state.bodies[0, :, :2].copy())
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_renderer"] = None  # a pygame surface does not pickle; it is rebuilt on demand
+        return state

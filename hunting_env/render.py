@@ -1,0 +1,122 @@
+"""A pygame renderer: pursuers as oriented triangles, the prey, the desired circle and slots,
+short trails, and time, formation error and capture state as text. The camera follows the prey
+and zooms to keep every pursuer in view.
+
+pygame (the ``pygame-ce`` distribution, which PettingZoo's MPE also uses) is imported here only,
+so the core install does not need it: ``pip install "hunting-env[render]"``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hunting_env.config import HuntingConfig
+from hunting_env.dynamics import THETA
+
+BACKGROUND = (250, 250, 247)
+CIRCLE = (170, 170, 170)
+SLOT = (120, 120, 120)
+PREY = (214, 39, 40)
+TEXT = (30, 30, 30)
+PURSUER_COLOURS = [
+    (31, 119, 180),
+    (44, 160, 44),
+    (148, 103, 189),
+    (255, 127, 14),
+    (23, 190, 207),
+    (140, 86, 75),
+    (227, 119, 194),
+    (127, 127, 127),
+]
+
+
+def _import_pygame():
+    try:
+        import pygame
+    except ImportError as exc:
+        raise ImportError(
+            "rendering needs pygame: pip install 'hunting-env[render]' (pygame-ce)"
+        ) from exc
+    return pygame
+
+
+class Renderer:
+    """Draws one episode's state; ``rgb_array`` returns frames, ``human`` shows a window."""
+
+    def __init__(self, cfg: HuntingConfig, render_mode: str, size: int = 600) -> None:
+        self.pygame = _import_pygame()
+        self.cfg = cfg
+        self.render_mode = render_mode
+        self.size = size
+        self.pygame.init()
+        if render_mode == "human":
+            self.window = self.pygame.display.set_mode((size, size))
+            self.pygame.display.set_caption("hunting-env")
+            self.clock = self.pygame.time.Clock()
+        self.canvas = self.pygame.Surface((size, size))
+        self.font = self.pygame.font.Font(None, 22)
+
+    def draw(
+        self,
+        bodies: np.ndarray,
+        slots: np.ndarray,
+        trails: np.ndarray,
+        time: float,
+        formation_error: float,
+        captured: bool,
+    ) -> np.ndarray | None:
+        """Render bodies ``(n + 1, 4)``, slots ``(n,)``, trails ``(T, n + 1, 2)``."""
+        pg, canvas, cfg = self.pygame, self.canvas, self.cfg
+        prey = bodies[-1]
+        spread = np.abs(bodies[:, :2] - prey[:2]).max()
+        half_width = max(2.5 * cfg.r0, 1.15 * spread)
+        scale = 0.5 * self.size / half_width
+
+        def to_screen(xy: np.ndarray) -> np.ndarray:
+            rel = (np.asarray(xy) - prey[:2]) * scale
+            return np.stack([self.size / 2 + rel[..., 0], self.size / 2 - rel[..., 1]], axis=-1)
+
+        canvas.fill(BACKGROUND)
+        centre = to_screen(prey[:2])
+        pg.draw.circle(canvas, CIRCLE, centre, cfg.r0 * scale, width=1)
+        for phi in slots:
+            slot = prey[:2] - cfg.r0 * np.array([np.cos(phi), np.sin(phi)])
+            pg.draw.circle(canvas, SLOT, to_screen(slot), 4, width=1)
+        colours = [PURSUER_COLOURS[i % len(PURSUER_COLOURS)] for i in range(len(bodies) - 1)]
+        colours.append(PREY)
+        if len(trails) > 1:
+            screen_trails = to_screen(trails)
+            for body, colour in enumerate(colours):
+                faded = tuple(int(0.45 * c + 0.55 * b) for c, b in zip(colour, BACKGROUND))
+                pg.draw.lines(canvas, faded, False, screen_trails[:, body].tolist(), 2)
+        for body, colour in zip(bodies, colours):
+            self._triangle(canvas, to_screen(body[:2]), body[THETA], colour)
+        status = "captured" if captured else "hunting"
+        lines = [f"t = {time:6.1f} s", f"formation error = {formation_error:.3f}", status]
+        for row, text in enumerate(lines):
+            canvas.blit(self.font.render(text, True, TEXT), (10, 10 + 20 * row))
+
+        if self.render_mode == "human":
+            self.window.blit(canvas, (0, 0))
+            pg.event.pump()
+            pg.display.flip()
+            self.clock.tick(max(1, round(1.0 / cfg.dt)))
+            return None
+        return np.transpose(pg.surfarray.array3d(canvas), (1, 0, 2)).copy()
+
+    def _triangle(self, canvas, centre: np.ndarray, heading: float, colour) -> None:
+        # Screen y points down, so the heading is mirrored.
+        forward = np.array([np.cos(heading), -np.sin(heading)])
+        left = np.array([-forward[1], forward[0]])
+        tip = centre + 11 * forward
+        back_left = centre - 7 * forward + 6 * left
+        back_right = centre - 7 * forward - 6 * left
+        self.pygame.draw.polygon(canvas, colour, [tip.tolist(), back_left.tolist(), back_right.tolist()])
+
+    def close(self) -> None:
+        if self.render_mode == "human":
+            self.pygame.display.quit()
+        self.pygame.quit()
+
+
+__all__ = ["Renderer"]

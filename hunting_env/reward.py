@@ -1,0 +1,50 @@
+"""The reward: formation-error shaping, a precision bonus, a control cost and a capture bonus.
+
+Per pursuer ``i``, after the transition (nothing is cached or changed here)::
+
+    r_i = - w_err  * (min(|e_r| / r0, 10) + |e_beta| / pi)
+          + w_prec * exp(-(e_r / tol_r)^2 / 2 - (e_beta / tol_beta)^2 / 2)
+          - w_ctrl * |u_i|^2
+          + capture_bonus * [the prey is captured at this step]
+
+with ``u_i`` the clipped normalised action. The shaping term alone tends to settle a learner at
+small offsets just outside a tight capture tolerance; the narrow Gaussian pays for precision
+close to the slot (SPEC.md, "What is known about learning"). With ``reward_sharing='team'``
+every pursuer receives the team mean.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hunting_env.config import HuntingConfig
+from hunting_env.sim import Measurement
+
+ERROR_CLIP = 10.0
+"""The distance part of the shaping term is clipped at this many ``r0``: bounded rewards."""
+
+
+def formation_error(meas: Measurement, cfg: HuntingConfig) -> np.ndarray:
+    """``(B, n)``: ``min(|e_r| / r0, 10) + |e_beta| / pi``, the shaping term's error."""
+    return np.minimum(np.abs(meas.err_r) / cfg.r0, ERROR_CLIP) + np.abs(meas.err_beta) / np.pi
+
+
+def reward(
+    meas: Measurement, actions: np.ndarray, captured: np.ndarray, cfg: HuntingConfig
+) -> np.ndarray:
+    """Rewards ``(B, n)`` float64 for normalised actions ``(B, n, 2)`` and captures ``(B,)``."""
+    precision = np.exp(
+        -0.5 * (meas.err_r / cfg.capture_tol_r) ** 2
+        - 0.5 * (meas.err_beta / cfg.capture_tol_beta) ** 2
+    )
+    clipped = np.clip(actions, -1.0, 1.0)
+    effort = (clipped * clipped).sum(axis=-1)
+    rewards = (
+        -cfg.reward_error_weight * formation_error(meas, cfg)
+        + cfg.reward_precision_weight * precision
+        - cfg.reward_control_weight * effort
+        + cfg.capture_bonus * captured[:, None]
+    )
+    if cfg.reward_sharing == "team":
+        rewards = np.broadcast_to(rewards.mean(axis=-1, keepdims=True), rewards.shape).copy()
+    return rewards

@@ -1,0 +1,208 @@
+"""The batched hunting simulator as pure functions: initial state, transition, measurement.
+
+Every array has a leading batch axis ``B`` (independent episodes stepped together). Bodies are
+stored together in ``bodies (B, n + 1, 4)``: pursuers ``0 .. n-1``, then the prey at index ``n``,
+so that one integration call advances them all. Nothing here holds a random generator or mutates
+its inputs: randomness enters as arrays of uniforms drawn by the caller (see ``batched.py``).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from hunting_env import prey as prey_law
+from hunting_env.config import BASE_PREY_MODES, HuntingConfig
+from hunting_env.dynamics import STATE_DIM, THETA, V, X, Y, integrate_unicycle
+from hunting_env.formation import assign_slots
+from hunting_env.noise import counter_uniform
+from hunting_env.relative import Relative, formation_errors, relative_kinematics
+
+
+class HuntingState(NamedTuple):
+    """The state of ``B`` episodes."""
+
+    bodies: np.ndarray
+    """``(B, n + 1, 4)`` float64: ``(x, y, theta, v)`` of the pursuers, then the prey."""
+    controls: np.ndarray
+    """``(B, n + 1, 2)`` float64: the effective ``(a, omega)`` of the last step, per body."""
+    slots: np.ndarray
+    """``(B, n)`` float64: each pursuer's slot bearing ``phi_i``."""
+    prey_mode: np.ndarray
+    """``(B,)`` int64: the episode's prey behaviour, an index into ``BASE_PREY_MODES``."""
+    prey_random_turn: np.ndarray
+    """``(B,)`` float64: the current value of the random-turn process."""
+    noise_key: np.ndarray
+    """``(B,)`` uint64: the key of the episode's counter-based noise (``noise.py``)."""
+    step: np.ndarray
+    """``(B,)`` int64: steps taken in the episode."""
+    hold_steps: np.ndarray
+    """``(B,)`` int64: consecutive steps, up to now, at which the capture condition held."""
+
+    @property
+    def pursuers(self) -> np.ndarray:
+        """``(B, n, 4)`` view of the pursuers' states."""
+        return self.bodies[:, :-1]
+
+    @property
+    def prey(self) -> np.ndarray:
+        """``(B, 4)`` view of the prey's state."""
+        return self.bodies[:, -1]
+
+
+class Measurement(NamedTuple):
+    """What the observation, the reward and the capture test read from a state."""
+
+    rel: Relative
+    """Relative kinematics, each ``(B, n)``."""
+    err_r: np.ndarray
+    """``(B, n)``: distance error ``r_i - r0``."""
+    err_beta: np.ndarray
+    """``(B, n)``: wrapped line-of-sight error ``beta_i - phi_i``."""
+
+
+def draws_per_episode(cfg: HuntingConfig) -> int:
+    """How many uniforms :func:`initial_state` takes per episode."""
+    return 3 * cfg.n_pursuers + 3
+
+
+def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) -> HuntingState:
+    """The starting state of ``B`` episodes from ``uniforms (B, draws_per_episode(cfg))`` in
+    ``[0, 1)`` and noise keys ``(B,)`` uint64.
+
+    Random starts put the prey at the origin with a uniform heading, and each pursuer at a
+    uniform bearing and a distance uniform in ``[start_distance_min, start_distance_max]``
+    from it, with a uniform heading and the lowest admissible speed (0 by default).
+    """
+    n = cfg.n_pursuers
+    batch = uniforms.shape[0]
+    u_distance, u_bearing, u_heading = (uniforms[:, k * n : (k + 1) * n] for k in range(3))
+    u_prey_heading, u_mode, u_turn = uniforms[:, 3 * n], uniforms[:, 3 * n + 1], uniforms[:, 3 * n + 2]
+
+    bodies = np.zeros((batch, n + 1, STATE_DIM))
+    if cfg.initial_prey is not None:
+        bodies[:, n, :3] = cfg.initial_prey
+    else:
+        bodies[:, n, THETA] = np.pi * (2.0 * u_prey_heading - 1.0)
+    bodies[:, n, V] = cfg.prey_speed
+    if cfg.start == "fixed":
+        bodies[:, :n] = np.asarray(cfg.initial_pursuers, dtype=np.float64)
+    else:
+        span = cfg.start_distance_max - cfg.start_distance_min
+        distance = cfg.start_distance_min + span * u_distance
+        bearing = np.pi * (2.0 * u_bearing - 1.0)
+        bodies[:, :n, X] = bodies[:, n, None, X] + distance * np.cos(bearing)
+        bodies[:, :n, Y] = bodies[:, n, None, Y] + distance * np.sin(bearing)
+        bodies[:, :n, THETA] = np.pi * (2.0 * u_heading - 1.0)
+        bodies[:, :n, V] = np.clip(0.0, cfg.v_min, cfg.v_max)
+
+    if cfg.prey_mode == "mixed":
+        prey_mode = np.minimum((u_mode * len(BASE_PREY_MODES)).astype(np.int64), 3)
+    else:
+        prey_mode = np.full(batch, BASE_PREY_MODES.index(cfg.prey_mode), dtype=np.int64)
+
+    rel = relative_kinematics(bodies[:, :n], bodies[:, n])
+    slots = assign_slots(rel.beta, n, cfg.slot_offset, cfg.slot_assignment)
+    zeros = np.zeros(batch, dtype=np.int64)
+    return HuntingState(
+        bodies=bodies,
+        controls=np.zeros((batch, n + 1, 2)),
+        slots=slots,
+        prey_mode=prey_mode,
+        prey_random_turn=cfg.prey_turn_rate * (2.0 * u_turn - 1.0),
+        noise_key=np.asarray(keys, dtype=np.uint64).reshape(batch),
+        step=zeros,
+        hold_steps=zeros.copy(),
+    )
+
+
+def measure(state: HuntingState, cfg: HuntingConfig) -> Measurement:
+    """Relative kinematics and formation errors of every pursuer."""
+    rel = relative_kinematics(state.pursuers, state.prey)
+    err_r, err_beta = formation_errors(rel, state.slots, cfg.r0)
+    return Measurement(rel, err_r, err_beta)
+
+
+def capture_condition(meas: Measurement, cfg: HuntingConfig) -> np.ndarray:
+    """``(B,)``: every pursuer within ``capture_tol_r`` of ``r0`` and ``capture_tol_beta`` of
+    its slot."""
+    inside = (np.abs(meas.err_r) <= cfg.capture_tol_r) & (
+        np.abs(meas.err_beta) <= cfg.capture_tol_beta
+    )
+    return inside.all(axis=-1)
+
+
+def is_captured(state: HuntingState, cfg: HuntingConfig) -> np.ndarray:
+    """``(B,)``: the capture condition has held for ``capture_hold_time`` seconds."""
+    return state.hold_steps >= cfg.capture_hold_steps
+
+
+def transition(
+    state: HuntingState, actions: np.ndarray, cfg: HuntingConfig
+) -> tuple[HuntingState, Measurement]:
+    """Advance ``B`` episodes by one control period ``dt``.
+
+    Args:
+        state: the current state.
+        actions: ``(B, n, 2)`` normalised pursuer actions; they are clipped to ``[-1, 1]`` and
+            scaled to ``(a, omega) = (a_max u_0, omega_max u_1)``.
+        cfg: the configuration.
+
+    Returns:
+        The new state and its measurement (used for observation, reward and capture).
+    """
+    n = cfg.n_pursuers
+    clipped = np.clip(actions, -1.0, 1.0)
+    accel = np.zeros(state.bodies.shape[:2])
+    omega = np.zeros(state.bodies.shape[:2])
+    accel[:, :n] = clipped[..., 0] * cfg.a_max
+    omega[:, :n] = clipped[..., 1] * cfg.omega_max
+
+    random_turn = state.prey_random_turn
+    if cfg.uses_random_turns:
+        random_turn = prey_law.update_random_turn(
+            random_turn,
+            counter_uniform(state.noise_key, state.step, 0),
+            counter_uniform(state.noise_key, state.step, 1),
+            cfg.prey_turn_switch_probability,
+            cfg.prey_turn_rate,
+        )
+
+    v_min, v_max = cfg.body_speed_limits
+    h = cfg.dt / cfg.substeps
+    bodies = state.bodies
+    accel_sum = np.zeros_like(accel)
+    omega_sum = np.zeros_like(omega)
+    for _ in range(cfg.substeps):
+        # The prey steers continuously: eq. 26 is re-evaluated every substep.
+        omega[:, n] = prey_law.prey_turn_rate(
+            bodies[:, :n],
+            bodies[:, n],
+            state.prey_mode,
+            random_turn,
+            cfg.prey_k_omega,
+            cfg.prey_omega_max,
+            cfg.prey_mode_codes,
+        )
+        bodies, accel_effective = integrate_unicycle(bodies, accel, omega, h, v_min, v_max)
+        accel_sum += accel_effective
+        omega_sum += omega
+    controls = np.stack([accel_sum, omega_sum], axis=-1) / cfg.substeps
+
+    provisional = state._replace(bodies=bodies, controls=controls, prey_random_turn=random_turn)
+    meas = measure(provisional, cfg)
+    hold_steps = np.where(capture_condition(meas, cfg), state.hold_steps + 1, 0)
+    return provisional._replace(step=state.step + 1, hold_steps=hold_steps), meas
+
+
+__all__ = [
+    "HuntingState",
+    "Measurement",
+    "capture_condition",
+    "draws_per_episode",
+    "initial_state",
+    "is_captured",
+    "measure",
+    "transition",
+]

@@ -1,0 +1,82 @@
+"""Checks of what users and learning algorithms pass in, with errors that say what was wrong."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+ACTION_SHAPE = (2,)
+
+
+def action_array(value: Any, who: str) -> np.ndarray:
+    """One pursuer's action as float64 ``(2,)``; raises ``ValueError`` naming ``who``.
+
+    Accepts anything numeric that numpy reads as two numbers (lists, tuples, int or float arrays
+    of any precision). Finite values out of ``[-1, 1]`` are allowed here and clipped later.
+    """
+    try:
+        raw = np.asarray(value)
+    except Exception as exc:  # numpy can raise almost anything on ragged or odd input
+        raise ValueError(f"action for {who} cannot be read as numbers: {value!r} ({exc})") from None
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(
+            f"action for {who} has dtype {raw.dtype}; allowed: integer or floating numbers "
+            f"of shape {ACTION_SHAPE}"
+        )
+    if raw.shape != ACTION_SHAPE:
+        raise ValueError(
+            f"action for {who} has shape {raw.shape}; allowed: {ACTION_SHAPE} "
+            "(normalised acceleration and turn rate)"
+        )
+    action = raw.astype(np.float64)
+    if not np.isfinite(action).all():
+        raise ValueError(
+            f"action for {who} is {action.tolist()}; allowed: finite numbers "
+            "(values outside [-1, 1] are clipped)"
+        )
+    return action
+
+
+def actions_by_agent(
+    actions: Any, live_agents: Sequence[str], possible_agents: Sequence[str]
+) -> np.ndarray:
+    """A dict of actions, one per live agent, as float64 ``(len(possible_agents), 2)``."""
+    if not isinstance(actions, Mapping):
+        raise ValueError(
+            f"actions must be a dict from agent name to action, got {type(actions).__name__}"
+        )
+    if not live_agents:
+        raise ValueError("the episode has ended (no live agents): call reset() before step()")
+    live = set(live_agents)
+    for agent in actions:
+        if agent not in possible_agents:
+            raise ValueError(f"unknown agent {agent!r}; agents are {list(possible_agents)}")
+        if agent not in live:
+            raise ValueError(f"agent {agent!r} has finished its episode; call reset()")
+    missing = [agent for agent in live_agents if agent not in actions]
+    if missing:
+        raise ValueError(f"no action for agent(s) {missing}; every live agent must act")
+    out = np.zeros((len(possible_agents), 2))
+    for index, agent in enumerate(possible_agents):
+        if agent in actions:
+            out[index] = action_array(actions[agent], repr(agent))
+    return out
+
+
+def batch_actions(actions: Any, shape: tuple[int, ...], who: str = "actions") -> np.ndarray:
+    """A whole batch of actions as float64 of ``shape``; raises ``ValueError`` if impossible."""
+    try:
+        raw = np.asarray(actions)
+    except Exception as exc:
+        raise ValueError(f"{who} cannot be read as numbers ({exc})") from None
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(f"{who} have dtype {raw.dtype}; allowed: integer or floating numbers")
+    if raw.size != int(np.prod(shape)):
+        raise ValueError(f"{who} have shape {raw.shape}; allowed: {shape} (or that many numbers)")
+    out = raw.astype(np.float64).reshape(shape)
+    if not np.isfinite(out).all():
+        bad = np.argwhere(~np.isfinite(out))[0].tolist()
+        raise ValueError(f"{who} contain a non-finite value at index {bad}; allowed: finite numbers")
+    return out

@@ -1,0 +1,102 @@
+"""The batched core: B episodes together equal the same episodes one at a time."""
+
+import numpy as np
+import pytest
+
+import hunting_env
+from hunting_env import BatchedHunting, HuntingConfig
+
+
+@pytest.mark.parametrize("mode", ["straight", "reactive", "reactive_noisy", "random", "mixed"])
+def test_batch_equals_episodes_one_at_a_time(mode):
+    cfg = HuntingConfig(n_pursuers=4, prey_mode=mode, max_cycles=80)
+    batch = BatchedHunting(cfg, num_envs=6, seed=10)
+    batch.reset()
+    singles = [BatchedHunting(cfg, num_envs=1, seed=10 + k) for k in range(6)]
+    for single in singles:
+        single.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(80):
+        actions = rng.uniform(-1, 1, (6, 4, 2))
+        together = batch.step(actions)
+        for k, single in enumerate(singles):
+            alone = single.step(actions[k : k + 1])
+            assert np.array_equal(together.obs[k], alone.obs[0])
+            assert np.array_equal(together.rewards[k], alone.rewards[0])
+            assert np.array_equal(batch.state.bodies[k], single.state.bodies[0])
+            assert together.terminated[k] == alone.terminated[0]
+
+
+def test_parallel_env_is_the_batched_core_with_b_1():
+    cfg = HuntingConfig(prey_mode="reactive_noisy")
+    env = hunting_env.parallel_env(config=cfg)
+    obs, _ = env.reset(seed=3)
+    core = BatchedHunting(cfg, num_envs=1, seed=3)
+    core_obs = core.reset()
+    assert np.array_equal(np.stack([obs[a] for a in env.agents]), core_obs[0])
+    actions = np.full((1, 3, 2), 0.5)
+    out = env.step({a: actions[0, i] for i, a in enumerate(env.agents)})
+    assert np.array_equal(np.stack([out[0][a] for a in env.possible_agents]), core.step(actions).obs[0])
+
+
+def test_autoreset_returns_final_observation_and_new_episode():
+    cfg = HuntingConfig(max_cycles=5)
+    batch = BatchedHunting(cfg, num_envs=3, autoreset=True, seed=0)
+    batch.reset()
+    reference = BatchedHunting(cfg, num_envs=3, seed=0)
+    reference.reset()
+    actions = np.zeros((3, 3, 2))
+    for _ in range(4):
+        out = batch.step(actions)
+        assert out.final_obs is None
+        reference.step(actions)
+    out, ref = batch.step(actions), reference.step(actions)
+    assert out.truncated.all() and not out.terminated.any()
+    assert np.array_equal(out.final_obs, ref.obs)
+    assert out.final_infos["time"] == pytest.approx([0.5] * 3)
+    assert (batch.state.step == 0).all() and (out.infos["time"] == 0).all()
+    # the new episode is the slot's generator's second episode
+    reference.reset()
+    assert np.array_equal(out.obs, reference.observations())
+
+
+def test_seeds_per_slot_and_errors():
+    with pytest.raises(ValueError, match="num_envs=0"):
+        BatchedHunting(HuntingConfig(), num_envs=0)
+    with pytest.raises(ValueError, match="2 seeds for 3"):
+        BatchedHunting(HuntingConfig(), num_envs=3, seed=[1, 2])
+    with pytest.raises(ValueError, match="seed=-1"):
+        BatchedHunting(HuntingConfig(), num_envs=1, seed=-1)
+    with pytest.raises(RuntimeError, match="before reset"):
+        BatchedHunting(HuntingConfig()).step(np.zeros((1, 3, 2)))
+
+
+def test_mixed_prey_draws_every_behaviour():
+    batch = BatchedHunting(HuntingConfig(prey_mode="mixed"), num_envs=400, seed=0)
+    batch.reset()
+    assert set(np.unique(batch.state.prey_mode)) == {0, 1, 2, 3}
+
+
+def test_capture_terminates_after_the_hold_time():
+    """Pursuers placed in their slots, moving with the straight prey, are captured after
+    exactly capture_hold_steps steps."""
+    r0, heading = 10.0, 0.7
+    slots = np.array([0.0, 2 * np.pi / 3, -2 * np.pi / 3])
+    pursuers = tuple((-r0 * np.cos(p), -r0 * np.sin(p), heading, 10.0) for p in slots)
+    cfg = HuntingConfig(
+        start="fixed",
+        initial_pursuers=pursuers,
+        initial_prey=(0.0, 0.0, heading),
+        prey_mode="straight",
+        slot_assignment="fixed",
+        v_min=0.0,
+    )
+    env = hunting_env.parallel_env(config=cfg)
+    env.reset(seed=0)
+    steps = 0
+    while env.agents:
+        _, rewards, terms, _, infos = env.step({a: np.zeros(2) for a in env.agents})
+        steps += 1
+    assert steps == cfg.capture_hold_steps
+    assert all(terms.values()) and infos["pursuer_0"]["captured"] is True
+    assert rewards["pursuer_0"] > cfg.capture_bonus
