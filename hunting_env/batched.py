@@ -160,6 +160,13 @@ class BatchedHunting:
         return BatchStep(obs, rewards, captured, truncated, infos, final_obs, final_infos)
 
     # --- reading the state ---------------------------------------------------------------------
+    @property
+    def measurement(self) -> Measurement:
+        """Relative kinematics and formation errors of the current state."""
+        if self._meas is None:
+            raise RuntimeError("no measurement before reset()")
+        return self._meas
+
     def _observe(self) -> np.ndarray:
         return observe(self._meas, self.state.pursuers[..., 3], self.cfg)
 

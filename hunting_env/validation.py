@@ -47,14 +47,14 @@ def actions_by_agent(
         raise ValueError(
             f"actions must be a dict from agent name to action, got {type(actions).__name__}"
         )
-    if not live_agents:
-        raise ValueError("the episode has ended (no live agents): call reset() before step()")
     live = set(live_agents)
     for agent in actions:
         if agent not in possible_agents:
             raise ValueError(f"unknown agent {agent!r}; agents are {list(possible_agents)}")
         if agent not in live:
             raise ValueError(f"agent {agent!r} has finished its episode; call reset()")
+    if not live_agents:
+        raise ValueError("the episode has ended (no live agents): call reset() before step()")
     missing = [agent for agent in live_agents if agent not in actions]
     if missing:
         raise ValueError(f"no action for agent(s) {missing}; every live agent must act")

@@ -1,0 +1,159 @@
+"""Run scripted policies through the batched core and record what the paper plots.
+
+``record_episode`` keeps the time series of one episode (positions, errors, headings, controls
+and the Lyapunov functions of eqs. 20 and 24); ``run_batch`` plays many seeded episodes at once
+and summarises them. Both step through ``hunting_env.BatchedHunting``, the same core as the
+PettingZoo environment.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from baselines.lyapunov import LyapunovGains
+from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.dynamics import THETA, wrap_angle
+
+Policy = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass
+class EpisodeRecord:
+    """Time series of one episode; ``T`` samples from ``t = 0``, pursuer axis ``n``."""
+
+    time: np.ndarray  # (T,)
+    positions: np.ndarray  # (T, n + 1, 2), the prey last
+    headings: np.ndarray  # (T, n + 1)
+    err_r: np.ndarray  # (T, n)
+    err_beta: np.ndarray  # (T, n)
+    r_dot: np.ndarray  # (T, n)
+    beta_dot: np.ndarray  # (T, n)
+    accel: np.ndarray  # (T, n): effective acceleration applied over the step ending at t
+    omega: np.ndarray  # (T, n)
+    saturated: np.ndarray  # (T,) bool: some pursuer's action hit a limit on the step ending at t
+    captured_at: float | None  # time of capture by the environment's test, if any
+
+    def lyapunov_individual(self, gains: LyapunovGains) -> np.ndarray:
+        """``V_i = 1/2 e_i1^T l1 e_i1 + 1/2 e_i2^T e_i2`` (eq. 20), ``(T, n)``."""
+        l1 = np.asarray(gains.lambda1)
+        e1 = np.stack([self.err_r, self.err_beta], axis=-1)
+        e2 = np.stack([self.r_dot, self.beta_dot], axis=-1)
+        return 0.5 * (e1 * e1 * l1).sum(-1) + 0.5 * (e2 * e2).sum(-1)
+
+    def lyapunov_team(self, gains: LyapunovGains) -> np.ndarray:
+        """The team's ``V`` of eq. 24, ``(T,)``, with the gains as diagonal weights."""
+        l1, l3 = np.asarray(gains.lambda1), np.asarray(gains.lambda3)
+        e1 = np.stack([self.err_r, self.err_beta], axis=-1)  # (T, n, 2)
+        e2 = np.stack([self.r_dot, self.beta_dot], axis=-1)
+        total = e1.sum(axis=1)
+        d1 = e1[:, :, None] - e1[:, None, :]
+        d2 = e2[:, :, None] - e2[:, None, :]
+        return (
+            0.5 * (e1 * e1 * l1).sum((1, 2))
+            + 0.5 * (total * total * l3).sum(-1)
+            + 0.5 * (e2 * e2).sum((1, 2))
+            + 0.5 * (d1 * d1 * l1).sum((1, 2, 3))
+            + 0.5 * (d2 * d2).sum((1, 2, 3))
+        )
+
+
+def record_episode(cfg: HuntingConfig, policy: Policy, seed: int = 0) -> EpisodeRecord:
+    """Play one episode of ``cfg`` with ``policy`` to its end and record it."""
+    sim = BatchedHunting(cfg, num_envs=1, seed=seed)
+    obs = sim.reset()
+    rows: dict[str, list] = {key: [] for key in ("pos", "head", "er", "eb", "rd", "bd", "a", "w", "sat")}
+    captured_at = None
+
+    def sample(saturated: bool) -> None:
+        state, m = sim.state, sim.measurement
+        rows["pos"].append(state.bodies[0, :, :2].copy())
+        rows["head"].append(state.bodies[0, :, THETA].copy())
+        rows["er"].append(m.err_r[0].copy())
+        rows["eb"].append(m.err_beta[0].copy())
+        rows["rd"].append(m.rel.r_dot[0].copy())
+        rows["bd"].append(m.rel.beta_dot[0].copy())
+        rows["a"].append(state.controls[0, :-1, 0].copy())
+        rows["w"].append(state.controls[0, :-1, 1].copy())
+        rows["sat"].append(saturated)
+
+    sample(False)
+    for _ in range(cfg.max_cycles):
+        actions = policy(obs[0])
+        out = sim.step(actions[None])
+        obs = out.obs
+        sample(bool((np.abs(actions) >= 1.0).any()))
+        if out.terminated[0] and captured_at is None:
+            captured_at = float(out.infos["time"][0])
+        if out.terminated[0] or out.truncated[0]:
+            break
+    return EpisodeRecord(
+        time=np.arange(len(rows["pos"])) * cfg.dt,
+        positions=np.array(rows["pos"]),
+        headings=np.array(rows["head"]),
+        err_r=np.array(rows["er"]),
+        err_beta=np.array(rows["eb"]),
+        r_dot=np.array(rows["rd"]),
+        beta_dot=np.array(rows["bd"]),
+        accel=np.array(rows["a"]),
+        omega=np.array(rows["w"]),
+        saturated=np.array(rows["sat"]),
+        captured_at=captured_at,
+    )
+
+
+def settling_time(time: np.ndarray, inside: np.ndarray) -> float | None:
+    """The first time from which ``inside (T,)`` holds to the end; ``None`` if it never does."""
+    if not inside[-1]:
+        return None
+    outside = np.flatnonzero(~inside)
+    return float(time[0] if outside.size == 0 else time[outside[-1] + 1])
+
+
+def heading_error(record: EpisodeRecord) -> np.ndarray:
+    """``(T, n)``: each pursuer's heading minus the prey's, wrapped."""
+    return wrap_angle(record.headings[:, :-1] - record.headings[:, -1:])
+
+
+@dataclass
+class BatchSummary:
+    """Outcome of many seeded episodes of one configuration and policy."""
+
+    episodes: int
+    success_rate: float
+    capture_time_mean: float | None  # over the captured episodes
+    capture_time_median: float | None
+    final_err_r: float  # mean over episodes of the mean |e_r| (m) at the episode's end
+    final_err_beta: float  # same for |e_beta| (rad)
+
+
+def run_batch(cfg: HuntingConfig, policy: Policy, episodes: int, seed: int) -> BatchSummary:
+    """Play ``episodes`` seeded episodes (seeds ``seed .. seed + episodes - 1``) at once."""
+    sim = BatchedHunting(cfg, num_envs=episodes, seed=seed)
+    obs = sim.reset()
+    done = np.zeros(episodes, dtype=bool)
+    capture_time = np.full(episodes, np.nan)
+    final_r = np.zeros(episodes)
+    final_beta = np.zeros(episodes)
+    for _ in range(cfg.max_cycles):
+        out = sim.step(policy(obs))
+        obs = out.obs
+        ended = (out.terminated | out.truncated) & ~done
+        capture_time[ended & out.terminated] = out.infos["time"][ended & out.terminated]
+        final_r[ended] = np.abs(out.infos["distance_error"][ended]).mean(axis=1)
+        final_beta[ended] = np.abs(out.infos["bearing_error"][ended]).mean(axis=1)
+        done |= ended
+        if done.all():
+            break
+    captured = np.isfinite(capture_time)
+    times = capture_time[captured]
+    return BatchSummary(
+        episodes=episodes,
+        success_rate=float(captured.mean()),
+        capture_time_mean=float(times.mean()) if times.size else None,
+        capture_time_median=float(np.median(times)) if times.size else None,
+        final_err_r=float(final_r.mean()),
+        final_err_beta=float(final_beta.mean()),
+    )

@@ -1,0 +1,148 @@
+"""Reproduce the paper's simulation study (section IV): figures 3–8, V(t) and a metrics table.
+
+    python -m baselines.reproduce_paper                 # writes runs/paper/
+    python -m baselines.reproduce_paper --out docs/paper --dt 0.01
+
+Runs case A (straight prey) and case B (reactive prey, eq. 26) from the paper's initial state
+with the individual (eq. 19) and cooperative (eq. 23) laws, through the environment's batched
+core. Capture is judged by thresholds stated in the table (the paper gives none).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from baselines.episodes import EpisodeRecord, heading_error, record_episode, settling_time
+from baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy, LyapunovGains
+from hunting_env import HuntingConfig
+
+PAPER_REPORTS = {
+    "A": {"capture": "within 30 s", "headings": "within about 12 s"},
+    "B": {"capture": "within 30 s, 'relatively small error'", "headings": "not reported"},
+}
+
+
+@dataclass
+class Args:
+    out: str = "runs/paper"
+    """Folder for the figures and tables."""
+    dt: float = 0.01
+    """Integration and control step (s); the paper does not state its step."""
+    duration: float = 60.0
+    """Simulated seconds per run."""
+    tol_r: float = 1.0
+    """Capture threshold on every |r_i - r0| (m)."""
+    tol_beta: float = 0.1
+    """Capture threshold on every |wrap(beta_i - phi_i)| (rad)."""
+    hold: float = 1.0
+    """Seconds the thresholds must hold for a capture."""
+    heading_tol: float = 0.1
+    """Headings count as converged once every |theta_i - theta_p| stays below this (rad)."""
+
+
+def first_hold_time(time: np.ndarray, inside: np.ndarray, hold: float) -> float | None:
+    """The environment's capture time: the end of the first run of ``inside`` lasting ``hold``."""
+    dt = time[1] - time[0]
+    needed = 1 + int(np.ceil(hold / dt - 1e-9))
+    run = 0
+    for k, ok in enumerate(inside):
+        run = run + 1 if ok else 0
+        if run >= needed:
+            return float(time[k])
+    return None
+
+
+def run_case(case: str, law: str, args: Args) -> EpisodeRecord:
+    make = HuntingConfig.paper_case_a if case == "A" else HuntingConfig.paper_case_b
+    # No termination: the runs go on past capture, so the figures show the whole 60 s.
+    cfg = make(dt=args.dt, max_cycles=round(args.duration / args.dt), capture_hold_time=1e6)
+    policy = (CooperativeLyapunovPolicy if law == "cooperative" else IndividualLyapunovPolicy)(cfg)
+    return record_episode(cfg, policy)
+
+
+def metrics(record: EpisodeRecord, args: Args) -> dict:
+    inside = (np.abs(record.err_r) <= args.tol_r).all(1) & (
+        np.abs(record.err_beta) <= args.tol_beta
+    ).all(1)
+    headings = (np.abs(heading_error(record)) <= args.heading_tol).all(1)
+    tail = record.time >= record.time[-1] - 5.0
+    return {
+        "capture_time_s": first_hold_time(record.time, inside, args.hold),
+        "errors_settled_s": settling_time(record.time, inside),
+        "headings_converged_s": settling_time(record.time, headings),
+        "final_max_abs_err_r_m": float(np.abs(record.err_r[tail]).max()),
+        "final_max_abs_err_beta_rad": float(np.abs(record.err_beta[tail]).max()),
+        "peak_abs_err_r_m": float(np.abs(record.err_r).max()),
+        "peak_abs_accel": float(np.abs(record.accel).max()),
+        "peak_abs_omega": float(np.abs(record.omega).max()),
+        "saturated_s": float(record.saturated.sum() * (record.time[1] - record.time[0])),
+    }
+
+
+def _fmt(value) -> str:
+    return "never" if value is None else f"{value:.2f}"
+
+
+def markdown_table(rows: list[dict], args: Args) -> str:
+    lines = [
+        f"Capture: every |r_i - r0| <= {args.tol_r} m and |beta_i - phi_i| <= {args.tol_beta} rad, "
+        f"held {args.hold} s. Headings converged: every |theta_i - theta_p| <= {args.heading_tol} "
+        f"rad to the end. Final errors: the largest over the last 5 s. dt = {args.dt} s.",
+        "",
+        "| case | law | capture (s) | errors settled (s) | headings converged (s) | final max abs e_r (m) "
+        "| final max abs e_beta (rad) | peak abs a (m/s²) | peak abs omega (rad/s) | paper |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        m = row["metrics"]
+        paper = PAPER_REPORTS[row["case"]]
+        lines.append(
+            f"| {row['case']} | {row['law']} | {_fmt(m['capture_time_s'])} | "
+            f"{_fmt(m['errors_settled_s'])} | {_fmt(m['headings_converged_s'])} | "
+            f"{m['final_max_abs_err_r_m']:.3f} | {m['final_max_abs_err_beta_rad']:.3f} | "
+            f"{m['peak_abs_accel']:.2f} | {m['peak_abs_omega']:.2f} | "
+            f"capture {paper['capture']}; headings {paper['headings']} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main(args: Args) -> dict:
+    from baselines import paper_figures
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    records, rows = {}, []
+    for case in ("A", "B"):
+        for law in ("individual", "cooperative"):
+            record = run_case(case, law, args)
+            records[case, law] = record
+            rows.append({"case": case, "law": law, "metrics": metrics(record, args)})
+    files = paper_figures.write_all(records, LyapunovGains(), out)
+    table = markdown_table(rows, args)
+    (out / "metrics.md").write_text(table)
+    (out / "metrics.json").write_text(json.dumps({"args": asdict(args), "rows": rows}, indent=2))
+    files += [out / "metrics.md", out / "metrics.json"]
+    print(table)
+    print("wrote:", *(str(f) for f in files), sep="\n  ")
+    return {"rows": rows, "files": [str(f) for f in files]}
+
+
+def parse_args(argv: list[str] | None = None) -> Args:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    defaults = Args()
+    for name, value in asdict(defaults).items():
+        parser.add_argument(f"--{name.replace('_', '-')}", type=type(value), default=value)
+    parsed = parser.parse_args(argv)
+    args = Args(**vars(parsed))
+    if not (0 < args.dt <= 0.5 and args.duration > 2 * args.dt):
+        parser.error(f"--dt {args.dt} / --duration {args.duration}: need 0 < dt <= 0.5 and duration > 2 dt")
+    return args
+
+
+if __name__ == "__main__":
+    main(parse_args())

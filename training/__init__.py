@@ -1,0 +1,1 @@
+"""Training and evaluation of learned pursuers (see training/README.md)."""
