@@ -1,0 +1,208 @@
+"""Throughput of hunting-env against its anchors, measured in one process on one core.
+
+    python -m benchmarks.throughput                  # full sizes, writes runs/bench/
+    python -m benchmarks.throughput --quick          # tiny sizes (the test suite runs this)
+
+Measures, with warm-up and repeated rounds (medians reported):
+  * ``ParallelEnv.step`` for n = 3, 6 and straight / reactive prey, beside PettingZoo MPE
+    ``simple_tag_v3`` with continuous actions (package ``mpe2``, the ``bench`` extra);
+  * the batched core at B = 1, 16, 256, 4096, 65536 for n = 4: env-steps/s, agent-steps/s and
+    peak memory of a step (tracemalloc, which sees numpy's buffers);
+  * the batched cooperative Lyapunov policy (actions/s).
+Threads are pinned to 1 (BLAS, OpenMP) and the process to one CPU where the OS allows.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import platform  # noqa: E402
+import statistics  # noqa: E402
+import time  # noqa: E402
+import tracemalloc  # noqa: E402
+from collections.abc import Callable  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import hunting_env  # noqa: E402
+from baselines.lyapunov import CooperativeLyapunovPolicy  # noqa: E402
+from hunting_env import BatchedHunting, HuntingConfig  # noqa: E402
+
+
+def pin_to_one_core() -> str:
+    try:
+        core = sorted(os.sched_getaffinity(0))[0]
+        os.sched_setaffinity(0, {core})
+        return f"pinned to CPU {core}"
+    except (AttributeError, OSError):
+        return "not pinned (no sched_setaffinity)"
+
+
+def rate(step: Callable[[], None], calls: int, rounds: int, warmup: int) -> float:
+    """Median calls per second of ``step`` over ``rounds`` rounds of ``calls`` calls."""
+    for _ in range(warmup):
+        step()
+    rates = []
+    for _ in range(rounds):
+        start = time.perf_counter()
+        for _ in range(calls):
+            step()
+        rates.append(calls / (time.perf_counter() - start))
+    return statistics.median(rates)
+
+
+def parallel_env_rate(n: int, mode: str, calls: int, rounds: int) -> float:
+    env = hunting_env.parallel_env(n_pursuers=n, prey_mode=mode, max_cycles=10**7)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    actions = {a: rng.uniform(-1, 1, 2).astype(np.float32) for a in env.agents}
+    return rate(lambda: env.step(actions), calls, rounds, warmup=max(10, calls // 10))
+
+
+def mpe_rate(calls: int, rounds: int) -> float | None:
+    try:
+        from mpe2 import simple_tag_v3
+    except ImportError:
+        return None
+    env = simple_tag_v3.parallel_env(continuous_actions=True, max_cycles=10**7)
+    env.reset(seed=0)
+    actions = {a: env.action_space(a).sample() for a in env.agents}
+    return rate(lambda: env.step(actions), calls, rounds, warmup=max(10, calls // 10))
+
+
+def batched_core(batch: int, n: int, budget: int, rounds: int) -> dict:
+    cfg = HuntingConfig(n_pursuers=n, prey_mode="reactive", max_cycles=10**7)
+    sim = BatchedHunting(cfg, num_envs=batch, seed=0)
+    sim.reset()
+    actions = np.random.default_rng(0).uniform(-1, 1, (batch, n, 2))
+    calls = max(3, budget // batch)
+    steps_per_s = rate(lambda: sim.step(actions), calls, rounds, warmup=2)
+    tracemalloc.start()
+    sim.step(actions)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    state_bytes = sum(a.nbytes for a in sim.state)
+    return {
+        "B": batch,
+        "env_steps_per_s": steps_per_s * batch,
+        "agent_steps_per_s": steps_per_s * batch * n,
+        "us_per_step": 1e6 / steps_per_s,
+        "peak_step_memory_mb": (peak + state_bytes) / 2**20,
+    }
+
+
+def policy_rate(batch: int, n: int, budget: int, rounds: int) -> float:
+    cfg = HuntingConfig(n_pursuers=n)
+    sim = BatchedHunting(cfg, num_envs=batch, seed=0)
+    obs = sim.reset()
+    policy = CooperativeLyapunovPolicy(cfg)
+    calls = max(3, budget // (batch * n))
+    return rate(lambda: policy(obs), calls, rounds, warmup=2) * batch * n
+
+
+def run(quick: bool) -> dict:
+    calls, rounds = (200, 3) if quick else (5000, 5)
+    budget = 20_000 if quick else 2_000_000
+    batches = (1, 16, 256) if quick else (1, 16, 256, 4096, 65536)
+    results: dict = {
+        "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
+        f"numpy {np.__version__}",
+        "pinning": pin_to_one_core(),
+        "mpe_simple_tag_v3_steps_per_s": mpe_rate(calls, rounds),
+        "parallel_env": [],
+        "batched_core_n4": [],
+    }
+    mpe = results["mpe_simple_tag_v3_steps_per_s"]
+    for n in (3, 6):
+        for mode in ("straight", "reactive"):
+            steps = parallel_env_rate(n, mode, calls, rounds)
+            results["parallel_env"].append(
+                {"n": n, "prey": mode, "steps_per_s": steps, "x_mpe": steps / mpe if mpe else None}
+            )
+    for batch in batches:
+        row = batched_core(batch, 4, budget, rounds)
+        row["x_mpe_env_steps"] = row["env_steps_per_s"] / mpe if mpe else None
+        results["batched_core_n4"].append(row)
+    results["cooperative_policy_actions_per_s_B4096_n4"] = policy_rate(
+        256 if quick else 4096, 4, budget, rounds
+    )
+    return results
+
+
+def markdown(results: dict) -> str:
+    mpe = results["mpe_simple_tag_v3_steps_per_s"]
+    ratio = lambda x: "n/a" if x is None else f"{x:,.1f}×"  # noqa: E731
+    lines = [
+        f"Machine: {results['machine']}; {results['pinning']}; threads pinned to 1.",
+        "",
+        f"MPE `simple_tag_v3` (continuous actions), `ParallelEnv.step`: "
+        + ("mpe2 not installed" if mpe is None else f"{mpe:,.0f} steps/s"),
+        "",
+        "| ParallelEnv.step | steps/s | × MPE |",
+        "|---|---|---|",
+    ]
+    for row in results["parallel_env"]:
+        lines.append(f"| n={row['n']}, {row['prey']} | {row['steps_per_s']:,.0f} | {ratio(row['x_mpe'])} |")
+    lines += [
+        "",
+        "| batched core, n=4, reactive | env-steps/s | agent-steps/s | µs/step | peak step memory (MB) | env-steps × MPE |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in results["batched_core_n4"]:
+        lines.append(
+            f"| B={row['B']} | {row['env_steps_per_s']:,.0f} | {row['agent_steps_per_s']:,.0f} | "
+            f"{row['us_per_step']:,.1f} | {row['peak_step_memory_mb']:.1f} | {ratio(row['x_mpe_env_steps'])} |"
+        )
+    lines += [
+        "",
+        f"Cooperative Lyapunov policy, batched: "
+        f"{results['cooperative_policy_actions_per_s_B4096_n4']:,.0f} actions/s",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def plot(results: dict, path: Path) -> Path | None:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return None
+    rows = results["batched_core_n4"]
+    fig, ax = plt.subplots(figsize=(5.5, 3.5))
+    ax.loglog([r["B"] for r in rows], [r["agent_steps_per_s"] for r in rows], "o-", label="batched core, n=4")
+    mpe = results["mpe_simple_tag_v3_steps_per_s"]
+    if mpe:
+        ax.axhline(mpe * 4, color="grey", ls="--", label="MPE simple_tag_v3 (4 agents)")
+    ax.set(xlabel="batch size B", ylabel="agent-steps/s")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    return path
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--out", default="runs/bench", help="folder for bench.json, bench.md, bench.png")
+    parser.add_argument("--quick", action="store_true", help="tiny sizes, for tests")
+    args = parser.parse_args(argv)
+    results = run(args.quick)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    table = markdown(results)
+    (out / "bench.json").write_text(json.dumps(results, indent=2))
+    (out / "bench.md").write_text(table)
+    plot(results, out / "bench.png")
+    print(table)
+    return results
+
+
+if __name__ == "__main__":
+    main()
