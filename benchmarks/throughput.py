@@ -73,7 +73,8 @@ def mpe_rate(calls: int, rounds: int) -> float | None:
     env = simple_tag_v3.parallel_env(continuous_actions=True, max_cycles=10**7)
     env.reset(seed=0)
     actions = {a: env.action_space(a).sample() for a in env.agents}
-    return rate(lambda: env.step(actions), calls, rounds, warmup=max(10, calls // 10))
+    with np.errstate(all="ignore"):  # simple_tag's own bound penalty overflows np.exp far out
+        return rate(lambda: env.step(actions), calls, rounds, warmup=max(10, calls // 10))
 
 
 def batched_core(batch: int, n: int, budget: int, rounds: int) -> dict:
@@ -81,7 +82,7 @@ def batched_core(batch: int, n: int, budget: int, rounds: int) -> dict:
     sim = BatchedHunting(cfg, num_envs=batch, seed=0)
     sim.reset()
     actions = np.random.default_rng(0).uniform(-1, 1, (batch, n, 2))
-    calls = max(3, budget // batch)
+    calls = max(3, min(budget // batch, 2000))
     steps_per_s = rate(lambda: sim.step(actions), calls, rounds, warmup=2)
     tracemalloc.start()
     sim.step(actions)
@@ -102,13 +103,13 @@ def policy_rate(batch: int, n: int, budget: int, rounds: int) -> float:
     sim = BatchedHunting(cfg, num_envs=batch, seed=0)
     obs = sim.reset()
     policy = CooperativeLyapunovPolicy(cfg)
-    calls = max(3, budget // (batch * n))
+    calls = max(3, min(budget // (batch * n), 2000))
     return rate(lambda: policy(obs), calls, rounds, warmup=2) * batch * n
 
 
 def run(quick: bool) -> dict:
     calls, rounds = (200, 3) if quick else (5000, 5)
-    budget = 20_000 if quick else 2_000_000
+    budget = 20_000 if quick else 2_000_000  # env-steps per round, at most 2,000 calls
     batches = (1, 16, 256) if quick else (1, 16, 256, 4096, 65536)
     results: dict = {
         "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "

@@ -168,7 +168,7 @@ class BatchedHunting:
         return self._meas
 
     def _observe(self) -> np.ndarray:
-        return observe(self._meas, self.state.pursuers[..., 3], self.cfg)
+        return observe(self._meas, self.state.pursuers[..., 3], self.cfg, (self.obs_low, self.obs_high))
 
     def infos(self) -> dict[str, np.ndarray]:
         """Information about the current state of every slot (keys :data:`INFO_KEYS`)."""

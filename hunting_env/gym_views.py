@@ -22,6 +22,7 @@ from hunting_env.batched import INFO_KEYS, BatchedHunting
 from hunting_env.config import HuntingConfig
 from hunting_env.observation import OBS_DIM
 from hunting_env.parallel_env import make_config
+from hunting_env.render import EpisodeView
 from hunting_env.validation import batch_actions
 
 TeammatePolicy = Callable[[np.ndarray], np.ndarray]
@@ -47,8 +48,7 @@ class _HuntingGymBase(gym.Env):
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
         self.sim = BatchedHunting(self.config, num_envs=1)
-        self._renderer = None
-        self._frames_trail: list[np.ndarray] = []
+        self._view = EpisodeView(self.config, render_mode)
 
     def _reset_sim(self, seed: int | None, options: dict | None) -> np.ndarray:
         super().reset(seed=seed)
@@ -57,7 +57,7 @@ class _HuntingGymBase(gym.Env):
         # One generator: Gymnasium's np_random drives the episode's starting state and noise.
         self.sim.use_generators([self.np_random])
         obs = self.sim.reset()[0]
-        self._frames_trail = [self.sim.state.bodies[0, :, :2].copy()]
+        self._view.record(self.sim, restart=True)
         return obs
 
     def _info(self) -> dict[str, Any]:
@@ -68,31 +68,17 @@ class _HuntingGymBase(gym.Env):
         if self.sim.state is None:
             raise RuntimeError("step() called before reset()")
         out = self.sim.step(actions[None])
-        self._frames_trail = (self._frames_trail + [self.sim.state.bodies[0, :, :2].copy()])[-60:]
+        self._view.record(self.sim)
         return out
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array'")
             return None
-        if self._renderer is None:
-            from hunting_env.render import Renderer
-
-            self._renderer = Renderer(self.config, self.render_mode)
-        info = self.sim.infos()
-        return self._renderer.draw(
-            bodies=self.sim.state.bodies[0],
-            slots=self.sim.state.slots[0],
-            trails=np.stack(self._frames_trail),
-            time=float(info["time"][0]),
-            formation_error=float(info["formation_error"][0]),
-            captured=bool(info["captured"][0]),
-        )
+        return self._view.draw(self.sim)
 
     def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+        self._view.close()
 
 
 class CentralizedHuntingEnv(_HuntingGymBase):

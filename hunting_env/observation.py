@@ -74,8 +74,16 @@ def observation_bounds(cfg: HuntingConfig) -> tuple[np.ndarray, np.ndarray]:
     return low, high
 
 
-def observe(meas: Measurement, speeds: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
-    """Observations ``(B, n, OBS_DIM)`` float32 from a measurement and pursuer speeds ``(B, n)``."""
+def observe(
+    meas: Measurement,
+    speeds: np.ndarray,
+    cfg: HuntingConfig,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
+    """Observations ``(B, n, OBS_DIM)`` float32 from a measurement and pursuer speeds ``(B, n)``.
+
+    ``bounds`` are :func:`observation_bounds` of ``cfg``, passed by callers that keep them.
+    """
     rel = meas.rel
     n = cfg.n_pursuers
     obs = np.empty(meas.err_r.shape + (OBS_DIM,), dtype=np.float32)
@@ -95,5 +103,5 @@ def observe(meas: Measurement, speeds: np.ndarray, cfg: HuntingConfig) -> np.nda
     obs[..., TEAM_ERR_BETA] = err_beta.mean(axis=-1, keepdims=True)
     obs[..., INV_TEAM_SIZE] = 1.0 / n
     # Rounding to float32 can step a value a hair past its bound: keep the space's promise.
-    low, high = observation_bounds(cfg)
+    low, high = observation_bounds(cfg) if bounds is None else bounds
     return np.clip(obs, low, high, out=obs)

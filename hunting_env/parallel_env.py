@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import functools
 import warnings
-from collections import deque
 from typing import Any
 
 import numpy as np
@@ -13,12 +12,11 @@ from pettingzoo import ParallelEnv
 
 from hunting_env.batched import INFO_KEYS, BatchedHunting
 from hunting_env.config import HuntingConfig
+from hunting_env.render import EpisodeView
 from hunting_env.validation import actions_by_agent
 
 RESET_OPTIONS: tuple[str, ...] = ()
 """Reset options the environment understands (none yet); others are ignored with a warning."""
-TRAIL_LENGTH = 60
-"""Positions kept per body for the rendered trails."""
 
 
 def make_config(config: HuntingConfig | None, scenario: str | None, overrides: dict) -> HuntingConfig:
@@ -128,8 +126,7 @@ class HuntingParallelEnv(ParallelEnv):
         self._action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         state_low, state_high = self.sim.global_state_bounds()
         self.state_space = spaces.Box(state_low, state_high, dtype=np.float32)
-        self._trails: deque[np.ndarray] = deque(maxlen=TRAIL_LENGTH)
-        self._renderer = None
+        self._view = EpisodeView(self.config, render_mode)
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str) -> spaces.Box:
@@ -160,9 +157,8 @@ class HuntingParallelEnv(ParallelEnv):
             self.sim.seed(seed)
         obs = self.sim.reset()[0]
         self.agents = self.possible_agents[:]
-        self._trails.clear()
-        self._record_trail()
-        return self._per_agent(obs), self._infos()
+        self._view.record(self.sim, restart=True)
+        return self._per_agent(obs), self._infos(self.sim.infos())
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         batch = actions_by_agent(actions, self.agents, self.possible_agents)
@@ -173,10 +169,10 @@ class HuntingParallelEnv(ParallelEnv):
         rewards = {agent: float(out.rewards[0, i]) for i, agent in enumerate(agents)}
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)
-        infos = self._infos()
+        infos = self._infos(out.infos)
         if terminated or truncated:
             self.agents = []
-        self._record_trail()
+        self._view.record(self.sim)
         if self.render_mode == "human":
             self.render()
         return observations, rewards, terminations, truncations, infos
@@ -191,32 +187,15 @@ class HuntingParallelEnv(ParallelEnv):
         if self.render_mode is None:
             warnings.warn("render() called without a render_mode; pass render_mode='rgb_array'")
             return None
-        if self.sim.state is None:
-            raise RuntimeError("render() called before reset()")
-        if self._renderer is None:
-            from hunting_env.render import Renderer
-
-            self._renderer = Renderer(self.config, self.render_mode)
-        info = self.sim.infos()
-        return self._renderer.draw(
-            bodies=self.sim.state.bodies[0],
-            slots=self.sim.state.slots[0],
-            trails=np.stack(self._trails),
-            time=float(info["time"][0]),
-            formation_error=float(info["formation_error"][0]),
-            captured=bool(info["captured"][0]),
-        )
+        return self._view.draw(self.sim)
 
     def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+        self._view.close()
 
     def _per_agent(self, obs: np.ndarray) -> dict[str, np.ndarray]:
         return {agent: obs[i] for i, agent in enumerate(self.possible_agents)}
 
-    def _infos(self) -> dict[str, dict[str, Any]]:
-        info = self.sim.infos()
+    def _infos(self, info: dict[str, np.ndarray]) -> dict[str, dict[str, Any]]:
         shared = {key: info[key][0].item() for key in INFO_KEYS if info[key].ndim == 1}
         return {
             agent: {
@@ -226,12 +205,3 @@ class HuntingParallelEnv(ParallelEnv):
             }
             for i, agent in enumerate(self.possible_agents)
         }
-
-    def _record_trail(self) -> None:
-        if self.render_mode is not None:
-            self._trails.append(self.sim.state.bodies[0, :, :2].copy())
-
-    def __getstate__(self) -> dict:
-        state = self.__dict__.copy()
-        state["_renderer"] = None  # a pygame surface does not pickle; it is rebuilt on demand
-        return state

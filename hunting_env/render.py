@@ -8,10 +8,15 @@ so the core install does not need it: ``pip install "hunting-env[render]"``.
 
 from __future__ import annotations
 
+from collections import deque
+
 import numpy as np
 
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA
+
+TRAIL_LENGTH = 60
+"""Positions kept per body for the trails."""
 
 BACKGROUND = (250, 250, 247)
 CIRCLE = (170, 170, 170)
@@ -120,3 +125,48 @@ class Renderer:
 
 
 __all__ = ["Renderer"]
+
+
+class EpisodeView:
+    """The trail of episode slot 0 of a ``BatchedHunting`` and a renderer made on first draw.
+
+    Shared by the PettingZoo environment and the Gymnasium views; pickles without its
+    renderer (a pygame surface), which is rebuilt when next drawn.
+    """
+
+    def __init__(self, cfg: HuntingConfig, render_mode: str | None) -> None:
+        self.cfg = cfg
+        self.render_mode = render_mode
+        self.trails: deque[np.ndarray] = deque(maxlen=TRAIL_LENGTH)
+        self.renderer: Renderer | None = None
+
+    def record(self, sim, restart: bool = False) -> None:
+        """Append the bodies' positions (``restart``: after clearing the trail)."""
+        if self.render_mode is None:
+            return
+        if restart:
+            self.trails.clear()
+        self.trails.append(sim.state.bodies[0, :, :2].copy())
+
+    def draw(self, sim) -> np.ndarray | None:
+        if sim.state is None:
+            raise RuntimeError("render() called before reset()")
+        if self.renderer is None:
+            self.renderer = Renderer(self.cfg, self.render_mode)
+        info = sim.infos()
+        return self.renderer.draw(
+            bodies=sim.state.bodies[0],
+            slots=sim.state.slots[0],
+            trails=np.stack(self.trails),
+            time=float(info["time"][0]),
+            formation_error=float(info["formation_error"][0]),
+            captured=bool(info["captured"][0]),
+        )
+
+    def close(self) -> None:
+        if self.renderer is not None:
+            self.renderer.close()
+            self.renderer = None
+
+    def __getstate__(self) -> dict:
+        return {**self.__dict__, "renderer": None}
