@@ -111,7 +111,7 @@ def markdown_table(rows: list[dict], args: Args) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main(args: Args) -> dict:
+def run(args: Args) -> dict:
     from baselines import paper_figures
 
     out = Path(args.out)
@@ -144,5 +144,10 @@ def parse_args(argv: list[str] | None = None) -> Args:
     return args
 
 
+def main(argv: list[str] | None = None) -> dict:
+    """Command line: parse ``argv`` and run."""
+    return run(parse_args(argv))
+
+
 if __name__ == "__main__":
-    main(parse_args())
+    main()

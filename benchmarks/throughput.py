@@ -108,8 +108,8 @@ def policy_rate(batch: int, n: int, budget: int, rounds: int) -> float:
 
 
 def run(quick: bool) -> dict:
-    calls, rounds = (200, 3) if quick else (5000, 5)
-    budget = 20_000 if quick else 2_000_000  # env-steps per round, at most 2,000 calls
+    calls, rounds = (50, 2) if quick else (5000, 5)
+    budget = 5_000 if quick else 2_000_000  # env-steps per round, at most 2,000 calls
     batches = (1, 16, 256) if quick else (1, 16, 256, 4096, 65536)
     results: dict = {
         "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "

@@ -87,9 +87,10 @@ class HuntingParallelEnv(ParallelEnv):
 
     ## Arguments
 
-    ``parallel_env(config=None, scenario=None, render_mode=None, **overrides)``: a
-    ``HuntingConfig`` or a scenario name (``HuntingConfig.from_scenario``), and any config
-    field as a keyword, e.g. ``parallel_env(n_pursuers=6, prey_mode="straight")``.
+    ``parallel_env(config=None, scenario=None, render_mode=None, render_size=600, **overrides)``:
+    a ``HuntingConfig`` or a scenario name (``HuntingConfig.from_scenario``), the frame size in
+    pixels, and any config field as a keyword, e.g. ``parallel_env(n_pursuers=6,
+    prey_mode="straight")``.
 
     ## Version History
 
@@ -108,6 +109,7 @@ class HuntingParallelEnv(ParallelEnv):
         config: HuntingConfig | None = None,
         scenario: str | None = None,
         render_mode: str | None = None,
+        render_size: int = 600,
         **overrides: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -126,7 +128,7 @@ class HuntingParallelEnv(ParallelEnv):
         self._action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         state_low, state_high = self.sim.global_state_bounds()
         self.state_space = spaces.Box(state_low, state_high, dtype=np.float32)
-        self._view = EpisodeView(self.config, render_mode)
+        self._view = EpisodeView(self.config, render_mode, render_size)
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str) -> spaces.Box:

@@ -53,13 +53,15 @@ class Renderer:
         self.cfg = cfg
         self.render_mode = render_mode
         self.size = size
-        self.pygame.init()
         if render_mode == "human":
+            self.pygame.init()
             self.window = self.pygame.display.set_mode((size, size))
             self.pygame.display.set_caption("hunting-env")
             self.clock = self.pygame.time.Clock()
+        else:
+            self.pygame.font.init()  # off-screen drawing needs no display (nor a video driver)
         self.canvas = self.pygame.Surface((size, size))
-        self.font = self.pygame.font.Font(None, 22)
+        self.font = self.pygame.font.Font(None, max(12, size * 22 // 600))
 
     def draw(
         self,
@@ -134,9 +136,12 @@ class EpisodeView:
     renderer (a pygame surface), which is rebuilt when next drawn.
     """
 
-    def __init__(self, cfg: HuntingConfig, render_mode: str | None) -> None:
+    def __init__(self, cfg: HuntingConfig, render_mode: str | None, size: int = 600) -> None:
+        if isinstance(size, bool) or not isinstance(size, int) or not 64 <= size <= 4096:
+            raise ValueError(f"render size={size!r} is invalid; allowed: an integer in [64, 4096]")
         self.cfg = cfg
         self.render_mode = render_mode
+        self.size = size
         self.trails: deque[np.ndarray] = deque(maxlen=TRAIL_LENGTH)
         self.renderer: Renderer | None = None
 
@@ -152,7 +157,7 @@ class EpisodeView:
         if sim.state is None:
             raise RuntimeError("render() called before reset()")
         if self.renderer is None:
-            self.renderer = Renderer(self.cfg, self.render_mode)
+            self.renderer = Renderer(self.cfg, self.render_mode, self.size)
         info = sim.infos()
         return self.renderer.draw(
             bodies=sim.state.bodies[0],

@@ -1,0 +1,142 @@
+"""The ``hunting-env`` command line: demo, reproduce, train, evaluate, bench, render.
+
+    hunting-env demo                      # the paper's case A, cooperative law: video + figure
+    hunting-env render --policy cooperative --scenario reactive --out runs/render/reactive.gif
+    hunting-env render --checkpoint runs/train/mixed/ppo_s0 --scenario reactive_noisy
+    hunting-env reproduce | train | evaluate | bench  [their own options; --help for each]
+
+Output goes under ``runs/``: ``runs/demo/``, ``runs/paper/``, ``runs/train/<scenario>/<algo>_s<seed>/``,
+``runs/eval/``, ``runs/bench/``, ``runs/render/``. A user mistake (an unknown scenario, a missing
+checkpoint, a bad argument) ends with one line on stderr and exit status 2, not a traceback.
+
+This module sits above everything else in the project: it imports the baselines, training and
+benchmarks only inside the subcommand that needs them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+FORWARDED = {
+    "reproduce": ("baselines.reproduce_paper", "the paper's figures 3-8, V(t) and metrics table"),
+    "train": ("training.train", "train PPO or SAC pursuers on a scenario"),
+    "evaluate": ("training.evaluate", "evaluate policies on the scenario suite"),
+    "bench": ("benchmarks.throughput", "throughput against the anchors"),
+}
+
+
+def _policy(name: str | None, checkpoint: str | None, config):
+    if checkpoint:
+        from training.policy import LearnedPolicy
+
+        return LearnedPolicy(checkpoint)
+    from baselines import POLICIES
+
+    if name not in POLICIES:
+        raise ValueError(f"unknown policy {name!r}; allowed: {sorted(POLICIES)}")
+    return POLICIES[name](config)
+
+
+def render_command(args: argparse.Namespace) -> list[Path]:
+    from hunting_env.config import HuntingConfig
+    from hunting_env.video import episode_frames, write_video
+
+    config = HuntingConfig.from_scenario(args.scenario)
+    policy = _policy(args.policy, args.checkpoint, config)
+    out = Path(args.out or f"runs/render/{args.scenario}_{Path(args.checkpoint).name if args.checkpoint else args.policy}_s{args.seed}.{args.format}")
+    fps = max(1, round(1.0 / (config.dt * args.every)))
+    frames = _progress(episode_frames(config, policy, args.seed, args.every, args.size),
+                       total=config.max_cycles // args.every + 2, label="rendering")
+    count = write_video(frames, out, fps)
+    print(f"wrote {out} ({count} frames, {fps} fps)")
+    return [out]
+
+
+def demo_command(args: argparse.Namespace) -> list[Path]:
+    """The main job on its defaults: the paper's case A with the cooperative law."""
+    from baselines import CooperativeLyapunovPolicy, paper_figures
+    from baselines.episodes import record_episode
+    from hunting_env.config import HuntingConfig
+    from hunting_env.video import episode_frames, write_video
+
+    out = Path(args.out)
+    config = HuntingConfig.paper_case_a()
+    policy = CooperativeLyapunovPolicy(config)
+    video = out / f"paper_case_a_cooperative.{args.format}"
+    frames = _progress(episode_frames(config, policy, args.seed, every=2, size=args.size),
+                       total=config.max_cycles // 2 + 2, label="rendering")
+    count = write_video(frames, video, fps=max(1, round(1.0 / (2 * config.dt))))
+    record = record_episode(config, policy, args.seed)
+    out.mkdir(parents=True, exist_ok=True)
+    figures = [
+        paper_figures.trajectories(record, "Case A, cooperative law: trajectories", out / "trajectories.png"),
+        paper_figures.errors(record, "Case A, cooperative law: errors", out / "errors.png"),
+    ]
+    captured = "not captured" if record.captured_at is None else f"captured at t = {record.captured_at:.1f} s"
+    print(f"paper case A, cooperative Lyapunov law: {captured}")
+    print(f"wrote {video} ({count} frames)", *(f"wrote {f}" for f in figures), sep="\n")
+    return [video, *figures]
+
+
+def _progress(frames, total: int, label: str):
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return frames
+    return tqdm(frames, total=total, desc=label, unit="frame", leave=False, disable=None)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="hunting-env", description=__doc__.split("\n")[0])
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    demo = commands.add_parser("demo", help="the paper's case A with the cooperative law: video and figures")
+    demo.add_argument("--out", default="runs/demo", help="output folder (default runs/demo)")
+    demo.add_argument("--format", choices=("gif", "mp4"), default="gif", help="video format")
+    demo.add_argument("--seed", type=int, default=0, help="episode seed")
+    demo.add_argument("--size", type=int, default=480, help="frame size in pixels")
+
+    render = commands.add_parser("render", help="any policy or checkpoint on any scenario to GIF/MP4")
+    who = render.add_mutually_exclusive_group()
+    who.add_argument("--policy", default="cooperative", help="a scripted policy by name")
+    who.add_argument("--checkpoint", help="a training-run folder (model.zip, vecnormalize.pkl)")
+    render.add_argument("--scenario", default="paper_case_a", help="scenario name")
+    render.add_argument("--seed", type=int, default=0, help="episode seed")
+    render.add_argument("--out", help="video file (.gif or .mp4); default under runs/render/")
+    render.add_argument("--format", choices=("gif", "mp4"), default="gif", help="when --out is not given")
+    render.add_argument("--every", type=int, default=1, help="keep every k-th step")
+    render.add_argument("--size", type=int, default=480, help="frame size in pixels")
+
+    for name, (module, summary) in FORWARDED.items():
+        sub = commands.add_parser(name, help=summary, add_help=False)
+        sub.add_argument("rest", nargs=argparse.REMAINDER, help=f"options of python -m {module}")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in FORWARDED:
+        import importlib
+
+        module = importlib.import_module(FORWARDED[argv[0]][0])
+        result = module.main(argv[1:])
+        return 0 if result is None or isinstance(result, (dict, list)) else int(result)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "every", 1) < 1 or args.seed < 0:
+        parser.error("--every must be >= 1 and --seed >= 0")
+    try:
+        if args.command == "demo":
+            demo_command(args)
+        else:
+            render_command(args)
+    except (ValueError, ImportError, OSError) as exc:
+        print(f"hunting-env {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

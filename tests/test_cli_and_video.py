@@ -1,0 +1,106 @@
+"""The hunting-env command line and video export, through their real entry points."""
+
+import subprocess
+import sys
+
+import imageio.v2 as imageio
+import numpy as np
+import pytest
+
+from baselines import CooperativeLyapunovPolicy
+from hunting_env import HuntingConfig
+from hunting_env.video import episode_frames, write_video
+
+CLI = [sys.executable, "-m", "hunting_env.cli"]
+
+
+def cli(*args, check=True, cwd=None):
+    return subprocess.run([*CLI, *args], capture_output=True, text=True, check=check, cwd=cwd)
+
+
+def test_help_lists_every_subcommand():
+    out = cli("--help").stdout
+    for name in ("demo", "reproduce", "train", "evaluate", "bench", "render"):
+        assert name in out
+    for name in ("demo", "render"):
+        assert "--out" in cli(name, "--help").stdout
+    assert "--algo" in cli("train", "--help").stdout
+    assert "--learned" in cli("evaluate", "--help").stdout
+    assert "--quick" in cli("bench", "--help").stdout
+    assert "--dt" in cli("reproduce", "--help").stdout
+
+
+def test_demo_writes_video_and_figures(tmp_path):
+    result = cli("demo", "--out", str(tmp_path / "demo"), "--size", "160", cwd=tmp_path)
+    assert "captured at t = 16.2 s" in result.stdout
+    video = tmp_path / "demo" / "paper_case_a_cooperative.gif"
+    frames = imageio.mimread(video)
+    # 16.2 s at dt = 0.1 is 162 steps; every second step plus the first and the last frame
+    assert len(frames) == 1 + 81 and frames[0].shape[:2] == (160, 160)
+    assert (tmp_path / "demo" / "trajectories.png").stat().st_size > 5000
+
+
+def test_render_mp4_has_expected_frames_and_size(tmp_path):
+    out = tmp_path / "case_b.mp4"
+    cli("render", "--policy", "cooperative", "--scenario", "paper_case_b", "--every", "10",
+        "--size", "128", "--out", str(out))
+    reader = imageio.get_reader(out)
+    frames = [frame for frame in reader]
+    assert frames[0].shape == (128, 128, 3)
+    captured_step = 213  # case B is captured at 21.3 s with dt = 0.1
+    assert len(frames) == 1 + captured_step // 10 + 1
+
+
+def test_reproduce_and_bench_run_through_the_cli(tmp_path):
+    cli("reproduce", "--out", str(tmp_path / "paper"), "--dt", "0.1", "--duration", "2")
+    assert (tmp_path / "paper" / "metrics.md").is_file()
+    cli("bench", "--quick", "--out", str(tmp_path / "bench"))
+    assert (tmp_path / "bench" / "bench.json").is_file()
+
+
+def test_train_then_evaluate_through_the_cli(tmp_path):
+    cli("train", "--scenario", "straight", "--timesteps", "2000", "--eval-episodes", "1",
+        "--out", str(tmp_path / "train"), "--no-progress-bar")
+    run = tmp_path / "train" / "straight" / "ppo_s0"
+    assert (run / "model.zip").is_file()
+    result = cli("evaluate", "--policy", "random", "--learned", f"ppo={run}", "--scenario", "straight",
+                 "--episodes", "2", "--out", str(tmp_path / "eval"))
+    assert "| straight | ppo |" in result.stdout and (tmp_path / "eval" / "results.md").is_file()
+    video = tmp_path / "ppo.gif"
+    cli("render", "--checkpoint", str(run), "--scenario", "straight", "--every", "50", "--size", "64",
+        "--out", str(video))
+    assert len(imageio.mimread(video)) == 1 + 500 // 50  # the last step is a multiple of 50
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["render", "--scenario", "nowhere"], "unknown scenario 'nowhere'"),
+        (["render", "--checkpoint", "/no/such/run"], "not a training run"),
+        (["render", "--policy", "teleport"], "unknown policy 'teleport'"),
+        (["render", "--out", "video.avi"], "must end in one of"),
+        (["render", "--every", "0"], "--every must be >= 1"),
+        (["demo", "--size", "5"], "size=5"),
+        (["train", "--seed", "-1"], "--seed -1"),
+    ],
+)
+def test_user_mistakes_are_one_line(args, message, tmp_path):
+    result = cli(*args, check=False, cwd=tmp_path)
+    assert result.returncode == 2
+    assert message in result.stderr and "Traceback" not in result.stderr
+
+
+def test_frames_are_identical_for_identical_seeds():
+    cfg = HuntingConfig.from_scenario("reactive_noisy", max_cycles=20)
+    policy = CooperativeLyapunovPolicy(cfg)
+    a = list(episode_frames(cfg, policy, seed=4, size=96))
+    b = list(episode_frames(cfg, policy, seed=4, size=96))
+    c = list(episode_frames(cfg, policy, seed=5, size=96))
+    assert len(a) == 21 and all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert not all(np.array_equal(x, y) for x, y in zip(a, c))
+
+
+def test_write_video_leaves_no_partial_file(tmp_path):
+    frames = [np.zeros((32, 32, 3), dtype=np.uint8)] * 3
+    assert write_video(frames, tmp_path / "x.gif", fps=5) == 3
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.gif"]
