@@ -8,7 +8,7 @@ Gymnasium benchmark, with the Lyapunov cooperative controller of the source pape
 
 from hunting_env.batched import INFO_KEYS, BatchedHunting, BatchStep
 from hunting_env.config import PREY_MODES, SCENARIOS, HuntingConfig
-from hunting_env.envs import env, parallel_env, raw_env
+from hunting_env.envs import PETTINGZOO_ID, env, parallel_env, raw_env, register_pettingzoo
 from hunting_env.gym_views import CentralizedHuntingEnv, SinglePursuerHuntingEnv, register_envs
 from hunting_env.observation import OBS_DIM, OBS_FIELDS
 from hunting_env.parallel_env import HuntingParallelEnv
@@ -16,9 +16,11 @@ from hunting_env.parallel_env import HuntingParallelEnv
 __version__ = "0.1.0"
 
 register_envs()
+register_pettingzoo()
 
 __all__ = [
     "INFO_KEYS",
+    "PETTINGZOO_ID",
     "OBS_DIM",
     "OBS_FIELDS",
     "PREY_MODES",
@@ -33,4 +35,5 @@ __all__ = [
     "parallel_env",
     "raw_env",
     "register_envs",
+    "register_pettingzoo",
 ]
