@@ -17,8 +17,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from hunting_env import kernels
 from hunting_env.config import HuntingConfig
 from hunting_env.observation import OBS_DIM, observation_bounds, observe
+from hunting_env.relative import Relative
 from hunting_env.reward import formation_error, reward
 from hunting_env.sim import (
     HuntingState,
@@ -29,6 +31,10 @@ from hunting_env.sim import (
     measure,
     transition,
 )
+
+BACKENDS = ("auto", "numpy", "numba")
+"""``numpy``: the reference path; ``numba``: the compiled kernel (``kernels.py``, the ``fast``
+extra); ``auto``: numba when it is installed."""
 
 INFO_KEYS = ("distance_error", "bearing_error", "formation_error", "captured", "is_success", "time")
 """Keys of the per-step information, the same at reset and at every step."""
@@ -62,6 +68,8 @@ class BatchedHunting:
         autoreset: reset an episode as soon as it ends (vector-environment semantics), returning
             its last observation in ``final_obs``.
         seed: passed to :meth:`seed`.
+        backend: one of :data:`BACKENDS`. The two paths agree to float tolerance, not bit for
+            bit; each is deterministic.
     """
 
     def __init__(
@@ -70,7 +78,16 @@ class BatchedHunting:
         num_envs: int = 1,
         autoreset: bool = False,
         seed: int | Sequence[int | None] | None = None,
+        backend: str = "auto",
     ) -> None:
+        if backend not in BACKENDS:
+            raise ValueError(f"backend={backend!r} is invalid; allowed: {list(BACKENDS)}")
+        if backend == "numba" and not kernels.AVAILABLE:
+            raise ValueError("backend='numba' needs numba: pip install 'hunting-env[fast]'")
+        if backend == "auto":
+            backend = "numba" if kernels.AVAILABLE else "numpy"
+        self.backend = backend
+        self._params = kernels.kernel_params(cfg)
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs={num_envs!r} is invalid; allowed: an integer >= 1")
         self.cfg = cfg
@@ -81,6 +98,7 @@ class BatchedHunting:
         self.seed(seed)
         self.state: HuntingState | None = None
         self._meas: Measurement | None = None
+        self._obs: np.ndarray | None = None
 
     # --- seeding and reset ---------------------------------------------------------------------
     def seed(self, seed: int | Sequence[int | None] | None = None) -> None:
@@ -100,6 +118,13 @@ class BatchedHunting:
             ):
                 raise ValueError(f"seed={value!r} is invalid; allowed: a non-negative integer or None")
         self._generators = [np.random.default_rng(value) for value in seeds]
+
+    def reconfigure(self, cfg: HuntingConfig) -> None:
+        """Switch to another configuration of the same team size and observation bounds."""
+        if cfg.n_pursuers != self.cfg.n_pursuers or cfg.obs_distance_clip != self.cfg.obs_distance_clip:
+            raise ValueError("reconfigure() cannot change n_pursuers or obs_distance_clip")
+        self.cfg = cfg
+        self._params = kernels.kernel_params(cfg)
 
     def use_generators(self, generators: Sequence[np.random.Generator]) -> None:
         """Draw each slot's episodes from the given generators (e.g. Gymnasium's ``np_random``)."""
@@ -122,7 +147,8 @@ class BatchedHunting:
                     *(_replace_rows(old, new, indices) for old, new in zip(self.state, fresh))
                 )
         self._meas = measure(self.state, self.cfg)
-        return self._observe()
+        self._obs = observe(self._meas, self.state.pursuers[..., 3], self.cfg, (self.obs_low, self.obs_high))
+        return self._obs
 
     def _draw_initial_state(self, indices: np.ndarray) -> HuntingState:
         count = draws_per_episode(self.cfg)
@@ -144,11 +170,15 @@ class BatchedHunting:
         if self.state is None:
             raise RuntimeError("step() called before reset()")
         cfg = self.cfg
-        self.state, self._meas = transition(self.state, actions, cfg)
-        captured = is_captured(self.state, cfg)
-        rewards = reward(self._meas, actions, captured, cfg)
+        if self.backend == "numba":
+            obs, rewards, captured = self._step_compiled(actions)
+        else:
+            self.state, self._meas = transition(self.state, actions, cfg)
+            captured = is_captured(self.state, cfg)
+            rewards = reward(self._meas, actions, captured, cfg)
+            obs = observe(self._meas, self.state.pursuers[..., 3], cfg, (self.obs_low, self.obs_high))
+        self._obs = obs
         truncated = (self.state.step >= cfg.max_cycles) & ~captured
-        obs = self._observe()
         infos = self.infos()
         final_obs = final_infos = None
         if self.autoreset:
@@ -159,6 +189,18 @@ class BatchedHunting:
                 infos = self.infos()
         return BatchStep(obs, rewards, captured, truncated, infos, final_obs, final_infos)
 
+    def _step_compiled(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s = self.state
+        bodies, controls, turn, steps, hold, rel, err, obs, rewards, captured = kernels.step_kernel(
+            s.bodies, s.slots, s.prey_mode, s.prey_random_turn, s.noise_key, s.step, s.hold_steps,
+            np.ascontiguousarray(actions, dtype=np.float64), self._params,
+        )
+        self.state = s._replace(
+            bodies=bodies, controls=controls, prey_random_turn=turn, step=steps, hold_steps=hold
+        )
+        self._meas = Measurement(Relative(*rel), err[0], err[1])
+        return obs, rewards, captured
+
     # --- reading the state ---------------------------------------------------------------------
     @property
     def measurement(self) -> Measurement:
@@ -166,9 +208,6 @@ class BatchedHunting:
         if self._meas is None:
             raise RuntimeError("no measurement before reset()")
         return self._meas
-
-    def _observe(self) -> np.ndarray:
-        return observe(self._meas, self.state.pursuers[..., 3], self.cfg, (self.obs_low, self.obs_high))
 
     def infos(self) -> dict[str, np.ndarray]:
         """Information about the current state of every slot (keys :data:`INFO_KEYS`)."""
@@ -184,12 +223,12 @@ class BatchedHunting:
 
     def observations(self) -> np.ndarray:
         """The current observations ``(B, n, OBS_DIM)``."""
-        return self._observe()
+        return self._obs
 
     def global_state(self) -> np.ndarray:
         """``(B, n * OBS_DIM + 1)`` float32 for centralised critics: every pursuer's observation
         followed by the prey's current turn rate over its bound (0 when the bound is 0)."""
-        obs = self._observe()
+        obs = self._obs
         turn = self.state.controls[:, -1, 1] / max(self.cfg.prey_omega_max, 1e-12)
         return np.concatenate(
             [obs.reshape(self.num_envs, -1), np.clip(turn, -1.0, 1.0)[:, None]], axis=1

@@ -145,7 +145,8 @@ class HuntingVecEnv(VecEnv):
         config = self.config.replace(**{attr_name: value})
         if config.n_pursuers != self.n or config.obs_distance_clip != self.config.obs_distance_clip:
             raise ValueError(f"set_attr({attr_name!r}) would change the spaces; make a new env")
-        self.config = self.sim.cfg = config
+        self.sim.reconfigure(config)
+        self.config = config
 
     def env_method(self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs) -> list[Any]:
         """Call a method of this env once, e.g. ``env_method("seed", 3)``; the result is

@@ -7,12 +7,13 @@ import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
 
 
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
 @pytest.mark.parametrize("mode", ["straight", "reactive", "reactive_noisy", "random", "mixed"])
-def test_batch_equals_episodes_one_at_a_time(mode):
+def test_batch_equals_episodes_one_at_a_time(mode, backend):
     cfg = HuntingConfig(n_pursuers=4, prey_mode=mode, max_cycles=80)
-    batch = BatchedHunting(cfg, num_envs=6, seed=10)
+    batch = BatchedHunting(cfg, num_envs=6, seed=10, backend=backend)
     batch.reset()
-    singles = [BatchedHunting(cfg, num_envs=1, seed=10 + k) for k in range(6)]
+    singles = [BatchedHunting(cfg, num_envs=1, seed=10 + k, backend=backend) for k in range(6)]
     for single in singles:
         single.reset()
     rng = np.random.default_rng(0)

@@ -1,0 +1,57 @@
+"""The compiled step agrees with the numpy reference over random states and configurations."""
+
+import numpy as np
+import pytest
+
+from hunting_env import BatchedHunting, HuntingConfig, kernels
+from hunting_env.batched import BACKENDS
+
+CONFIGS = [
+    HuntingConfig(),
+    HuntingConfig(n_pursuers=2, prey_mode="straight", slot_assignment="fixed", dt=0.05),
+    HuntingConfig(n_pursuers=6, prey_mode="reactive_noisy", substeps=3, v_min=-5.0, reward_sharing="team"),
+    HuntingConfig(n_pursuers=5, prey_mode="random", prey_speed=14.0, a_max=4.0, omega_max=1.0),
+    HuntingConfig(n_pursuers=8, prey_mode="mixed", capture_tol_r=3.0, capture_tol_beta=0.5,
+                  capture_hold_time=0.0, obs_distance_clip=5.0),
+]
+
+
+@pytest.mark.parametrize("cfg", CONFIGS, ids=lambda c: f"n{c.n_pursuers}-{c.prey_mode}")
+def test_compiled_and_reference_paths_agree(cfg):
+    assert kernels.AVAILABLE  # the dev install has numba; the numpy path is the fallback
+    fast = BatchedHunting(cfg, num_envs=32, seed=9, backend="numba")
+    reference = BatchedHunting(cfg, num_envs=32, seed=9, backend="numpy")
+    assert np.array_equal(fast.reset(), reference.reset())
+    rng = np.random.default_rng(2)
+    for _ in range(60):
+        actions = rng.uniform(-1.5, 1.5, (32, cfg.n_pursuers, 2))
+        a, b = fast.step(actions), reference.step(actions)
+        assert np.allclose(fast.state.bodies, reference.state.bodies, rtol=1e-9, atol=1e-9)
+        assert np.allclose(fast.state.controls, reference.state.controls, rtol=1e-9, atol=1e-9)
+        assert np.allclose(a.obs, b.obs, atol=1e-6)
+        assert np.allclose(a.rewards, b.rewards, rtol=1e-9, atol=1e-9)
+        assert np.array_equal(a.terminated, b.terminated) and np.array_equal(a.truncated, b.truncated)
+        for key in a.infos:
+            assert np.allclose(a.infos[key], b.infos[key], rtol=1e-9, atol=1e-9), key
+
+
+def test_compiled_path_on_far_and_coincident_pursuers():
+    cfg = HuntingConfig(
+        start="fixed",
+        initial_pursuers=((0.0, 0.0, 0.0, 0.0), (4e4, -3e4, 1.0, 0.0), (1e-9, 0.0, 2.0, 0.0)),
+        initial_prey=(0.0, 0.0, 0.5),
+    )
+    fast = BatchedHunting(cfg, num_envs=1, seed=0, backend="numba")
+    reference = BatchedHunting(cfg, num_envs=1, seed=0, backend="numpy")
+    fast.reset(), reference.reset()
+    for _ in range(20):
+        a, b = fast.step(np.ones((1, 3, 2))), reference.step(np.ones((1, 3, 2)))
+        assert np.isfinite(a.obs).all() and np.isfinite(a.rewards).all()
+        assert np.allclose(a.obs, b.obs, atol=1e-5)
+
+
+def test_backend_choice():
+    assert BACKENDS == ("auto", "numpy", "numba")
+    assert BatchedHunting(HuntingConfig()).backend == "numba"
+    with pytest.raises(ValueError, match="backend='cuda'"):
+        BatchedHunting(HuntingConfig(), backend="cuda")
