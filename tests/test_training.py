@@ -130,3 +130,20 @@ def test_interval_estimates():
 
 def test_training_scenario_config_is_the_named_one():
     assert HuntingConfig.from_scenario("mixed").prey_mode == "mixed"
+
+
+def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
+    out = tmp_path / "runs"
+    common = ["--scenario", "straight", "--eval-episodes", "1", "--out", str(out), "--no-progress-bar",
+              "--checkpoints", "2"]
+    run("training.train", "--timesteps", "3000", *common)
+    folder = out / "straight" / "ppo_s0"
+    leftovers = [p.name for p in folder.rglob(".*") if p.is_file()]
+    assert leftovers == []  # no temporary file left behind
+    first = json.loads((folder / "run.json").read_text())["timesteps"]
+    result = run("training.train", "--timesteps", "20000", "--resume", *common)
+    assert "resuming from" in result.stdout
+    # PPO collects whole rollouts of 128 steps x 96 slots
+    assert json.loads((folder / "run.json").read_text())["timesteps"] >= 20000 > first
+    with pytest.raises(subprocess.CalledProcessError):
+        run("training.train", "--timesteps", "6000", "--resume", "--seed", "5", *common)

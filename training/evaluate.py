@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import csv
 import glob
+import io
 import json
 import sys
 from dataclasses import dataclass
@@ -29,6 +30,7 @@ import numpy as np
 
 from baselines import POLICIES
 from hunting_env import BatchedHunting, HuntingConfig
+from training.atomic import save_with, write_text
 from training.stats import stratified_bootstrap, wilson_interval
 
 EVAL_SEED = 1_000_000
@@ -196,7 +198,7 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
     ax.set(ylabel="success rate", ylim=(0, 1.05))
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out / "success.png", dpi=80)
+    save_with(lambda p: fig.savefig(p, dpi=80, format="png"), out / "success.png")
     written.append(out / "success.png")
 
     curves = {k[: -len("@runs")]: v for k, v in policies.items() if k.endswith("@runs")}
@@ -212,7 +214,7 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
         ax.set(xlabel="agent-steps", ylabel="evaluation success rate")
         ax.legend(fontsize=7)
         fig.tight_layout()
-        fig.savefig(out / "learning_curves.png", dpi=80)
+        save_with(lambda p: fig.savefig(p, dpi=80, format="png"), out / "learning_curves.png")
         written.append(out / "learning_curves.png")
     return written
 
@@ -239,12 +241,13 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     table = markdown(rows, args.episodes)
-    with (out / "results.csv").open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    (out / "results.json").write_text(json.dumps({"args": vars(args), "rows": rows}, indent=2))
-    (out / "results.md").write_text(table)
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    write_text(out / "results.csv", buffer.getvalue())
+    write_text(out / "results.json", json.dumps({"args": vars(args), "rows": rows}, indent=2))
+    write_text(out / "results.md", table)
     plot(rows, policies, out)
     print(table)
     return 0

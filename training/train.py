@@ -31,6 +31,7 @@ from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNorma
 
 from hunting_env import HuntingConfig
 from hunting_env.vec_env import HuntingVecEnv
+from training.atomic import save_with, write_text
 from training.hyperparams import HyperparamError, load_hyperparams, policy_kwargs, split
 
 EVAL_SEED = 1_000_000
@@ -61,6 +62,8 @@ class Args:
     """Show a progress bar (tqdm and rich)."""
     threads: int = 1
     """Torch threads."""
+    resume: bool = False
+    """Continue the run in the output folder from its last checkpoint, up to --timesteps."""
 
 
 class FixedSeedReset(VecEnvWrapper):
@@ -77,6 +80,32 @@ class FixedSeedReset(VecEnvWrapper):
 
     def step_wait(self):
         return self.venv.step_wait()
+
+
+class AtomicCheckpoints(CheckpointCallback):
+    """SB3's checkpoints (model and normalisation statistics), each written whole or not at all."""
+
+    def _on_step(self) -> bool:
+        if self.n_calls % self.save_freq == 0:
+            model_path = self._checkpoint_path(extension="zip")
+            save_with(self.model.save, model_path)
+            env = self.model.get_vec_normalize_env()
+            if self.save_vecnormalize and env is not None:
+                save_with(env.save, self._checkpoint_path("vecnormalize_", extension="pkl"))
+        return True
+
+
+def last_checkpoint(run: Path) -> tuple[Path, Path | None] | None:
+    """The newest checkpoint of a run folder (model, statistics), or ``None``."""
+    models = sorted(
+        (run / "checkpoints").glob("rl_model_*_steps.zip"),
+        key=lambda p: int(p.stem.split("_")[-2]),
+    )
+    if not models:
+        return None
+    steps = models[-1].stem.split("_")[-2]
+    stats = run / "checkpoints" / f"rl_model_vecnormalize_{steps}_steps.pkl"
+    return models[-1], stats if stats.is_file() else None
 
 
 def make_vec_env(config, episodes: int, normalize: dict[str, Any], eval_seed: int | None = None):
@@ -104,18 +133,28 @@ def train(args: Args) -> Path:
     env = make_vec_env(config, run["n_envs"], run["normalize"])
     eval_env = make_vec_env(config, args.eval_episodes, run["normalize"], eval_seed=EVAL_SEED)
     algo_class = {"ppo": sb3.PPO, "sac": sb3.SAC}[args.algo]
-    try:
-        model = algo_class(
-            run.get("policy", "MlpPolicy"),
-            env,
-            seed=args.seed,
-            device="cpu",
-            tensorboard_log=str(out / "tb"),
-            policy_kwargs=policy_kwargs(run["policy_kwargs"]),
-            **algo_kwargs,
-        )
-    except TypeError as exc:
-        raise HyperparamError(f"a hyperparameter is not one of {args.algo}'s: {exc}") from None
+    resumed = last_checkpoint(out) if args.resume else None
+    if args.resume and resumed is None:
+        raise ValueError(f"--resume: no checkpoint in {out / 'checkpoints'}")
+    if resumed is not None:
+        model_path, stats_path = resumed
+        if stats_path is not None:
+            env = VecNormalize.load(str(stats_path), env.venv)
+        model = algo_class.load(model_path, env=env, device="cpu", tensorboard_log=str(out / "tb"))
+        print(f"resuming from {model_path} at {model.num_timesteps} agent-steps")
+    else:
+        try:
+            model = algo_class(
+                run.get("policy", "MlpPolicy"),
+                env,
+                seed=args.seed,
+                device="cpu",
+                tensorboard_log=str(out / "tb"),
+                policy_kwargs=policy_kwargs(run["policy_kwargs"]),
+                **algo_kwargs,
+            )
+        except TypeError as exc:
+            raise HyperparamError(f"a hyperparameter is not one of {args.algo}'s: {exc}") from None
 
     eval_freq = args.eval_freq or max(total // 10, 1)
     per_call = env.num_envs
@@ -129,31 +168,33 @@ def train(args: Args) -> Path:
             deterministic=True,
             verbose=0,
         ),
-        CheckpointCallback(
+        AtomicCheckpoints(
             save_freq=max(total // max(args.checkpoints, 1) // per_call, 1),
             save_path=str(out / "checkpoints"),
             save_vecnormalize=True,
         ),
     ]
-    start = time.perf_counter()
-    model.learn(total_timesteps=total, callback=callbacks, progress_bar=args.progress_bar)
+    start, start_steps = time.perf_counter(), model.num_timesteps
+    remaining = max(total - model.num_timesteps, 0)
+    model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=args.progress_bar,
+                reset_num_timesteps=resumed is None)
     seconds = time.perf_counter() - start
 
-    model.save(out / "model.zip")
-    env.save(str(out / "vecnormalize.pkl"))
+    save_with(model.save, out / "model.zip")
+    save_with(env.save, out / "vecnormalize.pkl")
     record = {
         "args": dataclasses.asdict(args),
         "config": dataclasses.asdict(config),
         "hyperparams": params,
         "timesteps": int(model.num_timesteps),
         "train_seconds": seconds,
-        "agent_steps_per_s": model.num_timesteps / seconds,
+        "agent_steps_per_s": (model.num_timesteps - start_steps) / seconds,
         "machine": f"{platform.machine()}, Python {platform.python_version()}, "
         f"torch {torch.__version__}, stable-baselines3 {sb3.__version__}, threads {args.threads}",
     }
-    (out / "run.json").write_text(json.dumps(record, indent=2, default=str))
-    print(f"trained {model.num_timesteps} agent-steps in {seconds:.0f} s "
-          f"({model.num_timesteps / seconds:,.0f}/s); wrote {out}")
+    write_text(out / "run.json", json.dumps(record, indent=2, default=str))
+    print(f"trained {model.num_timesteps - start_steps} agent-steps in {seconds:.0f} s "
+          f"({record['agent_steps_per_s']:,.0f}/s); wrote {out}")
     return out
 
 
