@@ -64,7 +64,9 @@ def record_episode(cfg: HuntingConfig, policy: Policy, seed: int = 0) -> Episode
     """Play one episode of ``cfg`` with ``policy`` to its end and record it."""
     sim = BatchedHunting(cfg, num_envs=1, seed=seed)
     obs = sim.reset()
-    rows: dict[str, list] = {key: [] for key in ("pos", "head", "er", "eb", "rd", "bd", "a", "w", "sat")}
+    rows: dict[str, list] = {
+        key: [] for key in ("pos", "head", "er", "eb", "rd", "bd", "a", "w", "sat")
+    }
     captured_at = None
 
     def sample(saturated: bool) -> None:

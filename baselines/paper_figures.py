@@ -92,8 +92,16 @@ def lyapunov(record: EpisodeRecord, gains: LyapunovGains, title: str, path: Path
     rising = np.concatenate([[False], np.diff(v) > 0])
     ax.semilogy(record.time[rising], v[rising], "r.", ms=2, label="V rising")
     low, high = ax.get_ylim()
-    ax.fill_between(record.time, low, high, where=record.saturated, color="orange", alpha=0.25,
-                    step="mid", label="an action saturated")
+    ax.fill_between(
+        record.time,
+        low,
+        high,
+        where=record.saturated,
+        color="orange",
+        alpha=0.25,
+        step="mid",
+        label="an action saturated",
+    )
     ax.set(ylim=(low, high), xlabel="t (s)", ylabel="V", title=title)
     ax.legend(fontsize=7, ncol=2)
     return _save(fig, path)
@@ -107,10 +115,15 @@ def write_all(records: dict, gains: LyapunovGains, out: Path) -> list[Path]:
         trajectories(a, "Fig. 3 - case A: trajectories", out / "fig3_case_a_trajectories.png"),
         errors(a, "Fig. 4 - case A: relative position errors", out / "fig4_case_a_errors.png"),
         headings(a, "Fig. 5 - case A: headings", out / "fig5_case_a_headings.png"),
-        controls(a, "Fig. 6 - case A: acceleration and angular rate", out / "fig6_case_a_controls.png"),
+        controls(
+            a, "Fig. 6 - case A: acceleration and angular rate", out / "fig6_case_a_controls.png"
+        ),
         trajectories(b, "Fig. 7 - case B: trajectories", out / "fig7_case_b_trajectories.png"),
         errors(b, "Fig. 8 - case B: relative position errors", out / "fig8_case_b_errors.png"),
         lyapunov(a, gains, "Case A: Lyapunov functions", out / "lyapunov_case_a.png"),
-        errors(records["A", "individual"], "Case A, individual law (eq. 19): errors",
-               out / "case_a_individual_errors.png"),
+        errors(
+            records["A", "individual"],
+            "Case A, individual law (eq. 19): errors",
+            out / "case_a_individual_errors.png",
+        ),
     ]

@@ -94,7 +94,8 @@ def markdown_table(rows: list[dict], args: Args) -> str:
         f"held {args.hold} s. Headings converged: every |theta_i - theta_p| <= {args.heading_tol} "
         f"rad to the end. Final errors: the largest over the last 5 s. dt = {args.dt} s.",
         "",
-        "| case | law | capture (s) | errors settled (s) | headings converged (s) | final max abs e_r (m) "
+        "| case | law | capture (s) | errors settled (s) | headings converged (s) "
+        "| final max abs e_r (m) "
         "| final max abs e_beta (rad) | peak abs a (m/s²) | peak abs omega (rad/s) | paper |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -140,7 +141,9 @@ def parse_args(argv: list[str] | None = None) -> Args:
     parsed = parser.parse_args(argv)
     args = Args(**vars(parsed))
     if not (0 < args.dt <= 0.5 and args.duration > 2 * args.dt):
-        parser.error(f"--dt {args.dt} / --duration {args.duration}: need 0 < dt <= 0.5 and duration > 2 dt")
+        parser.error(
+            f"--dt {args.dt} / --duration {args.duration}: need 0 < dt <= 0.5 and duration > 2 dt"
+        )
     return args
 
 

@@ -77,9 +77,9 @@ def mpe_rate(calls: int, rounds: int) -> float | None:
         return rate(lambda: env.step(actions), calls, rounds, warmup=max(10, calls // 10))
 
 
-def batched_core(batch: int, n: int, budget: int, rounds: int) -> dict:
+def batched_core(batch: int, n: int, budget: int, rounds: int, backend: str = "auto") -> dict:
     cfg = HuntingConfig(n_pursuers=n, prey_mode="reactive", max_cycles=10**7)
-    sim = BatchedHunting(cfg, num_envs=batch, seed=0)
+    sim = BatchedHunting(cfg, num_envs=batch, seed=0, backend=backend)
     sim.reset()
     actions = np.random.default_rng(0).uniform(-1, 1, (batch, n, 2))
     calls = max(3, min(budget // batch, 2000))
@@ -91,10 +91,79 @@ def batched_core(batch: int, n: int, budget: int, rounds: int) -> dict:
     state_bytes = sum(a.nbytes for a in sim.state)
     return {
         "B": batch,
+        "backend": sim.backend,
         "env_steps_per_s": steps_per_s * batch,
         "agent_steps_per_s": steps_per_s * batch * n,
         "us_per_step": 1e6 / steps_per_s,
         "peak_step_memory_mb": (peak + state_bytes) / 2**20,
+    }
+
+
+def vec_env_rate(episodes: int, budget: int, rounds: int) -> dict:
+    """SB3 ``HuntingVecEnv`` (n = 3) stepping random actions, auto-resets included."""
+    try:
+        from hunting_env.vec_env import HuntingVecEnv
+    except ImportError:
+        return {"episodes": episodes, "env_steps_per_s": None, "agent_steps_per_s": None}
+    venv = HuntingVecEnv(HuntingConfig(max_cycles=200), num_episodes=episodes)
+    venv.seed(0)
+    venv.reset()
+    actions = np.random.default_rng(0).uniform(-1, 1, (venv.num_envs, 2)).astype(np.float32)
+    calls = max(3, min(budget // episodes, 2000))
+    steps = rate(lambda: venv.step(actions), calls, rounds, warmup=2)
+    return {
+        "episodes": episodes,
+        "env_steps_per_s": steps * episodes,
+        "agent_steps_per_s": steps * venv.num_envs,
+    }
+
+
+def ppo_env_share(timesteps: int) -> dict:
+    """Fraction of PPO's wall-clock spent inside the environment (training/hyperparams/ppo.yml
+    settings, ``timesteps`` agent-steps, one torch thread)."""
+    try:
+        import torch
+        from stable_baselines3 import PPO
+        from stable_baselines3.common.vec_env import VecEnvWrapper, VecNormalize
+
+        from hunting_env.vec_env import HuntingVecEnv
+        from training.hyperparams import load_hyperparams, policy_kwargs, split
+    except ImportError:
+        return {"share": None}
+
+    class Timed(VecEnvWrapper):
+        seconds = 0.0
+
+        def reset(self):
+            start = time.perf_counter()
+            obs = self.venv.reset()
+            Timed.seconds += time.perf_counter() - start
+            return obs
+
+        def step_wait(self):
+            start = time.perf_counter()
+            out = self.venv.step_wait()
+            Timed.seconds += time.perf_counter() - start
+            return out
+
+    torch.set_num_threads(1)
+    run, algo_kwargs = split(load_hyperparams("ppo", "mixed"))
+    venv = VecNormalize(Timed(HuntingVecEnv(HuntingConfig.from_scenario("mixed"), run["n_envs"])))
+    model = PPO(
+        "MlpPolicy",
+        venv,
+        seed=0,
+        device="cpu",
+        policy_kwargs=policy_kwargs(run["policy_kwargs"]),
+        **algo_kwargs,
+    )
+    start = time.perf_counter()
+    model.learn(total_timesteps=timesteps)
+    total = time.perf_counter() - start
+    return {
+        "share": Timed.seconds / total,
+        "agent_steps_per_s": model.num_timesteps / total,
+        "timesteps": int(model.num_timesteps),
     }
 
 
@@ -112,7 +181,8 @@ def run(quick: bool) -> dict:
     budget = 5_000 if quick else 2_000_000  # env-steps per round, at most 2,000 calls
     batches = (1, 16, 256) if quick else (1, 16, 256, 4096, 65536)
     results: dict = {
-        "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
+        "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, "
+        f"Python {platform.python_version()}, "
         f"numpy {np.__version__}",
         "pinning": pin_to_one_core(),
         "mpe_simple_tag_v3_steps_per_s": mpe_rate(calls, rounds),
@@ -126,10 +196,17 @@ def run(quick: bool) -> dict:
             results["parallel_env"].append(
                 {"n": n, "prey": mode, "steps_per_s": steps, "x_mpe": steps / mpe if mpe else None}
             )
-    for batch in batches:
-        row = batched_core(batch, 4, budget, rounds)
-        row["x_mpe_env_steps"] = row["env_steps_per_s"] / mpe if mpe else None
-        results["batched_core_n4"].append(row)
+    for backend in ("numpy", "numba"):
+        for batch in batches:
+            try:
+                row = batched_core(batch, 4, budget, rounds, backend)
+            except ValueError:  # numba not installed
+                continue
+            row["x_mpe_env_steps"] = row["env_steps_per_s"] / mpe if mpe else None
+            results["batched_core_n4"].append(row)
+    vec_sizes = (4, 16) if quick else (64, 1024)
+    results["vec_env_n3"] = [vec_env_rate(e, budget, rounds) for e in vec_sizes]
+    results["ppo"] = ppo_env_share(12_288 if quick else 400_000)
     results["cooperative_policy_actions_per_s_B4096_n4"] = policy_rate(
         256 if quick else 4096, 4, budget, rounds
     )
@@ -142,24 +219,44 @@ def markdown(results: dict) -> str:
     lines = [
         f"Machine: {results['machine']}; {results['pinning']}; threads pinned to 1.",
         "",
-        f"MPE `simple_tag_v3` (continuous actions), `ParallelEnv.step`: "
+        "MPE `simple_tag_v3` (continuous actions), `ParallelEnv.step`: "
         + ("mpe2 not installed" if mpe is None else f"{mpe:,.0f} steps/s"),
         "",
         "| ParallelEnv.step | steps/s | × MPE |",
         "|---|---|---|",
     ]
     for row in results["parallel_env"]:
-        lines.append(f"| n={row['n']}, {row['prey']} | {row['steps_per_s']:,.0f} | {ratio(row['x_mpe'])} |")
+        lines.append(
+            f"| n={row['n']}, {row['prey']} | {row['steps_per_s']:,.0f} | {ratio(row['x_mpe'])} |"
+        )
     lines += [
         "",
-        "| batched core, n=4, reactive | env-steps/s | agent-steps/s | µs/step | peak step memory (MB) | env-steps × MPE |",
-        "|---|---|---|---|---|---|",
+        "| batched core, n=4, reactive | backend | env-steps/s | agent-steps/s | µs/step "
+        "| peak step memory (MB) | env-steps × MPE |",
+        "|---|---|---|---|---|---|---|",
     ]
     for row in results["batched_core_n4"]:
         lines.append(
-            f"| B={row['B']} | {row['env_steps_per_s']:,.0f} | {row['agent_steps_per_s']:,.0f} | "
-            f"{row['us_per_step']:,.1f} | {row['peak_step_memory_mb']:.1f} | {ratio(row['x_mpe_env_steps'])} |"
+            f"| B={row['B']} | {row['backend']} | {row['env_steps_per_s']:,.0f} | "
+            f"{row['agent_steps_per_s']:,.0f} | "
+            f"{row['us_per_step']:,.1f} | {row['peak_step_memory_mb']:.1f} | "
+            f"{ratio(row['x_mpe_env_steps'])} |"
         )
+    lines += ["", "| SB3 HuntingVecEnv, n=3 | env-steps/s | agent-steps/s |", "|---|---|---|"]
+    for row in results["vec_env_n3"]:
+        if row["env_steps_per_s"] is not None:
+            lines.append(
+                f"| {row['episodes']} episodes | {row['env_steps_per_s']:,.0f} | "
+                f"{row['agent_steps_per_s']:,.0f} |"
+            )
+    ppo = results["ppo"]
+    if ppo["share"] is not None:
+        lines += [
+            "",
+            f"PPO (ppo.yml, 1 torch thread), {ppo['timesteps']:,} agent-steps: "
+            f"{ppo['agent_steps_per_s']:,.0f} agent-steps/s end to end; "
+            f"{ppo['share']:.1%} of the time in the environment",
+        ]
     lines += [
         "",
         f"Cooperative Lyapunov policy, batched: "
@@ -178,7 +275,12 @@ def plot(results: dict, path: Path) -> Path | None:
         return None
     rows = results["batched_core_n4"]
     fig, ax = plt.subplots(figsize=(5.5, 3.5))
-    ax.loglog([r["B"] for r in rows], [r["agent_steps_per_s"] for r in rows], "o-", label="batched core, n=4")
+    ax.loglog(
+        [r["B"] for r in rows],
+        [r["agent_steps_per_s"] for r in rows],
+        "o-",
+        label="batched core, n=4",
+    )
     mpe = results["mpe_simple_tag_v3_steps_per_s"]
     if mpe:
         ax.axhline(mpe * 4, color="grey", ls="--", label="MPE simple_tag_v3 (4 agents)")
@@ -191,7 +293,9 @@ def plot(results: dict, path: Path) -> Path | None:
 
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--out", default="runs/bench", help="folder for bench.json, bench.md, bench.png")
+    parser.add_argument(
+        "--out", default="runs/bench", help="folder for bench.json, bench.md, bench.png"
+    )
     parser.add_argument("--quick", action="store_true", help="tiny sizes, for tests")
     args = parser.parse_args(argv)
     results = run(args.quick)

@@ -44,7 +44,7 @@ class BatchStep(NamedTuple):
     """What one batched step returns; every array has the batch axis first."""
 
     obs: np.ndarray
-    """``(B, n, OBS_DIM)`` float32; for auto-reset slots, the first observation of the new episode."""
+    """``(B, n, OBS_DIM)`` float32; for auto-reset slots, the new episode's first observation."""
     rewards: np.ndarray
     """``(B, n)`` float64."""
     terminated: np.ndarray
@@ -88,7 +88,11 @@ class BatchedHunting:
             backend = "numba" if kernels.AVAILABLE else "numpy"
         self.backend = backend
         self._params = kernels.kernel_params(cfg)
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+        if (
+            isinstance(num_envs, bool)
+            or not isinstance(num_envs, (int, np.integer))
+            or num_envs < 1
+        ):
             raise ValueError(f"num_envs={num_envs!r} is invalid; allowed: an integer >= 1")
         self.cfg = cfg
         self.num_envs = int(num_envs)
@@ -116,12 +120,17 @@ class BatchedHunting:
             if value is not None and (
                 isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0
             ):
-                raise ValueError(f"seed={value!r} is invalid; allowed: a non-negative integer or None")
+                raise ValueError(
+                    f"seed={value!r} is invalid; allowed: a non-negative integer or None"
+                )
         self._generators = [np.random.default_rng(value) for value in seeds]
 
     def reconfigure(self, cfg: HuntingConfig) -> None:
         """Switch to another configuration of the same team size and observation bounds."""
-        if cfg.n_pursuers != self.cfg.n_pursuers or cfg.obs_distance_clip != self.cfg.obs_distance_clip:
+        if (
+            cfg.n_pursuers != self.cfg.n_pursuers
+            or cfg.obs_distance_clip != self.cfg.obs_distance_clip
+        ):
             raise ValueError("reconfigure() cannot change n_pursuers or obs_distance_clip")
         self.cfg = cfg
         self._params = kernels.kernel_params(cfg)
@@ -147,7 +156,9 @@ class BatchedHunting:
                     *(_replace_rows(old, new, indices) for old, new in zip(self.state, fresh))
                 )
         self._meas = measure(self.state, self.cfg)
-        self._obs = observe(self._meas, self.state.pursuers[..., 3], self.cfg, (self.obs_low, self.obs_high))
+        self._obs = observe(
+            self._meas, self.state.pursuers[..., 3], self.cfg, (self.obs_low, self.obs_high)
+        )
         return self._obs
 
     def _draw_initial_state(self, indices: np.ndarray) -> HuntingState:
@@ -176,7 +187,9 @@ class BatchedHunting:
             self.state, self._meas = transition(self.state, actions, cfg)
             captured = is_captured(self.state, cfg)
             rewards = reward(self._meas, actions, captured, cfg)
-            obs = observe(self._meas, self.state.pursuers[..., 3], cfg, (self.obs_low, self.obs_high))
+            obs = observe(
+                self._meas, self.state.pursuers[..., 3], cfg, (self.obs_low, self.obs_high)
+            )
         self._obs = obs
         truncated = (self.state.step >= cfg.max_cycles) & ~captured
         infos = self.infos()
@@ -192,8 +205,15 @@ class BatchedHunting:
     def _step_compiled(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = self.state
         bodies, controls, turn, steps, hold, rel, err, obs, rewards, captured = kernels.step_kernel(
-            s.bodies, s.slots, s.prey_mode, s.prey_random_turn, s.noise_key, s.step, s.hold_steps,
-            np.ascontiguousarray(actions, dtype=np.float64), self._params,
+            s.bodies,
+            s.slots,
+            s.prey_mode,
+            s.prey_random_turn,
+            s.noise_key,
+            s.step,
+            s.hold_steps,
+            np.ascontiguousarray(actions, dtype=np.float64),
+            self._params,
         )
         self.state = s._replace(
             bodies=bodies, controls=controls, prey_random_turn=turn, step=steps, hold_steps=hold

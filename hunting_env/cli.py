@@ -5,7 +5,8 @@
     hunting-env render --checkpoint runs/train/mixed/ppo_s0 --scenario reactive_noisy
     hunting-env reproduce | train | evaluate | bench  [their own options; --help for each]
 
-Output goes under ``runs/``: ``runs/demo/``, ``runs/paper/``, ``runs/train/<scenario>/<algo>_s<seed>/``,
+Output goes under ``runs/``: ``runs/demo/``, ``runs/paper/``,
+``runs/train/<scenario>/<algo>_s<seed>/``,
 ``runs/eval/``, ``runs/bench/``, ``runs/render/``. A user mistake (an unknown scenario, a missing
 checkpoint, a bad argument) ends with one line on stderr and exit status 2, not a traceback.
 
@@ -45,10 +46,14 @@ def render_command(args: argparse.Namespace) -> list[Path]:
 
     config = HuntingConfig.from_scenario(args.scenario)
     policy = _policy(args.policy, args.checkpoint, config)
-    out = Path(args.out or f"runs/render/{args.scenario}_{Path(args.checkpoint).name if args.checkpoint else args.policy}_s{args.seed}.{args.format}")
+    who = Path(args.checkpoint).name if args.checkpoint else args.policy
+    out = Path(args.out or f"runs/render/{args.scenario}_{who}_s{args.seed}.{args.format}")
     fps = max(1, round(1.0 / (config.dt * args.every)))
-    frames = _progress(episode_frames(config, policy, args.seed, args.every, args.size),
-                       total=config.max_cycles // args.every + 2, label="rendering")
+    frames = _progress(
+        episode_frames(config, policy, args.seed, args.every, args.size),
+        total=config.max_cycles // args.every + 2,
+        label="rendering",
+    )
     count = write_video(frames, out, fps)
     print(f"wrote {out} ({count} frames, {fps} fps)")
     return [out]
@@ -65,16 +70,25 @@ def demo_command(args: argparse.Namespace) -> list[Path]:
     config = HuntingConfig.paper_case_a()
     policy = CooperativeLyapunovPolicy(config)
     video = out / f"paper_case_a_cooperative.{args.format}"
-    frames = _progress(episode_frames(config, policy, args.seed, every=2, size=args.size),
-                       total=config.max_cycles // 2 + 2, label="rendering")
+    frames = _progress(
+        episode_frames(config, policy, args.seed, every=2, size=args.size),
+        total=config.max_cycles // 2 + 2,
+        label="rendering",
+    )
     count = write_video(frames, video, fps=max(1, round(1.0 / (2 * config.dt))))
     record = record_episode(config, policy, args.seed)
     out.mkdir(parents=True, exist_ok=True)
     figures = [
-        paper_figures.trajectories(record, "Case A, cooperative law: trajectories", out / "trajectories.png"),
+        paper_figures.trajectories(
+            record, "Case A, cooperative law: trajectories", out / "trajectories.png"
+        ),
         paper_figures.errors(record, "Case A, cooperative law: errors", out / "errors.png"),
     ]
-    captured = "not captured" if record.captured_at is None else f"captured at t = {record.captured_at:.1f} s"
+    captured = (
+        "not captured"
+        if record.captured_at is None
+        else f"captured at t = {record.captured_at:.1f} s"
+    )
     print(f"paper case A, cooperative Lyapunov law: {captured}")
     print(f"wrote {video} ({count} frames)", *(f"wrote {f}" for f in figures), sep="\n")
     return [video, *figures]
@@ -92,20 +106,26 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="hunting-env", description=__doc__.split("\n")[0])
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    demo = commands.add_parser("demo", help="the paper's case A with the cooperative law: video and figures")
+    demo = commands.add_parser(
+        "demo", help="the paper's case A with the cooperative law: video and figures"
+    )
     demo.add_argument("--out", default="runs/demo", help="output folder (default runs/demo)")
     demo.add_argument("--format", choices=("gif", "mp4"), default="gif", help="video format")
     demo.add_argument("--seed", type=int, default=0, help="episode seed")
     demo.add_argument("--size", type=int, default=480, help="frame size in pixels")
 
-    render = commands.add_parser("render", help="any policy or checkpoint on any scenario to GIF/MP4")
+    render = commands.add_parser(
+        "render", help="any policy or checkpoint on any scenario to GIF/MP4"
+    )
     who = render.add_mutually_exclusive_group()
     who.add_argument("--policy", default="cooperative", help="a scripted policy by name")
     who.add_argument("--checkpoint", help="a training-run folder (model.zip, vecnormalize.pkl)")
     render.add_argument("--scenario", default="paper_case_a", help="scenario name")
     render.add_argument("--seed", type=int, default=0, help="episode seed")
     render.add_argument("--out", help="video file (.gif or .mp4); default under runs/render/")
-    render.add_argument("--format", choices=("gif", "mp4"), default="gif", help="when --out is not given")
+    render.add_argument(
+        "--format", choices=("gif", "mp4"), default="gif", help="when --out is not given"
+    )
     render.add_argument("--every", type=int, default=1, help="keep every k-th step")
     render.add_argument("--size", type=int, default=480, help="frame size in pixels")
 

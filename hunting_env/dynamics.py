@@ -54,8 +54,12 @@ def integrate_unicycle(
     v_mid = np.clip(v + 0.5 * h * accel, v_min, v_max)
     v_end = np.clip(v + h * accel, v_min, v_max)
     # Simpson's rule on the exact v(t), theta(t): RK4 for this system.
-    dx = (h / 6.0) * (v * np.cos(theta) + 4.0 * v_mid * np.cos(theta_mid) + v_end * np.cos(theta_end))
-    dy = (h / 6.0) * (v * np.sin(theta) + 4.0 * v_mid * np.sin(theta_mid) + v_end * np.sin(theta_end))
+    dx = (h / 6.0) * (
+        v * np.cos(theta) + 4.0 * v_mid * np.cos(theta_mid) + v_end * np.cos(theta_end)
+    )
+    dy = (h / 6.0) * (
+        v * np.sin(theta) + 4.0 * v_mid * np.sin(theta_mid) + v_end * np.sin(theta_end)
+    )
     new = np.empty_like(bodies)
     new[..., X] = x + dx
     new[..., Y] = y + dy

@@ -62,7 +62,10 @@ class _HuntingGymBase(gym.Env):
 
     def _info(self) -> dict[str, Any]:
         info = self.sim.infos()
-        return {key: info[key][0].copy() if info[key].ndim > 1 else info[key][0].item() for key in INFO_KEYS}
+        return {
+            key: info[key][0].copy() if info[key].ndim > 1 else info[key][0].item()
+            for key in INFO_KEYS
+        }
 
     def _step_sim(self, actions: np.ndarray):
         if self.sim.state is None:
@@ -149,7 +152,11 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
     ) -> None:
         super().__init__(config, **kwargs)
         n = self.config.n_pursuers
-        if isinstance(learner, bool) or not isinstance(learner, (int, np.integer)) or not 0 <= learner < n:
+        if (
+            isinstance(learner, bool)
+            or not isinstance(learner, (int, np.integer))
+            or not 0 <= learner < n
+        ):
             raise ValueError(f"learner={learner!r} is invalid; allowed: an integer in [0, {n - 1}]")
         self.learner = int(learner)
         if teammate_policy is None:
@@ -157,7 +164,9 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
 
             teammate_policy = CooperativeLyapunovPolicy(self.config)
         if not callable(teammate_policy):
-            raise ValueError("teammate_policy must be callable: observations (k, 12) -> actions (k, 2)")
+            raise ValueError(
+                "teammate_policy must be callable: observations (k, 12) -> actions (k, 2)"
+            )
         self.teammate_policy = teammate_policy
         self._teammates = np.array([i for i in range(n) if i != self.learner])
         self.observation_space = spaces.Box(self.sim.obs_low, self.sim.obs_high, dtype=np.float32)

@@ -19,7 +19,9 @@ RESET_OPTIONS: tuple[str, ...] = ()
 """Reset options the environment understands (none yet); others are ignored with a warning."""
 
 
-def make_config(config: HuntingConfig | None, scenario: str | None, overrides: dict) -> HuntingConfig:
+def make_config(
+    config: HuntingConfig | None, scenario: str | None, overrides: dict
+) -> HuntingConfig:
     """The configuration from a base ``config`` or a ``scenario`` name, with ``overrides``."""
     if config is not None and scenario is not None:
         raise ValueError("pass either config or scenario, not both")
@@ -130,12 +132,12 @@ class HuntingParallelEnv(ParallelEnv):
         self.state_space = spaces.Box(state_low, state_high, dtype=np.float32)
         self._view = EpisodeView(self.config, render_mode, render_size)
 
-    @functools.lru_cache(maxsize=None)
+    @functools.cache
     def observation_space(self, agent: str) -> spaces.Box:
         self._check_agent(agent)
         return self._observation_space
 
-    @functools.lru_cache(maxsize=None)
+    @functools.cache
     def action_space(self, agent: str) -> spaces.Box:
         self._check_agent(agent)
         return self._action_space
@@ -187,7 +189,9 @@ class HuntingParallelEnv(ParallelEnv):
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:
-            warnings.warn("render() called without a render_mode; pass render_mode='rgb_array'")
+            warnings.warn(
+                "render() called without a render_mode; pass render_mode='rgb_array'", stacklevel=2
+            )
             return None
         return self._view.draw(self.sim)
 

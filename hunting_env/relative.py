@@ -92,8 +92,6 @@ def input_matrix_inverse(r: np.ndarray, speed: np.ndarray, alpha: np.ndarray) ->
     )
 
 
-def formation_errors(
-    rel: Relative, slots: np.ndarray, r0: float
-) -> tuple[np.ndarray, np.ndarray]:
+def formation_errors(rel: Relative, slots: np.ndarray, r0: float) -> tuple[np.ndarray, np.ndarray]:
     """``e_i1 = (r_i - r0, wrap(beta_i - phi_i))`` (eq. 17), each ``(..., n)``."""
     return rel.r - r0, wrap_angle(rel.beta - slots)

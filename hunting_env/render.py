@@ -118,7 +118,9 @@ class Renderer:
         tip = centre + 11 * forward
         back_left = centre - 7 * forward + 6 * left
         back_right = centre - 7 * forward - 6 * left
-        self.pygame.draw.polygon(canvas, colour, [tip.tolist(), back_left.tolist(), back_right.tolist()])
+        self.pygame.draw.polygon(
+            canvas, colour, [tip.tolist(), back_left.tolist(), back_right.tolist()]
+        )
 
     def close(self) -> None:
         if self.render_mode == "human":

@@ -78,7 +78,11 @@ def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) ->
     n = cfg.n_pursuers
     batch = uniforms.shape[0]
     u_distance, u_bearing, u_heading = (uniforms[:, k * n : (k + 1) * n] for k in range(3))
-    u_prey_heading, u_mode, u_turn = uniforms[:, 3 * n], uniforms[:, 3 * n + 1], uniforms[:, 3 * n + 2]
+    u_prey_heading, u_mode, u_turn = (
+        uniforms[:, 3 * n],
+        uniforms[:, 3 * n + 1],
+        uniforms[:, 3 * n + 2],
+    )
 
     bodies = np.zeros((batch, n + 1, STATE_DIM))
     if cfg.initial_prey is not None:

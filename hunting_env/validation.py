@@ -78,5 +78,7 @@ def batch_actions(actions: Any, shape: tuple[int, ...], who: str = "actions") ->
     out = raw.astype(np.float64).reshape(shape)
     if not np.isfinite(out).all():
         bad = np.argwhere(~np.isfinite(out))[0].tolist()
-        raise ValueError(f"{who} contain a non-finite value at index {bad}; allowed: finite numbers")
+        raise ValueError(
+            f"{who} contain a non-finite value at index {bad}; allowed: finite numbers"
+        )
     return out

@@ -51,7 +51,9 @@ class HuntingVecEnv(VecEnv):
         **overrides: Any,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode={render_mode!r} is invalid; allowed: 'rgb_array' or None")
+            raise ValueError(
+                f"render_mode={render_mode!r} is invalid; allowed: 'rgb_array' or None"
+            )
         self.config = make_config(config, scenario, overrides)
         self.render_mode = render_mode
         self.sim = BatchedHunting(self.config, num_envs=num_episodes, autoreset=True)
@@ -148,7 +150,9 @@ class HuntingVecEnv(VecEnv):
         self.sim.reconfigure(config)
         self.config = config
 
-    def env_method(self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs) -> list[Any]:
+    def env_method(
+        self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs
+    ) -> list[Any]:
         """Call a method of this env once, e.g. ``env_method("seed", 3)``; the result is
         returned for every slot asked for."""
         method = getattr(self, method_name, None)

@@ -44,7 +44,9 @@ def test_malformed_action(env, value, fragment):
         env.step(actions)
 
 
-@pytest.mark.parametrize("value", [[0.1, -0.2], (1, 0), np.array([1, -1], dtype=np.int64), np.array([0.5, 0.5])])
+@pytest.mark.parametrize(
+    "value", [[0.1, -0.2], (1, 0), np.array([1, -1], dtype=np.int64), np.array([0.5, 0.5])]
+)
 def test_lists_ints_and_float64_are_accepted(env, value):
     actions = good(env)
     actions["pursuer_2"] = value

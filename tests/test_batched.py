@@ -37,7 +37,9 @@ def test_parallel_env_is_the_batched_core_with_b_1():
     assert np.array_equal(np.stack([obs[a] for a in env.agents]), core_obs[0])
     actions = np.full((1, 3, 2), 0.5)
     out = env.step({a: actions[0, i] for i, a in enumerate(env.agents)})
-    assert np.array_equal(np.stack([out[0][a] for a in env.possible_agents]), core.step(actions).obs[0])
+    assert np.array_equal(
+        np.stack([out[0][a] for a in env.possible_agents]), core.step(actions).obs[0]
+    )
 
 
 def test_autoreset_returns_final_observation_and_new_episode():

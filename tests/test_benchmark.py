@@ -8,14 +8,23 @@ import sys
 def test_quick_benchmark_writes_its_tables(tmp_path):
     result = subprocess.run(
         [sys.executable, "-m", "benchmarks.throughput", "--quick", "--out", str(tmp_path)],
-        capture_output=True, text=True, check=True,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     assert "| batched core, n=4" in result.stdout
     data = json.loads((tmp_path / "bench.json").read_text())
-    assert [row["B"] for row in data["batched_core_n4"]] == [1, 16, 256]
+    assert [(row["backend"], row["B"]) for row in data["batched_core_n4"]] == [
+        (backend, b) for backend in ("numpy", "numba") for b in (1, 16, 256)
+    ]
+    assert [row["episodes"] for row in data["vec_env_n3"]] == [4, 16]
+    assert 0 < data["ppo"]["share"] < 1
     assert all(row["env_steps_per_s"] > 0 for row in data["batched_core_n4"])
     assert {(r["n"], r["prey"]) for r in data["parallel_env"]} == {
-        (3, "straight"), (3, "reactive"), (6, "straight"), (6, "reactive")
+        (3, "straight"),
+        (3, "reactive"),
+        (6, "straight"),
+        (6, "reactive"),
     }
     assert (tmp_path / "bench.md").read_text().startswith("Machine:")
     assert (tmp_path / "bench.png").stat().st_size > 1000

@@ -42,8 +42,19 @@ def test_demo_writes_video_and_figures(tmp_path):
 
 def test_render_mp4_has_expected_frames_and_size(tmp_path):
     out = tmp_path / "case_b.mp4"
-    cli("render", "--policy", "cooperative", "--scenario", "paper_case_b", "--every", "10",
-        "--size", "128", "--out", str(out))
+    cli(
+        "render",
+        "--policy",
+        "cooperative",
+        "--scenario",
+        "paper_case_b",
+        "--every",
+        "10",
+        "--size",
+        "128",
+        "--out",
+        str(out),
+    )
     reader = imageio.get_reader(out)
     frames = [frame for frame in reader]
     assert frames[0].shape == (128, 128, 3)
@@ -59,16 +70,48 @@ def test_reproduce_and_bench_run_through_the_cli(tmp_path):
 
 
 def test_train_then_evaluate_through_the_cli(tmp_path):
-    cli("train", "--scenario", "straight", "--timesteps", "2000", "--eval-episodes", "1",
-        "--out", str(tmp_path / "train"), "--no-progress-bar")
+    cli(
+        "train",
+        "--scenario",
+        "straight",
+        "--timesteps",
+        "2000",
+        "--eval-episodes",
+        "1",
+        "--out",
+        str(tmp_path / "train"),
+        "--no-progress-bar",
+    )
     run = tmp_path / "train" / "straight" / "ppo_s0"
     assert (run / "model.zip").is_file()
-    result = cli("evaluate", "--policy", "random", "--learned", f"ppo={run}", "--scenario", "straight",
-                 "--episodes", "2", "--out", str(tmp_path / "eval"))
+    result = cli(
+        "evaluate",
+        "--policy",
+        "random",
+        "--learned",
+        f"ppo={run}",
+        "--scenario",
+        "straight",
+        "--episodes",
+        "2",
+        "--out",
+        str(tmp_path / "eval"),
+    )
     assert "| straight | ppo |" in result.stdout and (tmp_path / "eval" / "results.md").is_file()
     video = tmp_path / "ppo.gif"
-    cli("render", "--checkpoint", str(run), "--scenario", "straight", "--every", "50", "--size", "64",
-        "--out", str(video))
+    cli(
+        "render",
+        "--checkpoint",
+        str(run),
+        "--scenario",
+        "straight",
+        "--every",
+        "50",
+        "--size",
+        "64",
+        "--out",
+        str(video),
+    )
     assert len(imageio.mimread(video)) == 1 + 500 // 50  # the last step is a multiple of 50
 
 

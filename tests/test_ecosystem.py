@@ -16,7 +16,7 @@ def test_pettingzoo_registry_finds_both_forms():
     aec = pettingzoo.make("aec", PETTINGZOO_ID, max_cycles=7)
     aec.reset(seed=0)
     steps = 0
-    for agent in aec.agent_iter():
+    for _agent in aec.agent_iter():
         _, _, terminated, truncated, _ = aec.last()
         aec.step(None if terminated or truncated else np.zeros(2, dtype=np.float32))
         steps += 1

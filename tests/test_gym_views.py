@@ -32,7 +32,9 @@ def test_centralized_view_matches_parallel_env():
     for _ in range(30):
         action = rng.uniform(-1, 1, 8).astype(np.float32)
         obs, reward, *_ = central.step(action)
-        pobs, prew, *_ = parallel.step({a: action[2 * i : 2 * i + 2] for i, a in enumerate(parallel.agents)})
+        pobs, prew, *_ = parallel.step(
+            {a: action[2 * i : 2 * i + 2] for i, a in enumerate(parallel.agents)}
+        )
         assert np.array_equal(obs, np.concatenate([pobs[a] for a in parallel.possible_agents]))
         assert reward == pytest.approx(np.mean(list(prew.values())))
 
@@ -50,7 +52,9 @@ def test_single_pursuer_uses_the_given_teammate_policy():
     pobs, _ = parallel.reset(seed=0)
     assert np.array_equal(obs, pobs["pursuer_1"])
     obs, *_ = env.step(np.array([1.0, 0.5]))
-    pobs, *_ = parallel.step({"pursuer_0": np.zeros(2), "pursuer_1": np.array([1.0, 0.5]), "pursuer_2": np.zeros(2)})
+    pobs, *_ = parallel.step(
+        {"pursuer_0": np.zeros(2), "pursuer_1": np.array([1.0, 0.5]), "pursuer_2": np.zeros(2)}
+    )
     assert np.array_equal(obs, pobs["pursuer_1"])
     assert calls == [(2, OBS_DIM)]
 

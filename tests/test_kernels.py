@@ -9,10 +9,18 @@ from hunting_env.batched import BACKENDS
 CONFIGS = [
     HuntingConfig(),
     HuntingConfig(n_pursuers=2, prey_mode="straight", slot_assignment="fixed", dt=0.05),
-    HuntingConfig(n_pursuers=6, prey_mode="reactive_noisy", substeps=3, v_min=-5.0, reward_sharing="team"),
+    HuntingConfig(
+        n_pursuers=6, prey_mode="reactive_noisy", substeps=3, v_min=-5.0, reward_sharing="team"
+    ),
     HuntingConfig(n_pursuers=5, prey_mode="random", prey_speed=14.0, a_max=4.0, omega_max=1.0),
-    HuntingConfig(n_pursuers=8, prey_mode="mixed", capture_tol_r=3.0, capture_tol_beta=0.5,
-                  capture_hold_time=0.0, obs_distance_clip=5.0),
+    HuntingConfig(
+        n_pursuers=8,
+        prey_mode="mixed",
+        capture_tol_r=3.0,
+        capture_tol_beta=0.5,
+        capture_hold_time=0.0,
+        obs_distance_clip=5.0,
+    ),
 ]
 
 
@@ -30,7 +38,9 @@ def test_compiled_and_reference_paths_agree(cfg):
         assert np.allclose(fast.state.controls, reference.state.controls, rtol=1e-9, atol=1e-9)
         assert np.allclose(a.obs, b.obs, atol=1e-6)
         assert np.allclose(a.rewards, b.rewards, rtol=1e-9, atol=1e-9)
-        assert np.array_equal(a.terminated, b.terminated) and np.array_equal(a.truncated, b.truncated)
+        assert np.array_equal(a.terminated, b.terminated) and np.array_equal(
+            a.truncated, b.truncated
+        )
         for key in a.infos:
             assert np.allclose(a.infos[key], b.infos[key], rtol=1e-9, atol=1e-9), key
 

@@ -42,7 +42,9 @@ def test_seed_through_aec(n, mode):
 def test_same_seed_same_multistep_rollout(n, mode):
     """Two instances, one seed, one action sequence: identical episodes bit for bit
     (PettingZoo's parallel_seed_test checks a single step only)."""
-    envs = [hunting_env.parallel_env(n_pursuers=n, prey_mode=mode, max_cycles=150) for _ in range(2)]
+    envs = [
+        hunting_env.parallel_env(n_pursuers=n, prey_mode=mode, max_cycles=150) for _ in range(2)
+    ]
     first = [env.reset(seed=42) for env in envs]
     assert all(np.array_equal(first[0][0][a], first[1][0][a]) for a in envs[0].agents)
     rng = np.random.default_rng(0)

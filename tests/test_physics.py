@@ -65,13 +65,20 @@ def test_headings_stay_wrapped():
     angles = np.linspace(-20, 20, 4001)
     wrapped = wrap_angle(angles)
     assert (wrapped > -np.pi).all() and (wrapped <= np.pi).all()
-    assert np.allclose(np.cos(wrapped), np.cos(angles)) and np.allclose(np.sin(wrapped), np.sin(angles))
+    assert np.allclose(np.cos(wrapped), np.cos(angles)) and np.allclose(
+        np.sin(wrapped), np.sin(angles)
+    )
     assert wrap_angle(np.array(-np.pi)) == np.pi
 
 
 def _random_scene(rng, n=4):
     pursuers = np.column_stack(
-        [rng.uniform(-50, 50, n), rng.uniform(-50, 50, n), rng.uniform(-np.pi, np.pi, n), rng.uniform(1, 15, n)]
+        [
+            rng.uniform(-50, 50, n),
+            rng.uniform(-50, 50, n),
+            rng.uniform(-np.pi, np.pi, n),
+            rng.uniform(1, 15, n),
+        ]
     )
     prey = np.array([rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-np.pi, np.pi), 10.0])
     return pursuers, prey

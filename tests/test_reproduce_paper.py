@@ -16,9 +16,20 @@ from hunting_env import HuntingConfig
 def test_script_writes_figures_and_tables(tmp_path):
     out = tmp_path / "paper"
     result = subprocess.run(
-        [sys.executable, "-m", "baselines.reproduce_paper", "--out", str(out), "--dt", "0.1",
-         "--duration", "3"],
-        capture_output=True, text=True, check=True,
+        [
+            sys.executable,
+            "-m",
+            "baselines.reproduce_paper",
+            "--out",
+            str(out),
+            "--dt",
+            "0.1",
+            "--duration",
+            "3",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
     )
     assert "| A | cooperative |" in result.stdout
     pngs = sorted(p.name for p in out.glob("*.png"))
@@ -26,14 +37,19 @@ def test_script_writes_figures_and_tables(tmp_path):
     assert all((out / name).stat().st_size > 5000 for name in pngs)
     data = json.loads((out / "metrics.json").read_text())
     assert [(r["case"], r["law"]) for r in data["rows"]] == [
-        ("A", "individual"), ("A", "cooperative"), ("B", "individual"), ("B", "cooperative")
+        ("A", "individual"),
+        ("A", "cooperative"),
+        ("B", "individual"),
+        ("B", "cooperative"),
     ]
     assert "| B | individual |" in (out / "metrics.md").read_text()
 
 
 def test_bad_arguments_are_one_clear_error():
     result = subprocess.run(
-        [sys.executable, "-m", "baselines.reproduce_paper", "--dt", "0"], capture_output=True, text=True
+        [sys.executable, "-m", "baselines.reproduce_paper", "--dt", "0"],
+        capture_output=True,
+        text=True,
     )
     assert result.returncode == 2 and "--dt 0.0" in result.stderr
 

@@ -14,14 +14,30 @@ from training.stats import iqm, stratified_bootstrap, wilson_interval
 
 
 def run(*args, check=True):
-    return subprocess.run([sys.executable, "-m", *args], capture_output=True, text=True, check=check)
+    return subprocess.run(
+        [sys.executable, "-m", *args], capture_output=True, text=True, check=check
+    )
 
 
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
-    result = run("training.train", "--algo", "ppo", "--scenario", "reactive", "--seed", "3",
-                 "--timesteps", "4000", "--eval-episodes", "2", "--out", str(out), "--no-progress-bar")
+    result = run(
+        "training.train",
+        "--algo",
+        "ppo",
+        "--scenario",
+        "reactive",
+        "--seed",
+        "3",
+        "--timesteps",
+        "4000",
+        "--eval-episodes",
+        "2",
+        "--out",
+        str(out),
+        "--no-progress-bar",
+    )
     assert "trained" in result.stdout
     return out / "reactive" / "ppo_s3"
 
@@ -50,16 +66,41 @@ def test_reloaded_run_acts_like_the_saved_model(tiny_run):
 
 
 def test_same_seed_same_run(tiny_run, tmp_path):
-    run("training.train", "--algo", "ppo", "--scenario", "reactive", "--seed", "3",
-        "--timesteps", "4000", "--eval-episodes", "2", "--out", str(tmp_path), "--no-progress-bar")
+    run(
+        "training.train",
+        "--algo",
+        "ppo",
+        "--scenario",
+        "reactive",
+        "--seed",
+        "3",
+        "--timesteps",
+        "4000",
+        "--eval-episodes",
+        "2",
+        "--out",
+        str(tmp_path),
+        "--no-progress-bar",
+    )
     obs = np.random.default_rng(1).uniform(-1, 1, (40, 12)).astype(np.float32)
     again = LearnedPolicy(tmp_path / "reactive" / "ppo_s3")
     assert np.array_equal(LearnedPolicy(tiny_run)(obs), again(obs))
 
 
 def test_evaluation_table_for_two_policies(tiny_run, tmp_path):
-    result = run("training.evaluate", "--policy", "cooperative", "--learned", f"ppo={tiny_run}",
-                 "--scenario", "straight", "--episodes", "4", "--out", str(tmp_path))
+    result = run(
+        "training.evaluate",
+        "--policy",
+        "cooperative",
+        "--learned",
+        f"ppo={tiny_run}",
+        "--scenario",
+        "straight",
+        "--episodes",
+        "4",
+        "--out",
+        str(tmp_path),
+    )
     assert "| straight | cooperative |" in result.stdout and "| straight | ppo |" in result.stdout
     rows = json.loads((tmp_path / "results.json").read_text())["rows"]
     assert {r["policy"] for r in rows} == {"cooperative", "ppo"}
@@ -124,7 +165,9 @@ def test_interval_estimates():
     assert wilson_interval(0, 10)[0] == 0.0
     assert iqm([1, 2, 3, 4]) == pytest.approx(2.5)
     assert iqm([0, 1, 1, 1, 1, 1, 1, 100]) == pytest.approx(1.0)
-    point, low, high = stratified_bootstrap([np.ones(10), np.zeros(10), np.ones(10) * 0.5], reps=300)
+    point, low, high = stratified_bootstrap(
+        [np.ones(10), np.zeros(10), np.ones(10) * 0.5], reps=300
+    )
     assert low <= point <= high and 0 <= low and high <= 1
 
 
@@ -134,8 +177,17 @@ def test_training_scenario_config_is_the_named_one():
 
 def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
     out = tmp_path / "runs"
-    common = ["--scenario", "straight", "--eval-episodes", "1", "--out", str(out), "--no-progress-bar",
-              "--checkpoints", "2"]
+    common = [
+        "--scenario",
+        "straight",
+        "--eval-episodes",
+        "1",
+        "--out",
+        str(out),
+        "--no-progress-bar",
+        "--checkpoints",
+        "2",
+    ]
     run("training.train", "--timesteps", "3000", *common)
     folder = out / "straight" / "ppo_s0"
     leftovers = [p.name for p in folder.rglob(".*") if p.is_file()]

@@ -74,7 +74,9 @@ def test_attributes_methods_and_images():
 
 
 def test_vec_check_nan_finds_nothing():
-    venv = VecCheckNan(HuntingVecEnv(prey_mode="mixed", num_episodes=8, max_cycles=40), raise_exception=True)
+    venv = VecCheckNan(
+        HuntingVecEnv(prey_mode="mixed", num_episodes=8, max_cycles=40), raise_exception=True
+    )
     venv.seed(0)
     venv.reset()
     rng = np.random.default_rng(0)
@@ -100,6 +102,7 @@ def test_ppo_trains_and_same_seed_gives_same_rollout():
 
 def test_supersuit_route_works():
     import supersuit
+
     env = hunting_env.parallel_env(max_cycles=30)
     venv = supersuit.pettingzoo_env_to_vec_env_v1(env)
     venv = supersuit.concat_vec_envs_v1(venv, 2, num_cpus=0, base_class="stable_baselines3")

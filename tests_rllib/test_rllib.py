@@ -15,10 +15,27 @@ def test_gymnasium_is_the_version_rllib_pins():
 
 def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
     result = subprocess.run(
-        [sys.executable, "-m", "training.rllib_train", "--iterations", "1", "--batch-size", "600",
-         "--epochs", "1", "--max-cycles", "60", "--eval-episodes", "2", "--compare",
-         "--out", str(tmp_path)],
-        capture_output=True, text=True, timeout=600,
+        [
+            sys.executable,
+            "-m",
+            "training.rllib_train",
+            "--iterations",
+            "1",
+            "--batch-size",
+            "600",
+            "--epochs",
+            "1",
+            "--max-cycles",
+            "60",
+            "--eval-episodes",
+            "2",
+            "--compare",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert result.returncode == 0, result.stderr[-3000:]
     summary = json.loads((tmp_path / "rllib_summary.json").read_text())
@@ -32,7 +49,8 @@ def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
 def test_user_mistake_is_one_line():
     result = subprocess.run(
         [sys.executable, "-m", "training.rllib_train", "--scenario", "nowhere"],
-        capture_output=True, text=True,
+        capture_output=True,
+        text=True,
     )
     assert result.returncode == 2 and "unknown scenario" in result.stderr
     assert "Traceback" not in result.stderr

@@ -11,7 +11,8 @@ Metrics per policy and scenario: success rate (capture within the time limit) wi
 interval (Wilson for one policy instance; for several training seeds, the interquartile mean over
 seeds with a stratified bootstrap interval, as rliable recommends), time to capture (mean over
 captures), the formation error (``min(|e_r|/r0, 10) + |e_beta|/pi``, team mean) averaged over the
-episode and at its last step, and control effort (mean ``|u|^2`` per pursuer-step). Writes ``results.csv``, ``results.json``, ``results.md``, ``success.png`` and,
+episode and at its last step, and control effort (mean ``|u|^2`` per pursuer-step). Writes
+``results.csv``, ``results.json``, ``results.md``, ``success.png`` and,
 for learned policies, ``learning_curves.png``.
 """
 
@@ -188,8 +189,10 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
         x = np.arange(len(scenarios)) + k * width
         y = [mine[s]["success"] for s in scenarios]
         err = np.clip(
-            [[mine[s]["success"] - mine[s]["success_low"] for s in scenarios],
-             [mine[s]["success_high"] - mine[s]["success"] for s in scenarios]],
+            [
+                [mine[s]["success"] - mine[s]["success_low"] for s in scenarios],
+                [mine[s]["success_high"] - mine[s]["success"] for s in scenarios],
+            ],
             0.0,
             None,
         )
@@ -210,7 +213,11 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
                 if log.is_file():
                     data = np.load(log)
                     if "successes" in data:
-                        ax.plot(data["timesteps"], data["successes"].mean(axis=1), label=f"{name} {Path(path).name}")
+                        ax.plot(
+                            data["timesteps"],
+                            data["successes"].mean(axis=1),
+                            label=f"{name} {Path(path).name}",
+                        )
         ax.set(xlabel="agent-steps", ylabel="evaluation success rate")
         ax.legend(fontsize=7)
         fig.tight_layout()
@@ -223,14 +230,18 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--policy", action="append", default=[], help="a scripted policy by name")
     parser.add_argument("--learned", action="append", default=[], help="NAME=GLOB of training runs")
-    parser.add_argument("--scenario", action="append", default=[], help=f"default: {', '.join(SUITE)}")
+    parser.add_argument(
+        "--scenario", action="append", default=[], help=f"default: {', '.join(SUITE)}"
+    )
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per scenario")
     parser.add_argument("--out", default="runs/eval", help="output folder")
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error("--episodes must be >= 1")
     try:
-        policies = load_policies(args.policy or ["cooperative", "individual", "pure_pursuit", "random"], args.learned)
+        policies = load_policies(
+            args.policy or ["cooperative", "individual", "pure_pursuit", "random"], args.learned
+        )
         scenarios = args.scenario or list(SUITE)
         for scenario in scenarios:
             HuntingConfig.from_scenario(scenario)

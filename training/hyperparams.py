@@ -16,7 +16,7 @@ class HyperparamError(ValueError):
 
 
 def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -> dict[str, Any]:
-    """The section ``scenario`` (or ``default``) of ``path`` (default ``hyperparams/<algo>.yml``)."""
+    """The section ``scenario`` (or ``default``) of ``path`` (``hyperparams/<algo>.yml``)."""
     import yaml
 
     if algo not in ALGOS:

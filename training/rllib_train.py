@@ -59,7 +59,9 @@ class LyapunovRLModule(RLModule):
         return self._forward_inference(batch, **kwargs)
 
     def _forward_train(self, batch, **kwargs):
-        raise NotImplementedError("the Lyapunov module is scripted: keep it out of policies_to_train")
+        raise NotImplementedError(
+            "the Lyapunov module is scripted: keep it out of policies_to_train"
+        )
 
 
 def make_env(env_config: dict):
@@ -93,7 +95,9 @@ def build_config(args: argparse.Namespace, module: str = "shared"):
             rl_module_spec=MultiRLModuleSpec(
                 rl_module_specs={
                     "shared": RLModuleSpec(),
-                    "lyapunov": RLModuleSpec(module_class=LyapunovRLModule, model_config=env_config),
+                    "lyapunov": RLModuleSpec(
+                        module_class=LyapunovRLModule, model_config=env_config
+                    ),
                 }
             )
         )
@@ -124,9 +128,20 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--scenario", default="reactive", help="scenario name")
     parser.add_argument("--iterations", type=int, default=20, help="training iterations")
-    parser.add_argument("--address", default=None, help="Ray cluster address ('auto' or HOST:PORT); default: a local instance")
-    parser.add_argument("--num-env-runners", type=int, default=0, help="remote sampling workers (0: sample in the driver)")
-    parser.add_argument("--num-learners", type=int, default=0, help="remote learners (0: learn in the driver)")
+    parser.add_argument(
+        "--address",
+        default=None,
+        help="Ray cluster address ('auto' or HOST:PORT); default: a local instance",
+    )
+    parser.add_argument(
+        "--num-env-runners",
+        type=int,
+        default=0,
+        help="remote sampling workers (0: sample in the driver)",
+    )
+    parser.add_argument(
+        "--num-learners", type=int, default=0, help="remote learners (0: learn in the driver)"
+    )
     parser.add_argument("--batch-size", type=int, default=4000, help="agent-steps per iteration")
     parser.add_argument("--epochs", type=int, default=10, help="PPO epochs per iteration")
     parser.add_argument("--max-cycles", type=int, default=500, help="steps per episode")
@@ -136,7 +151,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default="runs/rllib", help="output folder")
     args = parser.parse_args(argv)
     if min(args.iterations, args.batch_size, args.epochs, args.max_cycles, args.eval_episodes) < 1:
-        parser.error("--iterations, --batch-size, --epochs, --max-cycles, --eval-episodes must be >= 1")
+        parser.error(
+            "--iterations, --batch-size, --epochs, --max-cycles, --eval-episodes must be >= 1"
+        )
     from hunting_env import HuntingConfig
 
     try:
@@ -159,9 +176,17 @@ def main(argv: list[str] | None = None) -> int:
     for iteration in range(args.iterations):
         results = algo.train()
         steps = results["env_runners"]["num_env_steps_sampled_lifetime"]
-        history.append({"iteration": iteration + 1, "env_steps": int(steps),
-                        "episode_return_mean": episode_return(results)})
-        print(f"iteration {iteration + 1}: {int(steps)} env steps, return {history[-1]['episode_return_mean']}")
+        history.append(
+            {
+                "iteration": iteration + 1,
+                "env_steps": int(steps),
+                "episode_return_mean": episode_return(results),
+            }
+        )
+        print(
+            f"iteration {iteration + 1}: {int(steps)} env steps, "
+            f"return {history[-1]['episode_return_mean']}"
+        )
     seconds = time.perf_counter() - start
     summary = {
         "args": vars(args),

@@ -113,7 +113,9 @@ def make_vec_env(config, episodes: int, normalize: dict[str, Any], eval_seed: in
     venv = VecMonitor(HuntingVecEnv(config, num_episodes=episodes))
     if eval_seed is not None:
         venv = FixedSeedReset(venv, eval_seed)
-        return VecNormalize(venv, training=False, norm_obs=normalize.get("norm_obs", True), norm_reward=False)
+        return VecNormalize(
+            venv, training=False, norm_obs=normalize.get("norm_obs", True), norm_reward=False
+        )
     return VecNormalize(venv, **normalize)
 
 
@@ -176,8 +178,12 @@ def train(args: Args) -> Path:
     ]
     start, start_steps = time.perf_counter(), model.num_timesteps
     remaining = max(total - model.num_timesteps, 0)
-    model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=args.progress_bar,
-                reset_num_timesteps=resumed is None)
+    model.learn(
+        total_timesteps=remaining,
+        callback=callbacks,
+        progress_bar=args.progress_bar,
+        reset_num_timesteps=resumed is None,
+    )
     seconds = time.perf_counter() - start
 
     save_with(model.save, out / "model.zip")
@@ -193,8 +199,10 @@ def train(args: Args) -> Path:
         f"torch {torch.__version__}, stable-baselines3 {sb3.__version__}, threads {args.threads}",
     }
     write_text(out / "run.json", json.dumps(record, indent=2, default=str))
-    print(f"trained {model.num_timesteps - start_steps} agent-steps in {seconds:.0f} s "
-          f"({record['agent_steps_per_s']:,.0f}/s); wrote {out}")
+    print(
+        f"trained {model.num_timesteps - start_steps} agent-steps in {seconds:.0f} s "
+        f"({record['agent_steps_per_s']:,.0f}/s); wrote {out}"
+    )
     return out
 
 
