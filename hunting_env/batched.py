@@ -103,6 +103,7 @@ class BatchedHunting:
         self.state: HuntingState | None = None
         self._meas: Measurement | None = None
         self._obs: np.ndarray | None = None
+        self._formation_error: np.ndarray | None = None  # (B, n), reward.formation_error
 
     # --- seeding and reset ---------------------------------------------------------------------
     def seed(self, seed: int | Sequence[int | None] | None = None) -> None:
@@ -156,6 +157,7 @@ class BatchedHunting:
                     *(_replace_rows(old, new, indices) for old, new in zip(self.state, fresh))
                 )
         self._meas = measure(self.state, self.cfg)
+        self._formation_error = formation_error(self._meas, self.cfg)
         self._obs = observe(
             self._meas, self.state.pursuers[..., 3], self.cfg, (self.obs_low, self.obs_high)
         )
@@ -190,6 +192,7 @@ class BatchedHunting:
             obs = observe(
                 self._meas, self.state.pursuers[..., 3], cfg, (self.obs_low, self.obs_high)
             )
+            self._formation_error = formation_error(self._meas, cfg)
         self._obs = obs
         truncated = (self.state.step >= cfg.max_cycles) & ~captured
         infos = self.infos()
@@ -204,21 +207,24 @@ class BatchedHunting:
 
     def _step_compiled(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = self.state
-        bodies, controls, turn, steps, hold, rel, err, obs, rewards, captured = kernels.step_kernel(
-            s.bodies,
-            s.slots,
-            s.prey_mode,
-            s.prey_random_turn,
-            s.noise_key,
-            s.step,
-            s.hold_steps,
-            np.ascontiguousarray(actions, dtype=np.float64),
-            self._params,
+        bodies, controls, turn, steps, hold, rel, err, obs, rewards, captured, error = (
+            kernels.step_kernel(
+                s.bodies,
+                s.slots,
+                s.prey_mode,
+                s.prey_random_turn,
+                s.noise_key,
+                s.step,
+                s.hold_steps,
+                np.ascontiguousarray(actions, dtype=np.float64),
+                self._params,
+            )
         )
         self.state = s._replace(
             bodies=bodies, controls=controls, prey_random_turn=turn, step=steps, hold_steps=hold
         )
         self._meas = Measurement(Relative(*rel), err[0], err[1])
+        self._formation_error = error
         return obs, rewards, captured
 
     # --- reading the state ---------------------------------------------------------------------
@@ -235,7 +241,7 @@ class BatchedHunting:
         return {
             "distance_error": self._meas.err_r.copy(),
             "bearing_error": self._meas.err_beta.copy(),
-            "formation_error": formation_error(self._meas, self.cfg).mean(axis=-1),
+            "formation_error": self._formation_error.sum(axis=-1) / self.cfg.n_pursuers,
             "captured": captured,
             "is_success": captured.copy(),
             "time": self.state.step * self.cfg.dt,

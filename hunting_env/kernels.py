@@ -147,7 +147,8 @@ def integrate(x, y, theta, v, a, w, h, lo, hi):
 def step_kernel(bodies, slots, prey_mode, random_turn, noise_key, steps, hold_steps, actions, p):
     """One control period of every episode: returns new bodies, controls, random turn, steps and
     hold steps; relative kinematics ``(6, B, n)`` and errors ``(2, B, n)``; observations,
-    rewards and captures. ``p`` is :func:`kernel_params`."""
+    rewards, captures and each pursuer's formation error (``reward.formation_error``).
+    ``p`` is :func:`kernel_params`."""
     batch, bodies_n = bodies.shape[0], bodies.shape[1]
     n = bodies_n - 1
     substeps = int(p[P_SUBSTEPS])
@@ -161,6 +162,7 @@ def step_kernel(bodies, slots, prey_mode, random_turn, noise_key, steps, hold_st
     err = np.empty((2, batch, n))
     obs = np.empty((batch, n, OBS_DIM), dtype=np.float32)
     rewards = np.empty((batch, n))
+    shaping_error = np.empty((batch, n))
     captured = np.empty(batch, dtype=np.bool_)
     trig = np.empty((4, n))  # cos, sin of theta_i - beta_i; cos, sin of theta_i
     for b in range(batch):
@@ -301,6 +303,7 @@ def step_kernel(bodies, slots, prey_mode, random_turn, noise_key, steps, hold_st
         for i in range(n):
             e_r, e_b = err[0, b, i], err[1, b, i]
             shaping = min(abs(e_r) / p[P_R0], ERROR_CLIP) + abs(e_b) / _PI
+            shaping_error[b, i] = shaping
             precision = math.exp(-0.5 * (e_r / p[P_TOL_R]) ** 2 - 0.5 * (e_b / p[P_TOL_BETA]) ** 2)
             u0 = clip(actions[b, i, 0], -1.0, 1.0)
             u1 = clip(actions[b, i, 1], -1.0, 1.0)
@@ -315,7 +318,19 @@ def step_kernel(bodies, slots, prey_mode, random_turn, noise_key, steps, hold_st
         if p[P_TEAM] > 0.5:
             for i in range(n):
                 rewards[b, i] = mean / n
-    return new_bodies, controls, new_turn, new_steps, new_hold, rel, err, obs, rewards, captured
+    return (
+        new_bodies,
+        controls,
+        new_turn,
+        new_steps,
+        new_hold,
+        rel,
+        err,
+        obs,
+        rewards,
+        captured,
+        shaping_error,
+    )
 
 
 if not AVAILABLE:

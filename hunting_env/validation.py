@@ -58,6 +58,15 @@ def actions_by_agent(
     missing = [agent for agent in live_agents if agent not in actions]
     if missing:
         raise ValueError(f"no action for agent(s) {missing}; every live agent must act")
+    values = [actions[a] for a in possible_agents if a in actions]
+    if len(values) == len(possible_agents) and all(
+        type(v) is np.ndarray and v.dtype.kind in "fiu" and v.shape == ACTION_SHAPE for v in values
+    ):
+        # Fast path for what learners pass: numeric arrays of the right shape, one check for the
+        # team. A non-finite value falls through to the per-agent checks, which name the agent.
+        batch = np.array(values, dtype=np.float64)
+        if np.isfinite(batch).all():
+            return batch
     out = np.zeros((len(possible_agents), 2))
     for index, agent in enumerate(possible_agents):
         if agent in actions:

@@ -199,3 +199,14 @@ def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
     assert json.loads((folder / "run.json").read_text())["timesteps"] >= 20000 > first
     with pytest.raises(subprocess.CalledProcessError):
         run("training.train", "--timesteps", "6000", "--resume", "--seed", "5", *common)
+
+
+def test_shipped_policy_reproduces_its_recorded_actions():
+    from training import SHIPPED_POLICY
+
+    record = np.load(SHIPPED_POLICY / "recorded_actions.npz")
+    policy = LearnedPolicy(SHIPPED_POLICY)
+    assert policy.record["args"]["scenario"] == "mixed" and policy.record["timesteps"] >= 5_000_000
+    actions = policy(record["observations"])
+    assert actions.shape == record["actions"].shape == (8, 3, 2)
+    assert np.allclose(actions, record["actions"], atol=1e-5)

@@ -3,7 +3,7 @@
 # n_envs is the number of episodes stepped together; each has n_pursuers SB3 slots (one shared
 # policy acts for every pursuer). env_kwargs are HuntingConfig fields. Version 1.
 default: &default
-  n_timesteps: 2000000
+  n_timesteps: 5000000
   policy: MlpPolicy
   n_envs: 32
   normalize: {norm_obs: true, norm_reward: true, gamma: 0.99}
