@@ -29,6 +29,7 @@ def _save(fig, path: Path) -> Path:
 
 
 def trajectories(record: EpisodeRecord, title: str, path: Path) -> Path:
+    """Figs. 3 and 7: the prey's and the pursuers' paths in the plane."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 5))
     n = record.err_r.shape[1]
@@ -43,6 +44,7 @@ def trajectories(record: EpisodeRecord, title: str, path: Path) -> Path:
 
 
 def errors(record: EpisodeRecord, title: str, path: Path) -> Path:
+    """Figs. 4 and 8: distance and line-of-sight errors of each pursuer over time."""
     plt = _pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
     for i in range(record.err_r.shape[1]):
@@ -57,6 +59,7 @@ def errors(record: EpisodeRecord, title: str, path: Path) -> Path:
 
 
 def headings(record: EpisodeRecord, title: str, path: Path) -> Path:
+    """Fig. 5: the pursuers' headings against the prey's."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for i in range(record.err_r.shape[1]):
@@ -68,6 +71,7 @@ def headings(record: EpisodeRecord, title: str, path: Path) -> Path:
 
 
 def controls(record: EpisodeRecord, title: str, path: Path) -> Path:
+    """Fig. 6: each pursuer's effective acceleration and turn rate."""
     plt = _pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
     for i in range(record.err_r.shape[1]):

@@ -58,6 +58,7 @@ def first_hold_time(time: np.ndarray, inside: np.ndarray, hold: float) -> float 
 
 
 def run_case(case: str, law: str, args: Args) -> EpisodeRecord:
+    """Record case ``A`` or ``B`` with the ``individual`` or ``cooperative`` law."""
     make = HuntingConfig.paper_case_a if case == "A" else HuntingConfig.paper_case_b
     # No termination: the runs go on past capture, so the figures show the whole 60 s.
     cfg = make(dt=args.dt, max_cycles=round(args.duration / args.dt), capture_hold_time=1e6)
@@ -66,6 +67,7 @@ def run_case(case: str, law: str, args: Args) -> EpisodeRecord:
 
 
 def metrics(record: EpisodeRecord, args: Args) -> dict:
+    """Capture, settling and heading-convergence times, final and peak errors and controls."""
     inside = (np.abs(record.err_r) <= args.tol_r).all(1) & (
         np.abs(record.err_beta) <= args.tol_beta
     ).all(1)
@@ -89,6 +91,7 @@ def _fmt(value) -> str:
 
 
 def markdown_table(rows: list[dict], args: Args) -> str:
+    """The metrics of every run beside the paper's reports, as Markdown."""
     lines = [
         f"Capture: every |r_i - r0| <= {args.tol_r} m and |beta_i - phi_i| <= {args.tol_beta} rad, "
         f"held {args.hold} s. Headings converged: every |theta_i - theta_p| <= {args.heading_tol} "
@@ -113,6 +116,7 @@ def markdown_table(rows: list[dict], args: Args) -> str:
 
 
 def run(args: Args) -> dict:
+    """Run both cases with both laws; write the figures and the tables."""
     from baselines import paper_figures
 
     out = Path(args.out)
@@ -134,6 +138,7 @@ def run(args: Args) -> dict:
 
 
 def parse_args(argv: list[str] | None = None) -> Args:
+    """``Args`` from the command line, with the step and duration checked."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     defaults = Args()
     for name, value in asdict(defaults).items():

@@ -25,6 +25,7 @@ LAWS = {"individual": IndividualLyapunovPolicy, "cooperative": CooperativeLyapun
 
 
 def sweep(episodes: int, seed: int, team_sizes=TEAM_SIZES, prey_modes=PREY_MODES) -> list[dict]:
+    """One summary row per team size, prey behaviour and law."""
     rows = []
     for n in team_sizes:
         for mode in prey_modes:
@@ -40,6 +41,7 @@ def _fmt(value, spec=".1f") -> str:
 
 
 def markdown_table(rows: list[dict]) -> str:
+    """The sweep's rows as Markdown."""
     lines = [
         "| n | prey | law | episodes | success | capture time mean / median (s) "
         "| final mean abs e_r (m) | final mean abs e_beta (rad) |",
@@ -55,6 +57,7 @@ def markdown_table(rows: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> list[dict]:
+    """Command line: run the sweep and write ``sweep.md`` and ``sweep.json``."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", default="runs/paper", help="folder for sweep.md and sweep.json")
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per row")

@@ -4,6 +4,7 @@
     hunting-env render --policy cooperative --scenario reactive --out runs/render/reactive.gif
     hunting-env render --checkpoint runs/train/mixed/ppo_s0 --scenario reactive_noisy
     hunting-env reproduce | train | evaluate | bench  [their own options; --help for each]
+    hunting-env train --backend rllib --scenario reactive --iterations 20   (RLlib's environment)
 
 Output goes under ``runs/``: ``runs/demo/``, ``runs/paper/``,
 ``runs/train/<scenario>/<algo>_s<seed>/``,
@@ -22,7 +23,7 @@ from pathlib import Path
 
 FORWARDED = {
     "reproduce": ("baselines.reproduce_paper", "the paper's figures 3-8, V(t) and metrics table"),
-    "train": ("training.train", "train PPO or SAC pursuers on a scenario"),
+    "train": ("training.train", "train pursuers (--backend sb3: PPO/SAC; --backend rllib: RLlib)"),
     "evaluate": ("training.evaluate", "evaluate policies on the scenario suite"),
     "bench": ("benchmarks.throughput", "throughput against the anchors"),
 }
@@ -41,6 +42,7 @@ def _policy(name: str | None, checkpoint: str | None, config):
 
 
 def render_command(args: argparse.Namespace) -> list[Path]:
+    """Render one episode of a policy or checkpoint on a scenario to a GIF or MP4 file."""
     from hunting_env.config import HuntingConfig
     from hunting_env.video import episode_frames, write_video
 
@@ -103,6 +105,7 @@ def _progress(frames, total: int, label: str):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The top-level parser with one subcommand per job."""
     parser = argparse.ArgumentParser(prog="hunting-env", description=__doc__.split("\n")[0])
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -136,12 +139,26 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run ``hunting-env`` with ``argv``; returns the exit status (2 for a user mistake)."""
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] in FORWARDED:
         import importlib
 
-        module = importlib.import_module(FORWARDED[argv[0]][0])
-        result = module.main(argv[1:])
+        name, rest = FORWARDED[argv[0]][0], argv[1:]
+        if argv[0] == "train" and "--backend" in rest:
+            # train --backend sb3 (the default) or rllib (training/rllib_train.py)
+            at = rest.index("--backend")
+            backend = rest[at + 1] if at + 1 < len(rest) else ""
+            if backend not in ("sb3", "rllib"):
+                print(
+                    f"hunting-env train: error: --backend {backend!r}; allowed: sb3, rllib",
+                    file=sys.stderr,
+                )
+                return 2
+            rest = rest[:at] + rest[at + 2 :]
+            name = "training.rllib_train" if backend == "rllib" else name
+        module = importlib.import_module(name)
+        result = module.main(rest)
         return 0 if result is None or isinstance(result, (dict, list)) else int(result)
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -109,9 +109,11 @@ class CentralizedHuntingEnv(_HuntingGymBase):
         self.action_space = spaces.Box(-1.0, 1.0, (2 * n,), dtype=np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode; ``seed`` as ``parallel_env().reset(seed=...)``."""
         return self._reset_sim(seed, options).reshape(-1), self._info()
 
     def step(self, action: Any):
+        """Step every pursuer with its two entries of ``action``."""
         n = self.config.n_pursuers
         actions = batch_actions(action, (n, 2), who="action")
         out = self._step_sim(actions)
@@ -174,10 +176,12 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
         self._last_obs: np.ndarray | None = None
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode; returns the learner's observation."""
         self._last_obs = self._reset_sim(seed, options)
         return self._last_obs[self.learner].copy(), self._info()
 
     def step(self, action: Any):
+        """Step the learner with ``action`` and the teammates with their policy."""
         if self._last_obs is None:
             raise RuntimeError("step() called before reset()")
         n = self.config.n_pursuers

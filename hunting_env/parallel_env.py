@@ -149,6 +149,7 @@ class HuntingParallelEnv(ParallelEnv):
     def reset(
         self, seed: int | None = None, options: dict | None = None
     ) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
+        """Start an episode; ``seed`` seeds it (the same seed, the same episode)."""
         if options:
             unknown = sorted(set(options) - set(RESET_OPTIONS))
             if unknown:
@@ -165,6 +166,7 @@ class HuntingParallelEnv(ParallelEnv):
         return self._per_agent(obs), self._infos(self.sim.infos())
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+        """Step every live pursuer with its action; all agents end together."""
         batch = actions_by_agent(actions, self.agents, self.possible_agents)
         out = self.sim.step(batch[None])
         terminated, truncated = bool(out.terminated[0]), bool(out.truncated[0])
@@ -188,6 +190,7 @@ class HuntingParallelEnv(ParallelEnv):
         return self.sim.global_state()[0]
 
     def render(self) -> np.ndarray | None:
+        """An ``rgb_array`` frame, or draw the ``human`` window and return ``None``."""
         if self.render_mode is None:
             warnings.warn(
                 "render() called without a render_mode; pass render_mode='rgb_array'", stacklevel=2
@@ -196,6 +199,7 @@ class HuntingParallelEnv(ParallelEnv):
         return self._view.draw(self.sim)
 
     def close(self) -> None:
+        """Close the renderer, if one was opened."""
         self._view.close()
 
     def _per_agent(self, obs: np.ndarray) -> dict[str, np.ndarray]:

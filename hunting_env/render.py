@@ -123,6 +123,7 @@ class Renderer:
         )
 
     def close(self) -> None:
+        """Close the window (``human``) and pygame."""
         if self.render_mode == "human":
             self.pygame.display.quit()
         self.pygame.quit()
@@ -156,6 +157,7 @@ class EpisodeView:
         self.trails.append(sim.state.bodies[0, :, :2].copy())
 
     def draw(self, sim) -> np.ndarray | None:
+        """Draw slot 0's current state with its trail."""
         if sim.state is None:
             raise RuntimeError("render() called before reset()")
         if self.renderer is None:
@@ -171,6 +173,7 @@ class EpisodeView:
         )
 
     def close(self) -> None:
+        """Close the renderer, if one was made."""
         if self.renderer is not None:
             self.renderer.close()
             self.renderer = None

@@ -68,12 +68,14 @@ class HuntingVecEnv(VecEnv):
 
     # --- the VecEnv contract -------------------------------------------------------------------
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
+        """Seeds for the next ``reset()``: episode ``b`` gets ``seed + b``."""
         if seed is None:
             seed = int(np.random.randint(0, np.iinfo(np.uint32).max, dtype=np.uint32))
         self._seeds = [int(seed) + slot // self.n for slot in range(self.num_envs)]
         return self._seeds
 
     def reset(self) -> np.ndarray:
+        """Start every episode (seeded if ``seed()`` was called); observations ``(E n, 12)``."""
         if any(s is not None for s in self._seeds):
             self.sim.seed([self._seeds[b * self.n] for b in range(self.num_episodes)])
         self._reset_seeds()
@@ -86,9 +88,11 @@ class HuntingVecEnv(VecEnv):
         return obs.reshape(self.num_envs, -1)
 
     def step_async(self, actions: np.ndarray) -> None:
+        """Take actions ``(E n, 2)`` for ``step_wait()``; invalid ones raise ``ValueError``."""
         self._actions = batch_actions(actions, (self.num_episodes, self.n, 2))
 
     def step_wait(self):
+        """Step every episode; auto-reset those that end (SB3's contract)."""
         if self._actions is None:
             raise RuntimeError("step_wait() called without step_async()")
         if self.sim.state is None:
@@ -117,6 +121,7 @@ class HuntingVecEnv(VecEnv):
         return obs, rewards, dones, infos
 
     def close(self) -> None:
+        """Close the renderers."""
         for view in self._views:
             view.close()
 
@@ -162,6 +167,7 @@ class HuntingVecEnv(VecEnv):
         return [result for _ in self._indices(indices)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        """No slot is wrapped in a Gymnasium wrapper."""
         return [False for _ in self._indices(indices)]
 
     def _indices(self, indices: VecEnvIndices) -> list[int]:

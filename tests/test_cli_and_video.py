@@ -147,3 +147,8 @@ def test_write_video_leaves_no_partial_file(tmp_path):
     frames = [np.zeros((32, 32, 3), dtype=np.uint8)] * 3
     assert write_video(frames, tmp_path / "x.gif", fps=5) == 3
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.gif"]
+
+
+def test_train_backend_choice_is_checked():
+    result = cli("train", "--backend", "jax", check=False)
+    assert result.returncode == 2 and "--backend 'jax'; allowed: sb3, rllib" in result.stderr

@@ -54,3 +54,48 @@ def test_user_mistake_is_one_line():
     )
     assert result.returncode == 2 and "unknown scenario" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_cli_routes_train_to_rllib(tmp_path):
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hunting_env.cli",
+            "train",
+            "--backend",
+            "rllib",
+            "--iterations",
+            "1",
+            "--batch-size",
+            "300",
+            "--epochs",
+            "1",
+            "--max-cycles",
+            "30",
+            "--eval-episodes",
+            "1",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert (
+        json.loads((tmp_path / "rllib_summary.json").read_text())["history"][0]["env_steps"] >= 300
+    )
+
+
+def test_older_pettingzoo_without_a_registry_still_imports():
+    import pettingzoo
+
+    import hunting_env
+
+    assert pettingzoo.__version__ == "1.24.3"
+    assert not hasattr(pettingzoo, "register")
+    assert hunting_env.register_pettingzoo() is False
+    env = hunting_env.parallel_env()
+    env.reset(seed=0)
+    assert len(env.agents) == 3

@@ -140,19 +140,27 @@ def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
 
 
 def evaluate(policies: dict[str, list], scenarios: list[str], episodes: int) -> list[dict]:
+    """One summary row per scenario and policy, every policy on the same seeded episodes."""
     rows = []
-    for scenario in scenarios:
+    jobs = [(s, name) for s in scenarios for name in policies if not name.endswith("@runs")]
+    for scenario, name in _progress(jobs):
         cfg = HuntingConfig.from_scenario(scenario)
         count = 1 if scenario in DETERMINISTIC else episodes
-        for name, factories in policies.items():
-            if name.endswith("@runs"):
-                continue
-            runs = [play(cfg, make(cfg), count) for make in factories]
-            rows.append(summarise(name, scenario, runs))
+        runs = [play(cfg, make(cfg), count) for make in policies[name]]
+        rows.append(summarise(name, scenario, runs))
     return rows
 
 
+def _progress(items: list):
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return items
+    return tqdm(items, desc="evaluating", unit="run", leave=False, disable=None)
+
+
 def markdown(rows: list[dict], episodes: int) -> str:
+    """The evaluation rows as a Markdown table."""
     lines = [
         f"Seeded episodes from {EVAL_SEED} ({episodes} per scenario; the paper cases once). "
         "Success: capture within the time limit, with a 95% interval.",
@@ -172,6 +180,7 @@ def markdown(rows: list[dict], episodes: int) -> str:
 
 
 def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
+    """Success rates with intervals, and learning curves of the learned policies' runs."""
     try:
         import matplotlib
 
@@ -227,6 +236,7 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Command line: evaluate and write the tables and plots; 2 on a user mistake."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--policy", action="append", default=[], help="a scripted policy by name")
     parser.add_argument("--learned", action="append", default=[], help="NAME=GLOB of training runs")

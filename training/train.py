@@ -75,10 +75,12 @@ class FixedSeedReset(VecEnvWrapper):
         self.fixed_seed = seed
 
     def reset(self):
+        """Reseed, then reset."""
         self.venv.seed(self.fixed_seed)
         return self.venv.reset()
 
     def step_wait(self):
+        """Pass the step through."""
         return self.venv.step_wait()
 
 
@@ -120,10 +122,12 @@ def make_vec_env(config, episodes: int, normalize: dict[str, Any], eval_seed: in
 
 
 def run_dir(args: Args) -> Path:
+    """``<out>/<scenario>/<algo>_s<seed>``: where a run writes."""
     return Path(args.out) / args.scenario / f"{args.algo}_s{args.seed}"
 
 
 def train(args: Args) -> Path:
+    """Train (or resume) one run and write its folder; returns the folder."""
     params = load_hyperparams(args.algo, args.scenario, args.hyperparams or None)
     run, algo_kwargs = split(params)
     config = HuntingConfig.from_scenario(args.scenario, **run["env_kwargs"])
@@ -207,6 +211,7 @@ def train(args: Args) -> Path:
 
 
 def parse_args(argv: list[str] | None = None) -> Args:
+    """``Args`` from the command line, checked."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     for field in dataclasses.fields(Args):
         flag = f"--{field.name.replace('_', '-')}"
@@ -226,6 +231,7 @@ def parse_args(argv: list[str] | None = None) -> Args:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Command line: train; 2 on a user mistake (unknown scenario, bad hyperparameters)."""
     args = parse_args(argv)
     try:
         train(args)
