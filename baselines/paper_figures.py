@@ -43,19 +43,34 @@ def trajectories(record: EpisodeRecord, title: str, path: Path) -> Path:
     return _save(fig, path)
 
 
-def errors(record: EpisodeRecord, title: str, path: Path) -> Path:
-    """Figs. 4 and 8: distance and line-of-sight errors of each pursuer over time."""
+def _two_panels(
+    time: np.ndarray,
+    top_series: np.ndarray,
+    bottom_series: np.ndarray,
+    labels: tuple[str, str],
+    title: str,
+    path: Path,
+    zero_line: bool,
+) -> Path:
+    """Two stacked panels sharing the time axis, one line per pursuer in each."""
     plt = _pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
-    for i in range(record.err_r.shape[1]):
-        top.plot(record.time, record.err_r[:, i], label=f"pursuer {i + 1}")
-        bottom.plot(record.time, record.err_beta[:, i])
-    top.set(ylabel="(a) r - r0 (m)", title=title)
-    bottom.set(ylabel="(b) beta - phi (rad)", xlabel="t (s)")
+    for i in range(top_series.shape[1]):
+        top.plot(time, top_series[:, i], label=f"pursuer {i + 1}")
+        bottom.plot(time, bottom_series[:, i])
+    top.set(ylabel=labels[0], title=title)
+    bottom.set(ylabel=labels[1], xlabel="t (s)")
     top.legend(fontsize=8)
-    for ax in (top, bottom):
-        ax.axhline(0.0, color="grey", lw=0.5)
+    if zero_line:
+        for ax in (top, bottom):
+            ax.axhline(0.0, color="grey", lw=0.5)
     return _save(fig, path)
+
+
+def errors(record: EpisodeRecord, title: str, path: Path) -> Path:
+    """Figs. 4 and 8: distance and line-of-sight errors of each pursuer over time."""
+    labels = ("(a) r - r0 (m)", "(b) beta - phi (rad)")
+    return _two_panels(record.time, record.err_r, record.err_beta, labels, title, path, True)
 
 
 def headings(record: EpisodeRecord, title: str, path: Path) -> Path:
@@ -72,15 +87,8 @@ def headings(record: EpisodeRecord, title: str, path: Path) -> Path:
 
 def controls(record: EpisodeRecord, title: str, path: Path) -> Path:
     """Fig. 6: each pursuer's effective acceleration and turn rate."""
-    plt = _pyplot()
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
-    for i in range(record.err_r.shape[1]):
-        top.plot(record.time, record.accel[:, i], label=f"pursuer {i + 1}")
-        bottom.plot(record.time, record.omega[:, i])
-    top.set(ylabel="(a) a (m/s²)", title=title)
-    bottom.set(ylabel="(b) omega (rad/s)", xlabel="t (s)")
-    top.legend(fontsize=8)
-    return _save(fig, path)
+    labels = ("(a) a (m/s²)", "(b) omega (rad/s)")
+    return _two_panels(record.time, record.accel, record.omega, labels, title, path, False)
 
 
 def lyapunov(record: EpisodeRecord, gains: LyapunovGains, title: str, path: Path) -> Path:
