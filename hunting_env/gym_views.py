@@ -37,6 +37,7 @@ class _HuntingGymBase(gym.Env):
         config: HuntingConfig | None = None,
         scenario: str | None = None,
         render_mode: str | None = None,
+        backend: str = "auto",
         **overrides: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -47,7 +48,7 @@ class _HuntingGymBase(gym.Env):
         self.config = make_config(config, scenario, overrides)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
-        self.sim = BatchedHunting(self.config, num_envs=1)
+        self.sim = BatchedHunting(self.config, num_envs=1, backend=backend)
         self._view = EpisodeView(self.config, render_mode)
 
     def _reset_sim(self, seed: int | None, options: dict | None) -> np.ndarray:

@@ -89,9 +89,10 @@ class HuntingParallelEnv(ParallelEnv):
 
     ## Arguments
 
-    ``parallel_env(config=None, scenario=None, render_mode=None, render_size=600, **overrides)``:
-    a ``HuntingConfig`` or a scenario name (``HuntingConfig.from_scenario``), the frame size in
-    pixels, and any config field as a keyword, e.g. ``parallel_env(n_pursuers=6,
+    ``parallel_env(config=None, scenario=None, render_mode=None, render_size=600, backend="auto",
+    **overrides)``: a ``HuntingConfig`` or a scenario name (``HuntingConfig.from_scenario``), the
+    frame size in pixels, the simulator path (``numpy``, ``numba`` or ``auto``: numba when it is
+    installed), and any config field as a keyword, e.g. ``parallel_env(n_pursuers=6,
     prey_mode="straight")``.
 
     ## Version History
@@ -112,6 +113,7 @@ class HuntingParallelEnv(ParallelEnv):
         scenario: str | None = None,
         render_mode: str | None = None,
         render_size: int = 600,
+        backend: str = "auto",
         **overrides: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -124,7 +126,7 @@ class HuntingParallelEnv(ParallelEnv):
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
         self.possible_agents = [f"pursuer_{i}" for i in range(self.config.n_pursuers)]
         self.agents: list[str] = []
-        self.sim = BatchedHunting(self.config, num_envs=1)
+        self.sim = BatchedHunting(self.config, num_envs=1, backend=backend)
         low, high = self.sim.obs_low, self.sim.obs_high
         self._observation_space = spaces.Box(low, high, dtype=np.float32)
         self._action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)

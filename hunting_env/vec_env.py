@@ -39,6 +39,7 @@ class HuntingVecEnv(VecEnv):
         num_episodes: episodes stepped together.
         scenario: a name from ``HuntingConfig.from_scenario`` instead of ``config``.
         render_mode: ``"rgb_array"`` for :meth:`get_images`, or ``None``.
+        backend: the simulator path (``BatchedHunting``'s ``backend``).
         **overrides: ``HuntingConfig`` fields.
     """
 
@@ -48,6 +49,7 @@ class HuntingVecEnv(VecEnv):
         num_episodes: int = 1,
         scenario: str | None = None,
         render_mode: str | None = None,
+        backend: str = "auto",
         **overrides: Any,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
@@ -56,7 +58,9 @@ class HuntingVecEnv(VecEnv):
             )
         self.config = make_config(config, scenario, overrides)
         self.render_mode = render_mode
-        self.sim = BatchedHunting(self.config, num_envs=num_episodes, autoreset=True)
+        self.sim = BatchedHunting(
+            self.config, num_envs=num_episodes, autoreset=True, backend=backend
+        )
         self.num_episodes = self.sim.num_envs
         self.n = self.config.n_pursuers
         observation_space = spaces.Box(self.sim.obs_low, self.sim.obs_high, dtype=np.float32)

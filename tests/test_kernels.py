@@ -65,3 +65,14 @@ def test_backend_choice():
     assert BatchedHunting(HuntingConfig()).backend == "numba"
     with pytest.raises(ValueError, match="backend='cuda'"):
         BatchedHunting(HuntingConfig(), backend="cuda")
+
+
+def test_every_entry_point_takes_the_backend():
+    import hunting_env
+    from hunting_env.vec_env import HuntingVecEnv
+
+    assert hunting_env.parallel_env(backend="numpy").sim.backend == "numpy"
+    assert hunting_env.CentralizedHuntingEnv(backend="numpy").sim.backend == "numpy"
+    assert HuntingVecEnv(num_episodes=2, backend="numba").sim.backend == "numba"
+    with pytest.raises(ValueError, match="backend='gpu'"):
+        hunting_env.parallel_env(backend="gpu")
