@@ -174,7 +174,7 @@ class HuntingParallelEnv(ParallelEnv):
         terminated, truncated = bool(out.terminated[0]), bool(out.truncated[0])
         agents = self.agents
         observations = self._per_agent(out.obs[0])
-        rewards = {agent: float(out.rewards[0, i]) for i, agent in enumerate(agents)}
+        rewards = dict(zip(agents, out.rewards[0].tolist()))
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)
         infos = self._infos(out.infos)
@@ -209,11 +209,9 @@ class HuntingParallelEnv(ParallelEnv):
 
     def _infos(self, info: dict[str, np.ndarray]) -> dict[str, dict[str, Any]]:
         shared = {key: info[key][0].item() for key in INFO_KEYS if info[key].ndim == 1}
+        distances = info["distance_error"][0].tolist()
+        bearings = info["bearing_error"][0].tolist()
         return {
-            agent: {
-                "distance_error": float(info["distance_error"][0, i]),
-                "bearing_error": float(info["bearing_error"][0, i]),
-                **shared,
-            }
-            for i, agent in enumerate(self.possible_agents)
+            agent: {"distance_error": d, "bearing_error": b, **shared}
+            for agent, d, b in zip(self.possible_agents, distances, bearings)
         }
