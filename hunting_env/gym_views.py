@@ -61,8 +61,8 @@ class _HuntingGymBase(gym.Env):
         self._view.record(self.sim, restart=True)
         return obs
 
-    def _info(self) -> dict[str, Any]:
-        info = self.sim.infos()
+    def _info(self, info: dict[str, np.ndarray] | None = None) -> dict[str, Any]:
+        info = self.sim.infos() if info is None else info
         return {
             key: info[key][0].copy() if info[key].ndim > 1 else info[key][0].item()
             for key in INFO_KEYS
@@ -123,7 +123,7 @@ class CentralizedHuntingEnv(_HuntingGymBase):
             float(out.rewards[0].mean()),
             bool(out.terminated[0]),
             bool(out.truncated[0]),
-            self._info(),
+            self._info(out.infos),
         )
 
 
@@ -201,7 +201,7 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
             float(out.rewards[0, self.learner]),
             bool(out.terminated[0]),
             bool(out.truncated[0]),
-            self._info(),
+            self._info(out.infos),
         )
 
 

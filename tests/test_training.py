@@ -19,22 +19,28 @@ def run(*args, check=True):
     )
 
 
+TINY_RUN = (
+    "training.train",
+    "--algo",
+    "ppo",
+    "--scenario",
+    "reactive",
+    "--seed",
+    "3",
+    "--timesteps",
+    "4000",
+    "--eval-episodes",
+    "2",
+    "--out",
+)
+"""A few thousand PPO steps; the output folder follows."""
+
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
     result = run(
-        "training.train",
-        "--algo",
-        "ppo",
-        "--scenario",
-        "reactive",
-        "--seed",
-        "3",
-        "--timesteps",
-        "4000",
-        "--eval-episodes",
-        "2",
-        "--out",
+        *TINY_RUN,
         str(out),
         "--no-progress-bar",
     )
@@ -67,18 +73,7 @@ def test_reloaded_run_acts_like_the_saved_model(tiny_run):
 
 def test_same_seed_same_run(tiny_run, tmp_path):
     run(
-        "training.train",
-        "--algo",
-        "ppo",
-        "--scenario",
-        "reactive",
-        "--seed",
-        "3",
-        "--timesteps",
-        "4000",
-        "--eval-episodes",
-        "2",
-        "--out",
+        *TINY_RUN,
         str(tmp_path),
         "--no-progress-bar",
     )

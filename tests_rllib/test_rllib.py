@@ -9,34 +9,36 @@ import gymnasium
 import numpy as np
 
 
+def run(*args, timeout=600):
+    return subprocess.run(
+        [sys.executable, "-m", *args], capture_output=True, text=True, timeout=timeout
+    )
+
+
+def tiny(batch, cycles, episodes, out):
+    """Options of one short RLlib iteration writing to ``out``."""
+    return (
+        "--iterations",
+        "1",
+        "--batch-size",
+        str(batch),
+        "--epochs",
+        "1",
+        "--max-cycles",
+        str(cycles),
+        "--eval-episodes",
+        str(episodes),
+        "--out",
+        str(out),
+    )
+
+
 def test_gymnasium_is_the_version_rllib_pins():
     assert gymnasium.__version__ == "1.2.2"
 
 
 def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "training.rllib_train",
-            "--iterations",
-            "1",
-            "--batch-size",
-            "600",
-            "--epochs",
-            "1",
-            "--max-cycles",
-            "60",
-            "--eval-episodes",
-            "2",
-            "--compare",
-            "--out",
-            str(tmp_path),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    result = run("training.rllib_train", *tiny(600, 60, 2, tmp_path), "--compare")
     assert result.returncode == 0, result.stderr[-3000:]
     summary = json.loads((tmp_path / "rllib_summary.json").read_text())
     assert summary["history"][0]["env_steps"] >= 600
@@ -47,45 +49,16 @@ def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
 
 
 def test_user_mistake_is_one_line():
-    result = subprocess.run(
-        [sys.executable, "-m", "training.rllib_train", "--scenario", "nowhere"],
-        capture_output=True,
-        text=True,
-    )
+    result = run("training.rllib_train", "--scenario", "nowhere")
     assert result.returncode == 2 and "unknown scenario" in result.stderr
     assert "Traceback" not in result.stderr
 
 
 def test_cli_routes_train_to_rllib(tmp_path):
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hunting_env.cli",
-            "train",
-            "--backend",
-            "rllib",
-            "--iterations",
-            "1",
-            "--batch-size",
-            "300",
-            "--epochs",
-            "1",
-            "--max-cycles",
-            "30",
-            "--eval-episodes",
-            "1",
-            "--out",
-            str(tmp_path),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    result = run("hunting_env.cli", "train", "--backend", "rllib", *tiny(300, 30, 1, tmp_path))
     assert result.returncode == 0, result.stderr[-3000:]
-    assert (
-        json.loads((tmp_path / "rllib_summary.json").read_text())["history"][0]["env_steps"] >= 300
-    )
+    summary = json.loads((tmp_path / "rllib_summary.json").read_text())
+    assert summary["history"][0]["env_steps"] >= 300
 
 
 def test_older_pettingzoo_without_a_registry_still_imports():
