@@ -20,6 +20,7 @@ from hunting_env.observation import (
     HEADING_SIN,
     INV_TEAM_SIZE,
     OBS_DIM,
+    OBS_DIM_V1,
     RANGE_RATE,
     SPEED,
     TANGENTIAL_RATE,
@@ -47,10 +48,14 @@ class Decoded(NamedTuple):
 
 
 def check_observations(obs: np.ndarray) -> np.ndarray:
-    """``obs`` as float64 ``(..., OBS_DIM)``; raises ``ValueError`` for other shapes or NaN."""
+    """``obs`` as float64 ``(..., d)`` with ``d`` the size of observation version 0 or 1;
+    raises ``ValueError`` for other shapes or NaN. Version 1 starts with version 0's fields,
+    which are all a scripted law reads."""
     obs = np.asarray(obs, dtype=np.float64)
-    if obs.shape[-1:] != (OBS_DIM,):
-        raise ValueError(f"observations have shape {obs.shape}; allowed: (..., {OBS_DIM})")
+    if obs.shape[-1:] not in ((OBS_DIM,), (OBS_DIM_V1,)):
+        raise ValueError(
+            f"observations have shape {obs.shape}; allowed: (..., {OBS_DIM}) or (..., {OBS_DIM_V1})"
+        )
     if not np.isfinite(obs).all():
         raise ValueError("observations contain NaN or inf; allowed: finite numbers")
     return obs

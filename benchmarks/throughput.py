@@ -118,16 +118,23 @@ def vec_env_rate(episodes: int, budget: int, rounds: int) -> dict:
     }
 
 
-def ppo_env_share(timesteps: int) -> dict:
-    """Fraction of PPO's wall-clock spent inside the environment (training/hyperparams/ppo.yml
-    settings, ``timesteps`` agent-steps, one torch thread)."""
+def ppo_env_share(timesteps: int, threads: int = 1) -> dict:
+    """PPO with the recipe of ``training/hyperparams/ppo.yml`` (its mixture of team sizes and
+    tasks, its normalisation and settings) for ``timesteps`` agent-steps with ``threads`` torch
+    threads: agent-steps/s end to end, and the fraction of the time spent in the environment."""
     try:
         import torch
         from stable_baselines3 import PPO
         from stable_baselines3.common.vec_env import VecEnvWrapper, VecNormalize
 
         from hunting_env.vec_env import HuntingVecEnv
-        from training.hyperparams import load_hyperparams, policy_kwargs, split
+        from training.hyperparams import (
+            algo_kwargs_for_sb3,
+            load_hyperparams,
+            mixture_configs,
+            policy_kwargs,
+            split,
+        )
     except ImportError:
         return {"share": None}
 
@@ -146,16 +153,18 @@ def ppo_env_share(timesteps: int) -> dict:
             Timed.seconds += time.perf_counter() - start
             return out
 
-    torch.set_num_threads(1)
+    torch.set_num_threads(threads)
     run, algo_kwargs = split(load_hyperparams("ppo", "mixed"))
-    venv = VecNormalize(Timed(HuntingVecEnv(HuntingConfig.from_scenario("mixed"), run["n_envs"])))
+    base = HuntingConfig.from_scenario("mixed", **run["env_kwargs"])
+    configs = mixture_configs(base, run["mixture"])
+    venv = VecNormalize(Timed(HuntingVecEnv(configs, run["n_envs"])), **run["normalize"])
     model = PPO(
         "MlpPolicy",
         venv,
         seed=0,
         device="cpu",
         policy_kwargs=policy_kwargs(run["policy_kwargs"]),
-        **algo_kwargs,
+        **algo_kwargs_for_sb3(algo_kwargs),
     )
     start = time.perf_counter()
     model.learn(total_timesteps=timesteps)
@@ -164,7 +173,21 @@ def ppo_env_share(timesteps: int) -> dict:
         "share": Timed.seconds / total,
         "agent_steps_per_s": model.num_timesteps / total,
         "timesteps": int(model.num_timesteps),
+        "threads": threads,
     }
+
+
+def ppo_side_by_side(timesteps: int, runs: int = 2) -> dict:
+    """``runs`` PPO runs at once, one torch thread each, in processes of their own (as
+    ``training.train --seeds`` runs seeds): each run's rate and their sum."""
+    import multiprocessing
+
+    with multiprocessing.get_context("spawn").Pool(runs) as pool:
+        results = pool.starmap(ppo_env_share, [(timesteps, 1)] * runs)
+    if any(r["share"] is None for r in results):
+        return {"total": None}
+    rates = [r["agent_steps_per_s"] for r in results]
+    return {"per_run": rates, "total": sum(rates), "timesteps": results[0]["timesteps"]}
 
 
 def policy_rate(batch: int, n: int, budget: int, rounds: int) -> float:
@@ -206,7 +229,10 @@ def run(quick: bool) -> dict:
             results["batched_core_n4"].append(row)
     vec_sizes = (4, 16) if quick else (64, 1024)
     results["vec_env_n3"] = [vec_env_rate(e, budget, rounds) for e in vec_sizes]
-    results["ppo"] = ppo_env_share(12_288 if quick else 400_000)
+    ppo_steps = 1 if quick else 2_000_000  # quick: one rollout of the recipe
+    results["ppo"] = ppo_env_share(ppo_steps)
+    results["ppo_two_threads"] = ppo_env_share(ppo_steps, threads=2)
+    results["ppo_side_by_side"] = ppo_side_by_side(ppo_steps)
     results["cooperative_policy_actions_per_s_B4096_n4"] = policy_rate(
         256 if quick else 4096, 4, budget, rounds
     )
@@ -253,10 +279,23 @@ def markdown(results: dict) -> str:
     if ppo["share"] is not None:
         lines += [
             "",
-            f"PPO (ppo.yml, 1 torch thread), {ppo['timesteps']:,} agent-steps: "
+            f"PPO (the ppo.yml recipe, 1 torch thread), {ppo['timesteps']:,} agent-steps: "
             f"{ppo['agent_steps_per_s']:,.0f} agent-steps/s end to end; "
             f"{ppo['share']:.1%} of the time in the environment",
         ]
+        two = results["ppo_two_threads"]
+        lines.append(
+            f"PPO, 2 torch threads: {two['agent_steps_per_s']:,.0f} agent-steps/s "
+            f"({two['agent_steps_per_s'] / ppo['agent_steps_per_s']:.2f}x one thread)"
+        )
+        side = results["ppo_side_by_side"]
+        if side["total"] is not None:
+            lines.append(
+                f"PPO, two runs side by side (1 thread each, as `train --seeds`): "
+                f"{', '.join(f'{r:,.0f}' for r in side['per_run'])} agent-steps/s, "
+                f"{side['total']:,.0f} together ({side['total'] / ppo['agent_steps_per_s']:.2f}x "
+                "one run alone)"
+            )
     lines += [
         "",
         f"Cooperative Lyapunov policy, batched: "

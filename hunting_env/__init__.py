@@ -8,12 +8,19 @@ Gymnasium benchmark, with the Lyapunov cooperative controller of the source pape
 
 from hunting_env.batched import INFO_KEYS, BatchedHunting, BatchStep
 from hunting_env.config import PREY_MODES, SCENARIOS, HuntingConfig
-from hunting_env.envs import PETTINGZOO_ID, env, parallel_env, raw_env, register_pettingzoo
+from hunting_env.envs import (
+    PETTINGZOO_ID,
+    PETTINGZOO_ID_V1,
+    env,
+    parallel_env,
+    raw_env,
+    register_pettingzoo,
+)
 from hunting_env.gym_views import CentralizedHuntingEnv, SinglePursuerHuntingEnv, register_envs
-from hunting_env.observation import OBS_DIM, OBS_FIELDS
+from hunting_env.observation import OBS_DIM, OBS_DIM_V1, OBS_FIELDS, OBS_FIELDS_V1
 from hunting_env.parallel_env import HuntingParallelEnv
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 register_envs()
 register_pettingzoo()
@@ -21,8 +28,11 @@ register_pettingzoo()
 __all__ = [
     "INFO_KEYS",
     "PETTINGZOO_ID",
+    "PETTINGZOO_ID_V1",
     "OBS_DIM",
+    "OBS_DIM_V1",
     "OBS_FIELDS",
+    "OBS_FIELDS_V1",
     "PREY_MODES",
     "SCENARIOS",
     "BatchStep",

@@ -19,7 +19,8 @@ import numpy as np
 
 from hunting_env import kernels
 from hunting_env.config import HuntingConfig
-from hunting_env.observation import OBS_DIM, observation_bounds, observe
+from hunting_env.dynamics import THETA, V
+from hunting_env.observation import OBS_DIM, extend, observation_bounds, observe
 from hunting_env.relative import Relative
 from hunting_env.reward import formation_error, reward
 from hunting_env.sim import (
@@ -28,9 +29,11 @@ from hunting_env.sim import (
     draws_per_episode,
     initial_state,
     is_captured,
+    is_newly_captured,
     measure,
     transition,
 )
+from hunting_env.validation import check_seed
 
 BACKENDS = ("auto", "numpy", "numba")
 """``numpy``: the reference path; ``numba``: the compiled kernel (``kernels.py``, the ``fast``
@@ -44,17 +47,18 @@ class BatchStep(NamedTuple):
     """What one batched step returns; every array has the batch axis first."""
 
     obs: np.ndarray
-    """``(B, n, OBS_DIM)`` float32; for auto-reset slots, the new episode's first observation."""
+    """``(B, n, obs_dim(cfg))`` float32; for auto-reset slots, the new episode's first
+    observation."""
     rewards: np.ndarray
     """``(B, n)`` float64."""
     terminated: np.ndarray
-    """``(B,)`` bool: the prey was captured."""
+    """``(B,)`` bool: the prey was captured (never, with ``terminate_on_capture=False``)."""
     truncated: np.ndarray
-    """``(B,)`` bool: ``max_cycles`` steps passed without capture."""
+    """``(B,)`` bool: ``max_cycles`` steps passed (without capture, where capture ends it)."""
     infos: dict[str, np.ndarray]
     """:data:`INFO_KEYS` to ``(B, n)`` or ``(B,)`` arrays (of the new episode where auto-reset)."""
     final_obs: np.ndarray | None
-    """With auto-reset, ``(B, n, OBS_DIM)`` last observations of the episodes that ended."""
+    """With auto-reset, ``(B, n, obs_dim(cfg))`` last observations of the episodes that ended."""
     final_infos: dict[str, np.ndarray] | None
     """With auto-reset, the infos of the episodes that ended, at their last step."""
 
@@ -104,26 +108,26 @@ class BatchedHunting:
         self._meas: Measurement | None = None
         self._obs: np.ndarray | None = None
         self._formation_error: np.ndarray | None = None  # (B, n), reward.formation_error
+        # Step of each episode's first capture, -1 before it: what ``is_success`` reports when
+        # capture does not end the episode.
+        self._first_capture = np.full(self.num_envs, -1, dtype=np.int64)
 
     # --- seeding and reset ---------------------------------------------------------------------
     def seed(self, seed: int | Sequence[int | None] | None = None) -> None:
         """Seed every slot: an int ``s`` gives slot ``k`` the seed ``s + k``; a sequence gives one
         seed (or ``None`` for fresh entropy) per slot; ``None`` seeds all from fresh entropy."""
-        if seed is None or isinstance(seed, (int, np.integer)):
+        if seed is None or isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            first = check_seed(seed)
             seeds: list[int | None] = [
-                None if seed is None else int(seed) + k for k in range(self.num_envs)
+                None if first is None else first + k for k in range(self.num_envs)
             ]
-        else:
-            seeds = list(seed)
+        elif isinstance(seed, Sequence) and not isinstance(seed, str):
+            seeds = [check_seed(value) for value in seed]
             if len(seeds) != self.num_envs:
                 raise ValueError(f"got {len(seeds)} seeds for {self.num_envs} episodes")
-        for value in seeds:
-            if value is not None and (
-                isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0
-            ):
-                raise ValueError(
-                    f"seed={value!r} is invalid; allowed: a non-negative integer or None"
-                )
+        else:
+            check_seed(seed)  # raises, naming the value
+            seeds = []
         self._generators = [np.random.default_rng(value) for value in seeds]
 
     def reconfigure(self, cfg: HuntingConfig) -> None:
@@ -131,8 +135,11 @@ class BatchedHunting:
         if (
             cfg.n_pursuers != self.cfg.n_pursuers
             or cfg.obs_distance_clip != self.cfg.obs_distance_clip
+            or cfg.obs_version != self.cfg.obs_version
         ):
-            raise ValueError("reconfigure() cannot change n_pursuers or obs_distance_clip")
+            raise ValueError(
+                "reconfigure() cannot change n_pursuers, obs_distance_clip or obs_version"
+            )
         self.cfg = cfg
         self._params = kernels.kernel_params(cfg)
 
@@ -144,24 +151,45 @@ class BatchedHunting:
 
     def reset(self, indices: np.ndarray | None = None) -> np.ndarray:
         """Start new episodes in the slots ``indices`` (all when ``None``); returns the
-        observations ``(B, n, OBS_DIM)`` of every slot."""
+        observations ``(B, n, obs_dim(cfg))`` of every slot."""
         if indices is None or self.state is None:
             indices = np.arange(self.num_envs)
             fresh = self._draw_initial_state(indices)
             self.state = fresh
+            self._first_capture[:] = -1
         else:
-            indices = np.asarray(indices, dtype=np.int64)
+            indices = np.asarray(indices, dtype=np.int64).reshape(-1)
+            bad = indices[(indices < 0) | (indices >= self.num_envs)]
+            if bad.size:
+                raise ValueError(
+                    f"reset(indices=...) names slots {bad.tolist()}; "
+                    f"allowed: 0..{self.num_envs - 1}"
+                )
             if indices.size:
                 fresh = self._draw_initial_state(indices)
                 self.state = HuntingState(
                     *(_replace_rows(old, new, indices) for old, new in zip(self.state, fresh))
                 )
+                self._first_capture[indices] = -1
         self._meas = measure(self.state, self.cfg)
         self._formation_error = formation_error(self._meas, self.cfg)
-        self._obs = observe(
-            self._meas, self.state.pursuers[..., 3], self.cfg, (self.obs_low, self.obs_high)
+        obs = observe(
+            self._meas, self.state.pursuers[..., V], self.cfg, (self.obs_low, self.obs_high)
         )
+        self._obs = self._extend(obs)
         return self._obs
+
+    def _extend(self, obs: np.ndarray) -> np.ndarray:
+        """The configured observation version from the version-0 fields of the current state."""
+        state = self.state
+        return extend(
+            obs,
+            self._meas,
+            state.pursuers[..., V],
+            state.prey[:, THETA],
+            state.controls[:, -1, 1],
+            self.cfg,
+        )
 
     def _draw_initial_state(self, indices: np.ndarray) -> HuntingState:
         count = draws_per_episode(self.cfg)
@@ -177,33 +205,49 @@ class BatchedHunting:
     def step(self, actions: np.ndarray) -> BatchStep:
         """Advance every slot by one step with normalised actions ``(B, n, 2)``.
 
-        Out-of-range actions are clipped to ``[-1, 1]``; validating them (NaN, shape) is the
-        caller's job, since the API layers know the agents' names for the error message.
+        The capture bonus is paid on the step the hold time is first completed; with
+        ``terminate_on_capture=False`` the episode goes on and the bonus is not paid again
+        until the ring has been broken and formed anew.
+
+        Out-of-range actions are clipped to ``[-1, 1]``. A wrong shape raises ``ValueError``
+        here, on both backends; the finer checks (NaN, dtype) are the API layers' job, since
+        they know the agents' names for the message.
         """
         if self.state is None:
-            raise RuntimeError("step() called before reset()")
+            raise RuntimeError("step() called before reset(): call reset() first")
         cfg = self.cfg
+        actions = np.asarray(actions)
+        expected = (self.num_envs, cfg.n_pursuers, 2)
+        if actions.shape != expected:
+            raise ValueError(f"actions have shape {actions.shape}; allowed: {expected}")
         if self.backend == "numba":
             obs, rewards, captured = self._step_compiled(actions)
         else:
             self.state, self._meas = transition(self.state, actions, cfg)
             captured = is_captured(self.state, cfg)
-            rewards = reward(self._meas, actions, captured, cfg)
+            rewards = reward(self._meas, actions, is_newly_captured(self.state, cfg), cfg)
             obs = observe(
-                self._meas, self.state.pursuers[..., 3], cfg, (self.obs_low, self.obs_high)
+                self._meas, self.state.pursuers[..., V], cfg, (self.obs_low, self.obs_high)
             )
             self._formation_error = formation_error(self._meas, cfg)
-        self._obs = obs
-        truncated = (self.state.step >= cfg.max_cycles) & ~captured
+        obs = self._obs = self._extend(obs)
+        newly = captured & (self._first_capture < 0)
+        self._first_capture[newly] = self.state.step[newly]
+        if cfg.terminate_on_capture:
+            terminated = captured
+            truncated = (self.state.step >= cfg.max_cycles) & ~captured
+        else:
+            terminated = np.zeros_like(captured)
+            truncated = self.state.step >= cfg.max_cycles
         infos = self.infos()
         final_obs = final_infos = None
         if self.autoreset:
-            done = np.flatnonzero(captured | truncated)
+            done = np.flatnonzero(terminated | truncated)
             if done.size:
                 final_obs, final_infos = obs.copy(), infos
                 obs = self.reset(done)
                 infos = self.infos()
-        return BatchStep(obs, rewards, captured, truncated, infos, final_obs, final_infos)
+        return BatchStep(obs, rewards, terminated, truncated, infos, final_obs, final_infos)
 
     def _step_compiled(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = self.state
@@ -243,8 +287,9 @@ class BatchedHunting:
             "bearing_error": self._meas.err_beta.copy(),
             "formation_error": self._formation_error.sum(axis=-1) / self.cfg.n_pursuers,
             "captured": captured,
-            "is_success": captured.copy(),
-            "time": self.state.step * self.cfg.dt,
+            "is_success": self._first_capture >= 0,
+            # rounded to 1e-9 s, so that 254 steps of 0.1 s read 25.4, not 25.400000000000002
+            "time": np.round(self.state.step * self.cfg.dt, 9),
         }
 
     def observations(self) -> np.ndarray:

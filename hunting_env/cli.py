@@ -104,6 +104,18 @@ def _progress(frames, total: int, label: str):
     return tqdm(frames, total=total, desc=label, unit="frame", leave=False, disable=None)
 
 
+def backend_option(argv: list[str]) -> tuple[str, list[str]]:
+    """The value of ``--backend X`` or ``--backend=X`` (``sb3`` when absent), and ``argv``
+    without it."""
+    for at, token in enumerate(argv):
+        if token == "--backend":
+            value = argv[at + 1] if at + 1 < len(argv) else ""
+            return value, argv[:at] + argv[at + 2 :]
+        if token.startswith("--backend="):
+            return token.split("=", 1)[1], argv[:at] + argv[at + 1 :]
+    return "sb3", argv
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with one subcommand per job."""
     parser = argparse.ArgumentParser(prog="hunting-env", description=__doc__.split("\n")[0])
@@ -145,19 +157,28 @@ def main(argv: list[str] | None = None) -> int:
         import importlib
 
         name, rest = FORWARDED[argv[0]][0], argv[1:]
-        if argv[0] == "train" and "--backend" in rest:
-            # train --backend sb3 (the default) or rllib (training/rllib_train.py)
-            at = rest.index("--backend")
-            backend = rest[at + 1] if at + 1 < len(rest) else ""
+        if argv[0] == "train":
+            # --backend sb3 (the default, training/train.py) or rllib (training/rllib_train.py,
+            # which needs no stable-baselines3: the RLlib environment has none)
+            backend, without = backend_option(rest)
             if backend not in ("sb3", "rllib"):
                 print(
                     f"hunting-env train: error: --backend {backend!r}; allowed: sb3, rllib",
                     file=sys.stderr,
                 )
                 return 2
-            rest = rest[:at] + rest[at + 2 :]
-            name = "training.rllib_train" if backend == "rllib" else name
-        module = importlib.import_module(name)
+            if backend == "rllib":
+                name, rest = "training.rllib_train", without
+        try:
+            module = importlib.import_module(name)
+        except ImportError as exc:
+            extra = "rllib" if name.endswith("rllib_train") else "train"
+            print(
+                f"hunting-env {argv[0]}: error: {exc.name} is not installed; install the "
+                f"'{extra}' extra (see the README)",
+                file=sys.stderr,
+            )
+            return 2
         result = module.main(rest)
         return 0 if result is None or isinstance(result, (dict, list)) else int(result)
     parser = build_parser()

@@ -24,9 +24,22 @@ turns) and ``mixed`` (one of the first four drawn uniformly per episode)."""
 BASE_PREY_MODES = PREY_MODES[:-1]
 """The prey behaviours a ``mixed`` episode draws from, in the order of their integer codes."""
 
+MIN_DT = 1e-6
+"""Shortest control period (s)."""
+MAX_SPEED = 1e4
+"""Largest speed of any body (m/s), so that every product stays finite."""
+MAX_RATE = 1e6
+"""Largest acceleration bound, turn-rate bound or gain."""
+MAX_DISTANCE = 1e6
+"""Largest radius, start distance, tolerance or observation range (m or multiples of r0)."""
+MAX_HOLD_TIME = 1e9
+"""Longest capture hold time (s): its step count must fit the counters."""
+
 SLOT_ASSIGNMENTS = ("fixed", "nearest")
 START_MODES = ("random", "fixed")
 REWARD_SHARING = ("individual", "team")
+OBS_VERSIONS = (0, 1)
+"""Observation layouts: ``0`` for ``Hunting-v0``, ``1`` for ``Hunting-v1``."""
 
 
 @dataclass(frozen=True)
@@ -100,6 +113,10 @@ class HuntingConfig:
     """... and every ``|wrap(beta_i - phi_i)| <= capture_tol_beta`` ..."""
     capture_hold_time: float = 1.0
     """... held for this many seconds without a break."""
+    terminate_on_capture: bool = True
+    """End the episode (``terminated``) at capture. ``False`` lets it run to ``max_cycles``:
+    capture is still detected and reported (``infos["is_success"]`` once it has happened), the
+    bonus is paid once, at the first capture, and a team can be judged on holding the ring."""
 
     # --- reward ----------------------------------------------------------------------------
     reward_error_weight: float = 1.0
@@ -116,15 +133,32 @@ class HuntingConfig:
     # --- observation -----------------------------------------------------------------------
     obs_distance_clip: float = 50.0
     """Distances are observed up to ``obs_distance_clip * r0``; farther ones read as that."""
+    obs_version: int = 0
+    """Observation layout: ``0``, the 12 fields of ``Hunting-v0``; ``1``, those followed by the
+    prey's turn rate, its heading relative to the line of sight, fine-scale errors and the
+    velocity across the line of sight (``hunting_env.observation``, ``Hunting-v1``)."""
 
     def __post_init__(self) -> None:
+        for spec in dataclasses.fields(self):  # numpy scalars count as the numbers they hold
+            value = getattr(self, spec.name)
+            if isinstance(value, (np.integer, np.floating)):
+                object.__setattr__(self, spec.name, value.item())
         _require_int(self, "n_pursuers", 2, 32)
         _require_int(self, "substeps", 1, 1000)
         _require_int(self, "max_cycles", 1, 10_000_000)
         for name in ("dt", "a_max", "omega_max", "r0", "capture_tol_r", "capture_tol_beta"):
             _require_float(self, name, low=0.0, strict=True)
-        _require_float(self, "dt", high=10.0)
-        _require_float(self, "obs_distance_clip", low=1.0, strict=True)
+        _require_float(self, "dt", low=MIN_DT, high=10.0)
+        _require_float(self, "obs_distance_clip", low=1.0, high=MAX_DISTANCE, strict=True)
+        # Beyond these the simulation overflows or cannot be counted in steps: refuse them.
+        _require_float(self, "v_min", low=-MAX_SPEED, high=MAX_SPEED)
+        for name in ("v_max", "prey_speed"):
+            _require_float(self, name, low=0.0, high=MAX_SPEED)
+        for name in ("a_max", "omega_max", "prey_omega_max", "prey_turn_rate", "prey_k_omega"):
+            _require_float(self, name, low=0.0, high=MAX_RATE)
+        for name in ("r0", "start_distance_max", "capture_tol_r"):
+            _require_float(self, name, low=0.0, high=MAX_DISTANCE)
+        _require_float(self, "capture_hold_time", low=0.0, high=MAX_HOLD_TIME)
         _require_float(self, "start_distance_min", low=0.0)
         _require_float(self, "prey_k_omega", low=0.0)
         _require_float(self, "prey_turn_switch_rate", low=0.0)
@@ -149,6 +183,8 @@ class HuntingConfig:
         _require_choice(self, "prey_mode", PREY_MODES)
         _require_choice(self, "start", START_MODES)
         _require_choice(self, "reward_sharing", REWARD_SHARING)
+        _require_choice(self, "obs_version", OBS_VERSIONS)
+        _require_choice(self, "terminate_on_capture", (True, False))
         self._check_initial_state()
 
     def _check_initial_state(self) -> None:
@@ -230,15 +266,14 @@ class HuntingConfig:
         v_min = np.full(self.n_pursuers + 1, self.v_min)
         v_max = np.full(self.n_pursuers + 1, self.v_max)
         v_min[-1] = v_max[-1] = self.prey_speed
+        # Read-only: the arrays are cached and shared by every episode of this configuration.
+        v_min.setflags(write=False)
+        v_max.setflags(write=False)
         return v_min, v_max
 
     def replace(self, **changes: Any) -> HuntingConfig:
         """A copy with ``changes`` applied (validated); unknown names raise ``ValueError``."""
-        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
-        if unknown:
-            raise ValueError(
-                f"unknown HuntingConfig field(s) {unknown}; allowed: {sorted(field_names())}"
-            )
+        _check_names(changes)
         if "n_pursuers" in changes and "initial_pursuers" not in changes:
             if self.initial_pursuers is not None and changes["n_pursuers"] != self.n_pursuers:
                 raise ValueError(
@@ -264,6 +299,7 @@ class HuntingConfig:
         """The named scenario of :data:`SCENARIOS`, with ``changes`` applied."""
         if name not in SCENARIOS:
             raise ValueError(f"unknown scenario {name!r}; allowed: {sorted(SCENARIOS)}")
+        _check_names(changes)
         return cls(**{**SCENARIOS[name], **changes})
 
 
@@ -301,6 +337,27 @@ def field_names() -> set[str]:
     return {f.name for f in dataclasses.fields(HuntingConfig)}
 
 
+def _check_names(changes: dict[str, Any]) -> None:
+    unknown = sorted(set(changes) - field_names())
+    if unknown:
+        raise ValueError(
+            f"unknown HuntingConfig field(s) {unknown}; allowed: {sorted(field_names())}"
+        )
+
+
+_dataclass_init = HuntingConfig.__init__
+
+
+@functools.wraps(_dataclass_init)
+def _init_with_named_errors(self: HuntingConfig, *args: Any, **kwargs: Any) -> None:
+    # The generated __init__ raises a bare TypeError for a misspelt name; say what is allowed.
+    _check_names(kwargs)
+    _dataclass_init(self, *args, **kwargs)
+
+
+HuntingConfig.__init__ = _init_with_named_errors  # type: ignore[method-assign]
+
+
 def _require_int(cfg: HuntingConfig, name: str, low: int, high: int) -> None:
     value = getattr(cfg, name)
     if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
@@ -328,9 +385,13 @@ def _require_float(
         )
 
 
-def _require_choice(cfg: HuntingConfig, name: str, choices: tuple[str, ...]) -> None:
+def _require_choice(cfg: HuntingConfig, name: str, choices: tuple) -> None:
     value = getattr(cfg, name)
-    if value not in choices:
+    if isinstance(value, np.generic):  # numpy scalars (from arrays or YAML) count as their value
+        value = value.item()
+        object.__setattr__(cfg, name, value)
+    # ``True == 1``: a flag and a number are never each other's choices.
+    if not any(value == c and isinstance(value, bool) == isinstance(c, bool) for c in choices):
         raise ValueError(f"HuntingConfig.{name}={value!r} is invalid; allowed: {list(choices)}")
 
 

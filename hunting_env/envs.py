@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from pettingzoo.utils.conversions import parallel_to_aec
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 from hunting_env.parallel_env import HuntingParallelEnv
 
@@ -14,9 +15,17 @@ def parallel_env(**kwargs: Any) -> HuntingParallelEnv:
     return HuntingParallelEnv(**kwargs)
 
 
+class _HuntingAEC(parallel_to_aec_wrapper):
+    """PettingZoo's parallel-to-AEC conversion, whose ``observe`` hands out arrays the caller
+    owns (the conversion's own returns its stored array, which a caller could overwrite)."""
+
+    def observe(self, agent):
+        return super().observe(agent).copy()
+
+
 def env(**kwargs: Any):
-    """The AEC form, derived with ``parallel_to_aec`` (which adds order enforcement)."""
-    return parallel_to_aec(HuntingParallelEnv(**kwargs))
+    """The AEC form, as ``parallel_to_aec`` derives it (with order enforcement)."""
+    return OrderEnforcingWrapper(_HuntingAEC(HuntingParallelEnv(**kwargs)))
 
 
 raw_env = env
@@ -25,6 +34,8 @@ raw_env = env
 
 PETTINGZOO_ID = "hunting_env/Hunting-v0"
 """The id under which ``pettingzoo.make`` finds the environment (PettingZoo 1.27 and later)."""
+PETTINGZOO_ID_V1 = "hunting_env/Hunting-v1"
+"""The id of version 1 (the observation of ``obs_version=1``)."""
 
 
 def register_pettingzoo() -> bool:
@@ -36,7 +47,8 @@ def register_pettingzoo() -> bool:
     registry = getattr(pettingzoo, "parallel_registry", None)
     if register is None or registry is None:
         return False
-    if PETTINGZOO_ID not in registry:
-        register("parallel", id=PETTINGZOO_ID, entry_point="hunting_env.envs:parallel_env")
-        register("aec", id=PETTINGZOO_ID, entry_point="hunting_env.envs:env")
+    for env_id, module in ((PETTINGZOO_ID, "envs"), (PETTINGZOO_ID_V1, "hunting_v1")):
+        if env_id not in registry:
+            register("parallel", id=env_id, entry_point=f"hunting_env.{module}:parallel_env")
+            register("aec", id=env_id, entry_point=f"hunting_env.{module}:env")
     return True

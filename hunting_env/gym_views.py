@@ -3,6 +3,7 @@
 * ``hunting_env/HuntingCentralized-v0``: one agent controls every pursuer.
 * ``hunting_env/HuntingSinglePursuer-v0``: one learning pursuer; its teammates are driven by a
   policy passed in (the paper's cooperative Lyapunov law by default).
+* ``-v1`` of each: the same with the version-1 observation (``obs_version=1``).
 
 Both step the same batched core as the PettingZoo environment (``B = 1``), and seed it from
 Gymnasium's ``np_random``, so ``reset(seed=s)`` here starts the same episode as
@@ -92,7 +93,8 @@ class CentralizedHuntingEnv(_HuntingGymBase):
     ``Box(-1, 1, (2 n,), float32)``: pursuer ``i``'s normalised ``(a, omega)`` at ``[2i, 2i+1]``.
 
     ## Observation Space
-    ``Box((n * 12,), float32)``: the pursuers' PettingZoo observations, concatenated in order.
+    ``Box((n * d,), float32)``: the pursuers' PettingZoo observations (``d = 12`` in v0, 19 in
+    v1), concatenated in order.
 
     ## Rewards
     The mean of the pursuers' rewards (see ``HuntingParallelEnv``).
@@ -111,7 +113,7 @@ class CentralizedHuntingEnv(_HuntingGymBase):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Start an episode; ``seed`` as ``parallel_env().reset(seed=...)``."""
-        return self._reset_sim(seed, options).reshape(-1), self._info()
+        return self._reset_sim(seed, options).reshape(-1).copy(), self._info()
 
     def step(self, action: Any):
         """Step every pursuer with its two entries of ``action``."""
@@ -119,7 +121,7 @@ class CentralizedHuntingEnv(_HuntingGymBase):
         actions = batch_actions(action, (n, 2), who="action")
         out = self._step_sim(actions)
         return (
-            out.obs[0].reshape(-1),
+            out.obs[0].reshape(-1).copy(),
             float(out.rewards[0].mean()),
             bool(out.terminated[0]),
             bool(out.truncated[0]),
@@ -208,12 +210,17 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
 def register_envs() -> None:
     """Register the views with Gymnasium (idempotent)."""
     for name, entry in (
-        ("HuntingCentralized-v0", "CentralizedHuntingEnv"),
-        ("HuntingSinglePursuer-v0", "SinglePursuerHuntingEnv"),
+        ("HuntingCentralized", "CentralizedHuntingEnv"),
+        ("HuntingSinglePursuer", "SinglePursuerHuntingEnv"),
     ):
-        env_id = f"hunting_env/{name}"
-        if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point=f"hunting_env.gym_views:{entry}")
+        for version in (0, 1):
+            env_id = f"hunting_env/{name}-v{version}"
+            if env_id not in gym.registry:
+                gym.register(
+                    id=env_id,
+                    entry_point=f"hunting_env.gym_views:{entry}",
+                    kwargs={"obs_version": version},
+                )
 
 
 __all__ = ["OBS_DIM", "CentralizedHuntingEnv", "SinglePursuerHuntingEnv", "register_envs"]

@@ -311,7 +311,7 @@ def step_kernel(bodies, slots, prey_mode, random_turn, noise_key, steps, hold_st
                 -p[P_W_ERR] * shaping
                 + p[P_W_PREC] * precision
                 - p[P_W_CTRL] * (u0 * u0 + u1 * u1)
-                + (p[P_BONUS] if captured[b] else 0.0)
+                + (p[P_BONUS] if new_hold[b] == p[P_HOLD] else 0.0)
             )
             rewards[b, i] = value
             mean += value

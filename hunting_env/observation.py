@@ -24,6 +24,29 @@ idx   name                meaning                                             ra
 
 ``c`` is ``obs_distance_clip`` and ``s = max(|v_min|, v_max) + v_p`` bounds every relative
 speed, so the rates are exact, not clipped.
+
+Version 1 (``obs_version=1``, ``Hunting-v1``) appends seven fields to these twelve, which stay
+where they are, so the scripted laws read exactly what they read in version 0:
+
+====  ======================  ==============================================  ==========
+idx   name                    meaning                                         range
+====  ======================  ==============================================  ==========
+12    ``PREY_TURN_RATE``      ``omega_p / omega_p,max`` of the last step      [-1, 1]
+13    ``PREY_HEADING_SIN``    ``sin(theta_p - beta_i)``                       [-1, 1]
+14    ``PREY_HEADING_COS``    ``cos(theta_p - beta_i)``                       [-1, 1]
+15    ``FINE_ERR_R``          ``tanh(e_r / (2 tol_r))``                       [-1, 1]
+16    ``FINE_ERR_BETA``       ``tanh(e_beta / (2 tol_beta))``                 [-1, 1]
+17    ``CROSS_VELOCITY``      ``v_i sin(theta_i - beta_i) / v_scale``         [-1, 1]
+18    ``ALONG_VELOCITY``      ``v_i cos(theta_i - beta_i) / v_scale``         [-1, 1]
+====  ======================  ==============================================  ==========
+
+Why: against a prey that steers (eq. 26, random turns) the v0 observation is not Markov, since
+the prey's turn rate is hidden while everything else of its motion can be recovered from the
+rates, ``v_i`` and ``theta_i - beta_i``. The prey's heading relative to the line of sight makes
+the prey's velocity explicit. The fine-scale errors resolve the capture tolerances
+(``tol_r = capture_tol_r``, ``tol_beta = capture_tol_beta``), which the coarse errors compress
+to a few thousandths, and the two velocity components (``v_scale = max(|v_min|, v_max)``)
+spare the network a product of inputs; both measured in ``docs/eval/README.md``.
 """
 
 from __future__ import annotations
@@ -63,12 +86,45 @@ OBS_FIELDS = (
     INV_TEAM_SIZE,
 ) = range(len(OBS_FIELDS))
 OBS_DIM = len(OBS_FIELDS)
+"""Size of the version-0 observation (and of the part every version starts with)."""
+
+OBS_FIELDS_V1 = OBS_FIELDS + (
+    "PREY_TURN_RATE",
+    "PREY_HEADING_SIN",
+    "PREY_HEADING_COS",
+    "FINE_ERR_R",
+    "FINE_ERR_BETA",
+    "CROSS_VELOCITY",
+    "ALONG_VELOCITY",
+)
+"""Field names of the version-1 observation, in order."""
+(
+    PREY_TURN_RATE,
+    PREY_HEADING_SIN,
+    PREY_HEADING_COS,
+    FINE_ERR_R,
+    FINE_ERR_BETA,
+    CROSS_VELOCITY,
+    ALONG_VELOCITY,
+) = range(OBS_DIM, len(OBS_FIELDS_V1))
+OBS_DIM_V1 = len(OBS_FIELDS_V1)
+"""Size of the version-1 observation."""
+
+
+def obs_fields(cfg: HuntingConfig) -> tuple[str, ...]:
+    """The field names of ``cfg``'s observation version, in order."""
+    return OBS_FIELDS_V1 if cfg.obs_version == 1 else OBS_FIELDS
+
+
+def obs_dim(cfg: HuntingConfig) -> int:
+    """The size of one pursuer's observation under ``cfg``."""
+    return len(obs_fields(cfg))
 
 
 def observation_bounds(cfg: HuntingConfig) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper bounds ``(OBS_DIM,)`` float32 of one pursuer's observation."""
-    low = -np.ones(OBS_DIM, dtype=np.float32)
-    high = np.ones(OBS_DIM, dtype=np.float32)
+    """Lower and upper bounds ``(obs_dim(cfg),)`` float32 of one pursuer's observation."""
+    low = -np.ones(obs_dim(cfg), dtype=np.float32)
+    high = np.ones(obs_dim(cfg), dtype=np.float32)
     high[ERR_R] = high[TEAM_ERR_R] = cfg.obs_distance_clip - 1.0
     low[INV_TEAM_SIZE] = 0.0
     return low, high
@@ -80,7 +136,8 @@ def observe(
     cfg: HuntingConfig,
     bounds: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
-    """Observations ``(B, n, OBS_DIM)`` float32 from a measurement and pursuer speeds ``(B, n)``.
+    """Version-0 observations ``(B, n, OBS_DIM)`` float32 from a measurement and pursuer speeds
+    ``(B, n)``; :func:`extend` adds what a later version adds.
 
     ``bounds`` are :func:`observation_bounds` of ``cfg``, passed by callers that keep them.
     """
@@ -104,4 +161,46 @@ def observe(
     obs[..., INV_TEAM_SIZE] = 1.0 / n
     # Rounding to float32 can step a value a hair past its bound: keep the space's promise.
     low, high = observation_bounds(cfg) if bounds is None else bounds
-    return np.clip(obs, low, high, out=obs)
+    return np.clip(obs, low[:OBS_DIM], high[:OBS_DIM], out=obs)
+
+
+def extend(
+    obs: np.ndarray,
+    meas: Measurement,
+    speeds: np.ndarray,
+    prey_heading: np.ndarray,
+    prey_turn_rate: np.ndarray,
+    cfg: HuntingConfig,
+) -> np.ndarray:
+    """The observation of ``cfg.obs_version`` from the version-0 one ``obs (B, n, OBS_DIM)``.
+
+    Args:
+        obs: the version-0 fields, as :func:`observe` (or the compiled step) computes them.
+        meas: the measurement they were computed from.
+        speeds: pursuer speeds ``(B, n)``.
+        prey_heading: the prey's heading ``theta_p`` ``(B,)``.
+        prey_turn_rate: the prey's turn rate ``omega_p`` over the last step ``(B,)``.
+        cfg: the configuration.
+
+    Returns:
+        ``obs`` itself for version 0; a new ``(B, n, OBS_DIM_V1)`` float32 array for version 1.
+    """
+    if cfg.obs_version == 0:
+        return obs
+    rel = meas.rel
+    out = np.empty(obs.shape[:-1] + (OBS_DIM_V1,), dtype=np.float32)
+    out[..., :OBS_DIM] = obs
+    turn = prey_turn_rate / cfg.prey_omega_max if cfg.prey_omega_max > 0 else 0.0 * prey_turn_rate
+    out[..., PREY_TURN_RATE] = np.clip(turn, -1.0, 1.0)[:, None]
+    prey_alpha = prey_heading[:, None] - rel.beta
+    out[..., PREY_HEADING_SIN] = np.sin(prey_alpha)
+    out[..., PREY_HEADING_COS] = np.cos(prey_alpha)
+    out[..., FINE_ERR_R] = np.tanh(meas.err_r / (2.0 * cfg.capture_tol_r))
+    out[..., FINE_ERR_BETA] = np.tanh(meas.err_beta / (2.0 * cfg.capture_tol_beta))
+    speed = speeds / max(abs(cfg.v_min), cfg.v_max)
+    out[..., CROSS_VELOCITY] = speed * np.sin(rel.alpha)
+    out[..., ALONG_VELOCITY] = speed * np.cos(rel.alpha)
+    # The new fields lie in [-1, 1]; rounding to float32 can step one a hair past.
+    tail = out[..., OBS_DIM:]
+    np.clip(tail, -1.0, 1.0, out=tail)
+    return out

@@ -36,13 +36,13 @@ class HuntingParallelEnv(ParallelEnv):
     """Cooperative hunting: ``n`` car-like pursuers encircle a fleeing prey.
 
     ====================  ==========================================================
-    Import                ``import hunting_env; env = hunting_env.parallel_env()``
+    Import                ``from hunting_env import hunting_v1; env = hunting_v1.parallel_env()``
     Agents                ``pursuer_0 ... pursuer_{n-1}`` (``n = 3`` by default)
     Action shape          ``(2,)`` per pursuer
     Action values         ``Box(-1, 1, (2,), float32)``
-    Observation shape     ``(12,)`` per pursuer
+    Observation shape     ``(d,)`` per pursuer: ``d = 12`` (v0), ``19`` (v1)
     Observation values    ``Box``, bounded; layout in ``hunting_env.observation``
-    State shape           ``(12 n + 1,)``
+    State shape           ``(d n + 1,)``
     ====================  ==========================================================
 
     ## Description
@@ -62,10 +62,14 @@ class HuntingParallelEnv(ParallelEnv):
 
     ## Observation Space
 
-    Per pursuer, 12 float32 values, egocentric and normalised (see ``hunting_env.observation``
-    for the table): its distance and line-of-sight error to its slot, the range rate and
-    tangential rate, its speed, its heading relative to the line of sight, the team's mean
-    formation error and ``1/n``. Everything the cooperative law needs, and nothing else.
+    Per pursuer, float32 values, egocentric and normalised (see ``hunting_env.observation``
+    for the tables). Version 0 (12 values): its distance and line-of-sight error to its slot,
+    the range rate and tangential rate, its speed, its heading relative to the line of sight,
+    the team's mean formation error and ``1/n``; everything the cooperative law needs.
+    Version 1 (19 values, ``obs_version=1``) appends the prey's turn rate and its heading
+    relative to the line of sight (without which the observation is not Markov against a
+    steering prey), fine-scale errors and the pursuer's velocity across and along the line of
+    sight.
 
     ## Rewards
 
@@ -86,6 +90,8 @@ class HuntingParallelEnv(ParallelEnv):
     Termination: capture, i.e. every pursuer within ``capture_tol_r`` (1 m) of ``r0`` and
     ``capture_tol_beta`` (0.1 rad) of its slot, held for ``capture_hold_time`` (1 s). All agents
     end together. Truncation: after ``max_cycles`` steps (500, i.e. 50 s at ``dt = 0.1``).
+    With ``terminate_on_capture=False`` capture does not end the episode (it is reported in
+    ``infos["is_success"]`` from then on, and the bonus is paid once).
 
     ## Arguments
 
@@ -97,6 +103,8 @@ class HuntingParallelEnv(ParallelEnv):
 
     ## Version History
 
+    * v1: the observation gains the prey's turn rate and relative heading, fine-scale errors
+      and the velocity components (19 values); dynamics and rewards unchanged.
     * v0: initial release.
     """
 
@@ -123,7 +131,11 @@ class HuntingParallelEnv(ParallelEnv):
             )
         self.config = make_config(config, scenario, overrides)
         self.render_mode = render_mode
-        self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
+        self.metadata = {
+            **self.metadata,
+            "name": f"hunting_v{self.config.obs_version}",
+            "render_fps": max(1, round(1.0 / self.config.dt)),
+        }
         self.possible_agents = [f"pursuer_{i}" for i in range(self.config.n_pursuers)]
         self.agents: list[str] = []
         self.sim = BatchedHunting(self.config, num_envs=1, backend=backend)
@@ -169,6 +181,8 @@ class HuntingParallelEnv(ParallelEnv):
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         """Step every live pursuer with its action; all agents end together."""
+        if self.sim.state is None:
+            raise RuntimeError("step() called before reset(): call reset() first")
         batch = actions_by_agent(actions, self.agents, self.possible_agents)
         out = self.sim.step(batch[None])
         terminated, truncated = bool(out.terminated[0]), bool(out.truncated[0])
@@ -205,6 +219,9 @@ class HuntingParallelEnv(ParallelEnv):
         self._view.close()
 
     def _per_agent(self, obs: np.ndarray) -> dict[str, np.ndarray]:
+        # One copy for the team: the caller owns the arrays, and state() keeps reading the
+        # core's own buffer whatever is done to them.
+        obs = obs.copy()
         return {agent: obs[i] for i, agent in enumerate(self.possible_agents)}
 
     def _infos(self, info: dict[str, np.ndarray]) -> dict[str, dict[str, Any]]:

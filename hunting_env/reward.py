@@ -5,7 +5,7 @@ Per pursuer ``i``, after the transition (nothing is cached or changed here)::
     r_i = - w_err  * (min(|e_r| / r0, 10) + |e_beta| / pi)
           + w_prec * exp(-(e_r / tol_r)^2 / 2 - (e_beta / tol_beta)^2 / 2)
           - w_ctrl * |u_i|^2
-          + capture_bonus * [the prey is captured at this step]
+          + capture_bonus * [the capture hold time is completed at this step]
 
 with ``u_i`` the clipped normalised action. The shaping term alone tends to settle a learner at
 small offsets just outside a tight capture tolerance; the narrow Gaussian pays for precision
@@ -30,9 +30,10 @@ def formation_error(meas: Measurement, cfg: HuntingConfig) -> np.ndarray:
 
 
 def reward(
-    meas: Measurement, actions: np.ndarray, captured: np.ndarray, cfg: HuntingConfig
+    meas: Measurement, actions: np.ndarray, newly_captured: np.ndarray, cfg: HuntingConfig
 ) -> np.ndarray:
-    """Rewards ``(B, n)`` float64 for normalised actions ``(B, n, 2)`` and captures ``(B,)``."""
+    """Rewards ``(B, n)`` float64 for normalised actions ``(B, n, 2)`` and ``(B,)`` flags of
+    the episodes whose capture is completed at this step."""
     precision = np.exp(
         -0.5 * (meas.err_r / cfg.capture_tol_r) ** 2
         - 0.5 * (meas.err_beta / cfg.capture_tol_beta) ** 2
@@ -43,7 +44,7 @@ def reward(
         -cfg.reward_error_weight * formation_error(meas, cfg)
         + cfg.reward_precision_weight * precision
         - cfg.reward_control_weight * effort
-        + cfg.capture_bonus * captured[:, None]
+        + cfg.capture_bonus * newly_captured[:, None]
     )
     if cfg.reward_sharing == "team":
         rewards = np.broadcast_to(rewards.mean(axis=-1, keepdims=True), rewards.shape).copy()

@@ -142,6 +142,11 @@ def is_captured(state: HuntingState, cfg: HuntingConfig) -> np.ndarray:
     return state.hold_steps >= cfg.capture_hold_steps
 
 
+def is_newly_captured(state: HuntingState, cfg: HuntingConfig) -> np.ndarray:
+    """``(B,)``: the hold time was completed at this step (the step the capture bonus is paid)."""
+    return state.hold_steps == cfg.capture_hold_steps
+
+
 def transition(
     state: HuntingState, actions: np.ndarray, cfg: HuntingConfig
 ) -> tuple[HuntingState, Measurement]:
@@ -157,7 +162,8 @@ def transition(
         The new state and its measurement (used for observation, reward and capture).
     """
     n = cfg.n_pursuers
-    clipped = np.clip(actions, -1.0, 1.0)
+    # float64 before scaling: float32 actions times a Python float stay float32 (NEP 50)
+    clipped = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
     accel = np.zeros(state.bodies.shape[:2])
     omega = np.zeros(state.bodies.shape[:2])
     accel[:, :n] = clipped[..., 0] * cfg.a_max
@@ -207,6 +213,7 @@ __all__ = [
     "draws_per_episode",
     "initial_state",
     "is_captured",
+    "is_newly_captured",
     "measure",
     "transition",
 ]

@@ -10,12 +10,30 @@ import numpy as np
 ACTION_SHAPE = (2,)
 
 
+def check_seed(value: Any, who: str = "seed") -> int | None:
+    """A seed as a Python ``int`` (or ``None``); raises ``ValueError`` for anything else
+    (floats, strings and booleans are not seeds, even when they look like one)."""
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise ValueError(f"{who}={value!r} is invalid; allowed: a non-negative integer or None")
+    return int(value)
+
+
+def _refuse_masked(value: Any, who: str) -> None:
+    if isinstance(value, np.ma.MaskedArray):
+        raise ValueError(
+            f"{who}: a masked array; allowed: plain numbers (a mask would be silently dropped)"
+        )
+
+
 def action_array(value: Any, who: str) -> np.ndarray:
     """One pursuer's action as float64 ``(2,)``; raises ``ValueError`` naming ``who``.
 
     Accepts anything numeric that numpy reads as two numbers (lists, tuples, int or float arrays
     of any precision). Finite values out of ``[-1, 1]`` are allowed here and clipped later.
     """
+    _refuse_masked(value, f"action for {who}")
     try:
         raw = np.asarray(value)
     except Exception as exc:  # numpy can raise almost anything on ragged or odd input
@@ -76,6 +94,7 @@ def actions_by_agent(
 
 def batch_actions(actions: Any, shape: tuple[int, ...], who: str = "actions") -> np.ndarray:
     """A whole batch of actions as float64 of ``shape``; raises ``ValueError`` if impossible."""
+    _refuse_masked(actions, who)
     try:
         raw = np.asarray(actions)
     except Exception as exc:

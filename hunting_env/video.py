@@ -26,8 +26,10 @@ def episode_frames(
 ) -> Iterator[np.ndarray]:
     """Frames of one episode: the first state, then every ``every``-th step and the last.
 
-    ``policy`` maps the pursuers' observations ``(n, 12)`` to actions ``(n, 2)``.
+    ``policy`` maps the pursuers' observations ``(n, d)`` to actions ``(n, 2)``; one with an
+    ``obs_version`` attribute (a learned policy) sees that version of the observation.
     """
+    config = config.replace(obs_version=getattr(policy, "obs_version", config.obs_version))
     env = HuntingParallelEnv(config=config, render_mode="rgb_array", render_size=size)
     obs, _ = env.reset(seed=seed)
     yield env.render()

@@ -152,3 +152,21 @@ def test_write_video_leaves_no_partial_file(tmp_path):
 def test_train_backend_choice_is_checked():
     result = cli("train", "--backend", "jax", check=False)
     assert result.returncode == 2 and "--backend 'jax'; allowed: sb3, rllib" in result.stderr
+
+
+def test_train_help_lists_the_backend_and_both_spellings_work():
+    result = cli("train", "--help")
+    assert "--backend" in result.stdout and "--seeds" in result.stdout
+    result = cli("train", "--backend=jax", check=False)
+    assert result.returncode == 2 and "--backend 'jax'; allowed: sb3, rllib" in result.stderr
+
+
+def test_train_with_rllib_missing_is_one_line():
+    import importlib.util
+
+    if importlib.util.find_spec("ray") is not None:
+        pytest.skip("ray is installed here; tests_rllib/ covers --backend rllib")
+    result = cli("train", "--backend=rllib", check=False)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert "ray is not installed; install the 'rllib' extra" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1

@@ -90,19 +90,19 @@ NUMERIC_BOUNDS = {
     "substeps": (0, 1001),
     "max_cycles": (0, None),
     "dt": (0.0, 10.5),
-    "a_max": (0.0, None),
-    "omega_max": (0.0, None),
-    "r0": (0.0, None),
-    "capture_tol_r": (0.0, None),
+    "a_max": (0.0, 2e6),
+    "omega_max": (0.0, 2e6),
+    "r0": (0.0, 2e6),
+    "capture_tol_r": (0.0, 2e6),
     "capture_tol_beta": (0.0, 3.2),
-    "obs_distance_clip": (1.0, None),
+    "obs_distance_clip": (1.0, 2e6),
     "start_distance_min": (-1.0, None),
-    "prey_k_omega": (-0.1, None),
+    "prey_k_omega": (-0.1, 2e6),
     "prey_turn_switch_rate": (-0.1, None),
-    "prey_speed": (-0.1, None),
-    "prey_omega_max": (-0.1, None),
-    "prey_turn_rate": (-0.1, None),
-    "capture_hold_time": (-0.1, None),
+    "prey_speed": (-0.1, 2e4),
+    "prey_omega_max": (-0.1, 2e6),
+    "prey_turn_rate": (-0.1, 2e6),
+    "capture_hold_time": (-0.1, 2e9),
     "reward_error_weight": (-0.1, None),
     "reward_precision_weight": (-0.1, None),
     "reward_control_weight": (-0.1, None),
@@ -121,7 +121,14 @@ def test_every_numeric_field_refuses_values_past_its_bounds(field):
 
 
 def test_every_field_is_covered_by_a_bound_or_a_choice():
-    choices = {"slot_assignment", "prey_mode", "start", "reward_sharing"}
+    choices = {
+        "slot_assignment",
+        "prey_mode",
+        "start",
+        "reward_sharing",
+        "obs_version",
+        "terminate_on_capture",
+    }
     special = {
         "v_min",
         "v_max",

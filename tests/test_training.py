@@ -10,7 +10,7 @@ import pytest
 from hunting_env import HuntingConfig
 from training.hyperparams import HyperparamError, load_hyperparams
 from training.policy import CheckpointError, LearnedPolicy
-from training.stats import iqm, stratified_bootstrap, wilson_interval
+from training.stats import iqm_interval, wilson_interval
 
 
 def run(*args, check=True):
@@ -54,19 +54,26 @@ def test_training_writes_a_complete_run(tiny_run):
     assert list((tiny_run / "checkpoints").glob("*.zip")) and list((tiny_run / "tb").iterdir())
     record = json.loads((tiny_run / "run.json").read_text())
     assert record["args"]["seed"] == 3 and record["timesteps"] >= 4000
-    assert record["config"]["prey_mode"] == "reactive"
-    assert np.load(tiny_run / "eval" / "evaluations.npz")["successes"].shape[1] == 6
+    # the final recipe: version-1 observations over 4 team sizes x 2 prey x 2 prey speeds
+    assert record["config"]["obs_version"] == 1 and record["train_configs"] == 16
+    log = np.load(tiny_run / "eval" / "evaluations.npz")
+    # 2 validation episodes of each of the 4 validation scenarios, 3 pursuer slots each
+    assert log["successes"].shape[1] == 2 * 4 * 3
+    assert len(log["walltime"]) == len(log["timesteps"]) and np.all(np.diff(log["walltime"]) > 0)
 
 
 def test_reloaded_run_acts_like_the_saved_model(tiny_run):
     from stable_baselines3 import PPO
 
     policy = LearnedPolicy(tiny_run)
-    obs = np.random.default_rng(0).uniform(-1, 1, (5, 3, 12)).astype(np.float32)
+    obs = np.random.default_rng(0).uniform(-1, 1, (5, 3, 19)).astype(np.float32)
     actions = policy(obs)
     assert actions.shape == (5, 3, 2) and np.isfinite(actions).all()
+    assert policy.obs_version == 1
+    with pytest.raises(ValueError, match="obs_version=1"):
+        policy(obs[..., :12])
     model = PPO.load(tiny_run / "model.zip", device="cpu")
-    normalised = policy.normalizer.normalize_obs(obs.reshape(-1, 12))
+    normalised = policy.normalizer.normalize_obs(obs.reshape(-1, 19))
     expected, _ = model.predict(normalised, deterministic=True)
     assert np.allclose(actions.reshape(-1, 2), np.clip(expected, -1, 1))
 
@@ -77,7 +84,7 @@ def test_same_seed_same_run(tiny_run, tmp_path):
         str(tmp_path),
         "--no-progress-bar",
     )
-    obs = np.random.default_rng(1).uniform(-1, 1, (40, 12)).astype(np.float32)
+    obs = np.random.default_rng(1).uniform(-1, 1, (40, 19)).astype(np.float32)
     again = LearnedPolicy(tmp_path / "reactive" / "ppo_s3")
     assert np.array_equal(LearnedPolicy(tiny_run)(obs), again(obs))
 
@@ -154,25 +161,73 @@ def test_truncated_and_foreign_checkpoints(tiny_run, tmp_path):
         LearnedPolicy(broken)
 
 
+def _damaged_copy(tiny_run, folder):
+    import shutil
+
+    shutil.copytree(tiny_run, folder, ignore=shutil.ignore_patterns("checkpoints", "tb"))
+    return folder
+
+
+def test_damaged_run_folders_fail_at_load_time(tiny_run, tmp_path):
+    import pickle
+
+    from training import SHIPPED_POLICY_V0
+
+    record = json.loads((tiny_run / "run.json").read_text())
+    nameless = _damaged_copy(tiny_run, tmp_path / "nameless")
+    (nameless / "run.json").write_text(
+        json.dumps({**record, "args": {"algo": "ppo", "scenario": None}})
+    )
+    with pytest.raises(CheckpointError, match="names scenario None"):
+        LearnedPolicy(nameless)
+    foreign = _damaged_copy(tiny_run, tmp_path / "foreign")
+    (foreign / "vecnormalize.pkl").write_bytes(pickle.dumps(7))
+    with pytest.raises(CheckpointError, match="holds a int, not VecNormalize"):
+        LearnedPolicy(foreign)
+    other_size = _damaged_copy(tiny_run, tmp_path / "other_size")
+    # statistics of 12-value observations beside a model of 19-value ones
+    (other_size / "vecnormalize.pkl").write_bytes(
+        (SHIPPED_POLICY_V0 / "vecnormalize.pkl").read_bytes()
+    )
+    with pytest.raises(CheckpointError, match=r"shape \(12,\); the model takes \(19,\)"):
+        LearnedPolicy(other_size)
+    missing = _damaged_copy(tiny_run, tmp_path / "missing")
+    (missing / "vecnormalize.pkl").unlink()
+    with pytest.raises(CheckpointError, match="vecnormalize.pkl does not exist"):
+        LearnedPolicy(missing)
+
+
 def test_interval_estimates():
     low, high = wilson_interval(50, 100)
     assert low < 0.5 < high and high - low == pytest.approx(0.192, abs=0.01)
     assert wilson_interval(0, 10)[0] == 0.0
-    assert iqm([1, 2, 3, 4]) == pytest.approx(2.5)
-    assert iqm([0, 1, 1, 1, 1, 1, 1, 100]) == pytest.approx(1.0)
-    point, low, high = stratified_bootstrap(
-        [np.ones(10), np.zeros(10), np.ones(10) * 0.5], reps=300
-    )
-    assert low <= point <= high and 0 <= low and high <= 1
+    # rliable's IQM trims a quarter from each end: the outliers 0 and 100 do not count
+    point, low, high = iqm_interval([0, 1, 1, 1, 1, 1, 1, 100], reps=300)
+    assert point == pytest.approx(1.0) and low <= point <= high
+    point, low, high = iqm_interval([1.0, 0.0, 0.5], reps=300)
+    assert low <= point <= high and 0 <= low < high <= 1
 
 
 def test_training_scenario_config_is_the_named_one():
     assert HuntingConfig.from_scenario("mixed").prey_mode == "mixed"
 
 
+SMALL_RECIPE = (
+    "default: {n_timesteps: 100000, n_envs: 2, n_steps: 32, batch_size: 64, n_epochs: 1,\n"
+    "  env_kwargs: {obs_version: 1, terminate_on_capture: false, capture_bonus: 0.0},\n"
+    "  mixture: {n_pursuers: [3, 4]}, validation: [straight], stages: [1500],\n"
+    "  learning_rate: {schedule: linear, initial: 3.0e-4, final: 1.5e-5}}\n"
+)
+"""The final recipe's form at a size that trains in seconds: 14 slots, rollouts of 448."""
+
+
 def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
     out = tmp_path / "runs"
+    recipe = tmp_path / "small.yml"
+    recipe.write_text(SMALL_RECIPE)
     common = [
+        "--hyperparams",
+        str(recipe),
         "--scenario",
         "straight",
         "--eval-episodes",
@@ -187,21 +242,152 @@ def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
     folder = out / "straight" / "ppo_s0"
     leftovers = [p.name for p in folder.rglob(".*") if p.is_file()]
     assert leftovers == []  # no temporary file left behind
-    first = json.loads((folder / "run.json").read_text())["timesteps"]
+    first_record = json.loads((folder / "run.json").read_text())
+    first, first_seconds = first_record["timesteps"], first_record["train_seconds"]
+    logged = np.load(folder / "eval" / "evaluations.npz")["timesteps"]
     result = run("training.train", "--timesteps", "20000", "--resume", *common)
     assert "resuming from" in result.stdout
-    # PPO collects whole rollouts of 128 steps x 96 slots
-    assert json.loads((folder / "run.json").read_text())["timesteps"] >= 20000 > first
+    record = json.loads((folder / "run.json").read_text())
+    # the validation log goes on from where it was, it is not started afresh
+    resumed_log = np.load(folder / "eval" / "evaluations.npz")["timesteps"]
+    assert np.array_equal(resumed_log[:3], logged[:3]) and resumed_log.max() > logged.max()
+    assert record["timesteps"] >= 20000 > first
+    # the wall-clock of a resumed run counts the time before the resume too
+    assert record["train_seconds"] > first_seconds
     with pytest.raises(subprocess.CalledProcessError):
         run("training.train", "--timesteps", "6000", "--resume", "--seed", "5", *common)
 
 
-def test_shipped_policy_reproduces_its_recorded_actions():
-    from training import SHIPPED_POLICY
+def test_the_v0_policy_still_loads_and_reproduces_its_recorded_actions():
+    from training import SHIPPED_POLICY_V0 as SHIPPED_POLICY
 
     record = np.load(SHIPPED_POLICY / "recorded_actions.npz")
     policy = LearnedPolicy(SHIPPED_POLICY)
+    assert policy.obs_version == 0
     assert policy.record["args"]["scenario"] == "mixed" and policy.record["timesteps"] >= 5_000_000
     actions = policy(record["observations"])
     assert actions.shape == record["actions"].shape == (8, 3, 2)
     assert np.allclose(actions, record["actions"], atol=1e-5)
+
+
+def test_stages_end_where_the_file_says():
+    from training.train import stage_ends
+
+    assert stage_ends([30_000_000], 50_000_000) == [30_000_000, 50_000_000]
+    assert stage_ends([30_000_000], 20_000) == [20_000]  # a short run is one stage
+    assert stage_ends([], 7) == [7]
+
+
+def test_two_seeds_train_side_by_side_from_one_command(tmp_path):
+    recipe = tmp_path / "small.yml"
+    recipe.write_text(SMALL_RECIPE)
+    out = tmp_path / "runs"
+    result = run(
+        "training.train",
+        "--seeds",
+        "4",
+        "5",
+        "--jobs",
+        "2",
+        "--hyperparams",
+        str(recipe),
+        "--timesteps",
+        "900",
+        "--eval-episodes",
+        "1",
+        "--out",
+        str(out),
+    )
+    assert result.stdout.count("finished with exit code 0") == 2
+    records = [json.loads((out / "mixed" / f"ppo_s{s}" / "run.json").read_text()) for s in (4, 5)]
+    assert [r["args"]["seed"] for r in records] == [4, 5]
+    assert all("trained" in (out / "mixed" / f"ppo_s{s}" / "train.log").read_text() for s in (4, 5))
+
+
+def test_hold_metric_separates_a_team_that_holds_from_one_that_touches():
+    from baselines import POLICIES
+    from training.evaluate import HOLD_SECONDS, play
+
+    cfg = HuntingConfig.from_scenario("straight")
+    law = POLICIES["cooperative"](cfg)
+    holding = play(cfg, law, episodes=4)
+    assert holding.success.all() and np.all(holding.hold >= 0.9)
+    capture_steps = np.rint(holding.capture_time / cfg.dt).astype(int)
+
+    class TouchAndGo:
+        """The law until the capture, then hard turns: it touches the ring once."""
+
+        calls = 0
+
+        def __call__(self, obs):
+            self.calls += 1
+            actions = law(obs)
+            actions[self.calls > capture_steps] = [1.0, 1.0]
+            return actions
+
+    touching = play(cfg, TouchAndGo(), episodes=4)
+    assert np.array_equal(touching.capture_time, holding.capture_time)
+    assert touching.success.all() and np.all(touching.hold < 0.5)
+    assert HOLD_SECONDS == 10.0
+    never = play(cfg, POLICIES["pure_pursuit"](cfg), episodes=2)
+    assert not never.success.any() and np.isnan(never.hold).all()
+
+
+def test_a_tiny_budget_saves_and_evaluates_once_a_rollout_at_most(tmp_path):
+    recipe = tmp_path / "small.yml"
+    recipe.write_text(SMALL_RECIPE)
+    out = tmp_path / "runs"
+    run(
+        "training.train",
+        "--hyperparams",
+        str(recipe),
+        "--timesteps",
+        "1",
+        "--eval-episodes",
+        "1",
+        "--out",
+        str(out),
+        "--no-progress-bar",
+    )
+    folder = out / "mixed" / "ppo_s0"
+    # one rollout of 32 steps x 14 slots: one checkpoint and one evaluation, not one per step
+    assert len(list((folder / "checkpoints").glob("rl_model_*_steps.zip"))) == 1
+    assert len(np.load(folder / "eval" / "evaluations.npz")["timesteps"]) == 1
+
+
+def test_the_learning_rate_schedule_stays_between_its_ends():
+    from training.hyperparams import LinearSchedule
+
+    schedule = LinearSchedule(3e-4, 1.5e-5)
+    assert schedule(1.0) == pytest.approx(3e-4) and schedule(0.0) == pytest.approx(1.5e-5)
+    assert schedule(0.5) == pytest.approx(1.575e-4)
+    # a run shorter than one rollout: SB3's progress goes far below zero
+    assert schedule(-73727.0) == pytest.approx(1.5e-5) and schedule(1.5) == pytest.approx(3e-4)
+
+
+def test_written_files_respect_the_umask(tmp_path):
+    import os
+
+    from training.atomic import write_text
+
+    old = os.umask(0o022)
+    try:
+        path = write_text(tmp_path / "table.md", "| a |\n")
+    finally:
+        os.umask(old)
+    assert path.stat().st_mode & 0o777 == 0o644
+
+
+def test_the_shipped_policy_reproduces_its_recorded_actions():
+    from training import SHIPPED_POLICY
+    from training.ship import record_actions
+
+    record = np.load(SHIPPED_POLICY / "recorded_actions.npz")
+    policy = LearnedPolicy(SHIPPED_POLICY)
+    assert policy.obs_version == 1 and policy.record["timesteps"] >= 50_000_000
+    assert policy.record["train_configs"] == 16  # the recipe's mixture
+    assert record["observations"].shape == (8, 3, 19)
+    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
+    # the recorded observations are the seeded episode's: replaying it gives them again
+    again = record_actions(policy)
+    assert np.allclose(again["observations"], record["observations"], atol=1e-5)

@@ -111,3 +111,47 @@ def test_supersuit_route_works():
     for _ in range(40):
         obs, rewards, dones, infos = venv.step(np.zeros((6, 2), dtype=np.float32))
     assert np.isfinite(obs).all() and np.isfinite(rewards).all()
+
+
+def test_several_team_sizes_in_one_vector_env():
+    configs = [HuntingConfig(n_pursuers=n, obs_version=1, prey_mode="reactive") for n in (3, 5)]
+    venv = HuntingVecEnv(configs, num_episodes=2)
+    assert venv.num_envs == 2 * 3 + 2 * 5 and venv.num_episodes == 4
+    assert venv.observation_space.shape == (19,)
+    assert venv.get_attr("n_pursuers") == [3] * 6 + [5] * 10
+    assert venv.get_attr("n", indices=[5, 6]) == [3, 5]
+    with pytest.raises(IndexError, match="out of range"):
+        venv.get_attr("n", indices=[99])
+    # episodes are seeded in order over the groups: the first 5-pursuer episode is seed + 2
+    assert venv.seed(10) == [10] * 3 + [11] * 3 + [12] * 5 + [13] * 5
+    obs = venv.reset()
+    twin = hunting_env.parallel_env(config=configs[1])
+    pobs, _ = twin.reset(seed=13)
+    assert np.array_equal(obs[11:16], np.stack(list(pobs.values())))
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        actions = rng.uniform(-1, 1, (16, 2)).astype(np.float32)
+        obs, rewards, dones, _ = venv.step(actions)
+        pobs, prew, *_ = twin.step({a: actions[11 + i] for i, a in enumerate(twin.agents)})
+        assert np.array_equal(obs[11:16], np.stack(list(pobs.values())))
+        assert rewards[11:16] == pytest.approx(list(prew.values()), rel=1e-6)
+    assert len(venv.last_infos) == 2 and venv.last_infos[1]["distance_error"].shape == (2, 5)
+    venv.set_attr("prey_speed", 12.0)
+    assert venv.get_attr("prey_speed") == [12.0] * 16
+
+
+def test_a_mixture_must_share_one_observation_space():
+    with pytest.raises(ValueError, match="obs_version and obs_distance_clip"):
+        HuntingVecEnv([HuntingConfig(), HuntingConfig(obs_version=1)])
+    with pytest.raises(ValueError, match="empty sequence"):
+        HuntingVecEnv([])
+
+
+def test_sb3_ppo_learns_on_a_mixture():
+    torch.set_num_threads(1)
+    configs = [HuntingConfig(n_pursuers=n, obs_version=1, max_cycles=40) for n in (3, 4)]
+    venv = VecMonitor(HuntingVecEnv(configs, num_episodes=2))
+    model = PPO("MlpPolicy", venv, n_steps=16, batch_size=56, n_epochs=1, seed=0, device="cpu")
+    model.learn(total_timesteps=16 * 14)
+    assert model.rollout_buffer.observations.reshape(-1, 19).shape == (16 * 14, 19)
+    assert model.num_timesteps == 16 * 14

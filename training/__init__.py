@@ -1,10 +1,14 @@
 """Training and evaluation of learned pursuers with Stable-Baselines3 (the ``train`` extra).
 
-``SHIPPED_POLICY`` is the folder of the trained PPO run that ships with the package.
+``SHIPPED_POLICY`` is the folder of the trained PPO run that ships with the package (observation
+version 1, any team size); ``SHIPPED_POLICY_V0`` is the first release's (observation version 0,
+three pursuers), kept loadable so that its published results can be checked.
 """
 
 from pathlib import Path
 
-SHIPPED_POLICY = Path(__file__).parent / "shipped" / "ppo_mixed"
+SHIPPED_POLICY = Path(__file__).parent / "shipped" / "ppo_v1"
 """The shipped PPO run (``model.zip``, ``vecnormalize.pkl``, ``run.json``); load it with
 ``training.policy.LearnedPolicy(SHIPPED_POLICY)``."""
+SHIPPED_POLICY_V0 = Path(__file__).parent / "shipped" / "ppo_mixed"
+"""The first release's PPO run, trained on ``Hunting-v0`` observations."""

@@ -20,10 +20,18 @@ def atomic_path(path: str | Path):
     os.close(handle)
     try:
         yield Path(tmp)
+        # mkstemp makes the file 0600; give it the mode an ordinary open() would (the umask's)
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def write_text(path: str | Path, text: str) -> Path:

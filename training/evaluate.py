@@ -5,15 +5,19 @@
 
 Policies: the scripted ones by name (``baselines.POLICIES``) and learned ones as
 ``NAME=GLOB`` of training-run folders; the runs a glob matches (training seeds) are aggregated.
-Every policy plays the same seeded episodes (seeds from 1,000,000 on, disjoint from training).
+Every policy plays the same seeded episodes (seeds from 1,000,000 on, disjoint from training;
+``--seed-base 2000000`` plays the validation episodes, for choosing among runs).
+``--team-sizes 3 4 5 6 7 8`` plays every randomised scenario at each team size.
 
 Metrics per policy and scenario: success rate (capture within the time limit) with a 95%
 interval (Wilson for one policy instance; for several training seeds, the interquartile mean over
-seeds with a stratified bootstrap interval, as rliable recommends), time to capture (mean over
-captures), the formation error (``min(|e_r|/r0, 10) + |e_beta|/pi``, team mean) averaged over the
-episode and at its last step, and control effort (mean ``|u|^2`` per pursuer-step). Writes
-``results.csv``, ``results.json``, ``results.md``, ``success.png`` and,
-for learned policies, ``learning_curves.png``.
+seeds with rliable's stratified bootstrap interval), the hold metric (the episode runs on for
+10 s after capture; the fraction of that time the whole team is within the capture tolerances),
+time to capture (mean over captures), the formation error (``min(|e_r|/r0, 10) + |e_beta|/pi``,
+team mean) averaged up to capture or time-out and at that step, and control effort (mean
+``|u|^2`` per pursuer-step). Writes ``results.csv``, ``results.json``, ``results.md``,
+``success.png`` and, for learned policies, ``learning_curves.png`` (validation success over
+agent-steps and wall-clock, with a band across seeds).
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ import glob
 import io
 import json
 import sys
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -32,9 +37,14 @@ import numpy as np
 from baselines import POLICIES
 from hunting_env import BatchedHunting, HuntingConfig
 from training.atomic import save_with, write_text
-from training.stats import stratified_bootstrap, wilson_interval
+from training.stats import iqm_interval, wilson_interval
 
 EVAL_SEED = 1_000_000
+VALIDATION_SEED = 2_000_000
+"""Seeds of the validation episodes (``--seed-base``), used to choose a run; never the suite's."""
+HOLD_SECONDS = 10.0
+"""After capture the episode runs on this long; the hold metric is the fraction of it spent
+with the whole team within the capture tolerances."""
 SUITE = (
     "paper_case_a",
     "paper_case_b",
@@ -55,37 +65,61 @@ class EpisodeScores:
 
     success: np.ndarray
     capture_time: np.ndarray  # NaN where not captured
-    formation_error: np.ndarray  # mean over the episode's steps
-    final_error: np.ndarray  # at the episode's last step
+    hold: np.ndarray  # fraction of the HOLD_SECONDS after capture in tolerance; NaN if none
+    formation_error: np.ndarray  # mean over the episode's steps up to capture or time-out
+    final_error: np.ndarray  # at capture or time-out
     effort: np.ndarray
 
 
-def play(cfg: HuntingConfig, policy, episodes: int, seed: int = EVAL_SEED) -> EpisodeScores:
-    """Play ``episodes`` seeded episodes of ``cfg`` at once with a batched ``policy``."""
-    sim = BatchedHunting(cfg, num_envs=episodes, seed=seed)
+def play(
+    cfg: HuntingConfig,
+    policy,
+    episodes: int,
+    seed: int = EVAL_SEED,
+    hold_seconds: float = HOLD_SECONDS,
+) -> EpisodeScores:
+    """Play ``episodes`` seeded episodes of ``cfg`` at once with a batched ``policy``.
+
+    Success is capture within ``cfg.max_cycles`` steps, as in the environment. The episodes
+    do not end there: each runs on for ``hold_seconds`` after its capture (with
+    ``terminate_on_capture=False``, which changes nothing else), and the hold metric counts
+    the steps of that window at which every pursuer is within the capture tolerances.
+    """
+    window = max(1, round(hold_seconds / cfg.dt))
+    limit = cfg.max_cycles
+    sim = BatchedHunting(
+        cfg.replace(terminate_on_capture=False, max_cycles=limit + window),
+        num_envs=episodes,
+        seed=seed,
+    )
     obs = sim.reset()
-    live = np.ones(episodes, dtype=bool)
+    live = np.ones(episodes, dtype=bool)  # before capture, within the time limit
     steps = np.zeros(episodes)
     error_sum = np.zeros(episodes)
     effort_sum = np.zeros(episodes)
-    capture = np.full(episodes, np.nan)
+    capture_step = np.full(episodes, -1)
+    held = np.zeros(episodes)
     final_error = np.zeros(episodes)
-    for _ in range(cfg.max_cycles):
+    for step in range(1, limit + window + 1):
         actions = np.asarray(policy(obs), dtype=np.float64)
         out = sim.step(actions)
         obs = out.obs
         steps += live
         error_sum += live * out.infos["formation_error"]
         effort_sum += live * (np.clip(actions, -1, 1) ** 2).sum(-1).mean(-1)
-        newly = live & out.terminated
-        capture[newly] = out.infos["time"][newly]
         final_error = np.where(live, out.infos["formation_error"], final_error)
-        live &= ~(out.terminated | out.truncated)
-        if not live.any():
+        newly = live & out.infos["captured"] & (step <= limit)
+        capture_step[newly] = step
+        in_window = (capture_step >= 0) & (step > capture_step) & (step <= capture_step + window)
+        held += in_window & (sim.state.hold_steps > 0)
+        live &= ~newly & (step < limit)
+        if not live.any() and np.all((capture_step < 0) | (step >= capture_step + window)):
             break
+    captured = capture_step >= 0
     return EpisodeScores(
-        success=np.isfinite(capture).astype(float),
-        capture_time=capture,
+        success=captured.astype(float),
+        capture_time=np.where(captured, capture_step * cfg.dt, np.nan),
+        hold=np.where(captured, held / window, np.nan),
         formation_error=error_sum / steps,
         final_error=final_error,
         effort=effort_sum / steps,
@@ -93,13 +127,25 @@ def play(cfg: HuntingConfig, policy, episodes: int, seed: int = EVAL_SEED) -> Ep
 
 
 def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
-    """One table row from the scores of one or more instances (training seeds) of a policy."""
+    """One table row from the scores of one or more instances (training seeds) of a policy.
+
+    One instance: the success rate with its Wilson interval, and the mean hold over captured
+    episodes. Several: the interquartile mean over instances of each instance's rate, with
+    rliable's stratified bootstrap interval, for both.
+    """
     success = [r.success for r in runs]
+    holds = [r.hold[np.isfinite(r.hold)] for r in runs]
     if len(runs) == 1:
         rate = float(success[0].mean())
         low, high = wilson_interval(int(success[0].sum()), success[0].size)
+        hold = float(holds[0].mean()) if holds[0].size else None
+        hold_low = hold_high = None
+        per_run = [rate]
     else:
-        rate, low, high = stratified_bootstrap(success)
+        per_run = [float(s.mean()) for s in success]
+        rate, low, high = iqm_interval(per_run)
+        run_holds = [float(h.mean()) if h.size else 0.0 for h in holds]
+        hold, hold_low, hold_high = iqm_interval(run_holds)
     times = np.concatenate([r.capture_time for r in runs])
     times = times[np.isfinite(times)]
     return {
@@ -110,6 +156,10 @@ def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
         "success": rate,
         "success_low": low,
         "success_high": high,
+        "success_per_instance": per_run,
+        "hold": hold,
+        "hold_low": hold_low,
+        "hold_high": hold_high,
         "capture_time": float(times.mean()) if times.size else None,
         "formation_error": float(np.mean([r.formation_error.mean() for r in runs])),
         "final_error": float(np.mean([r.final_error.mean() for r in runs])),
@@ -139,15 +189,44 @@ def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
     return table
 
 
-def evaluate(policies: dict[str, list], scenarios: list[str], episodes: int) -> list[dict]:
-    """One summary row per scenario and policy, every policy on the same seeded episodes."""
+def evaluate(
+    policies: dict[str, list],
+    scenarios: list[str],
+    episodes: int,
+    team_sizes: list[int] | None = None,
+    seed: int = EVAL_SEED,
+) -> list[dict]:
+    """One summary row per scenario (and team size) and policy, every policy on the same
+    seeded episodes.
+
+    Args:
+        policies: name to instance factories ``config -> policy`` (:func:`load_policies`). A
+            policy with an ``obs_version`` attribute (a learned one) plays tasks built with that
+            observation version; the dynamics and the seeded episodes are the same for all.
+        scenarios: scenario names.
+        episodes: seeded episodes per scenario (the deterministic paper cases are played once).
+        team_sizes: if given, every randomised scenario is played at each of these team sizes
+            (rows named ``"<scenario> n=<n>"``); the paper cases keep their three pursuers.
+        seed: the first episode's seed (``EVAL_SEED`` for the suite, ``VALIDATION_SEED`` to
+            choose among runs).
+    """
+    tasks = []
+    for scenario in scenarios:
+        base = HuntingConfig.from_scenario(scenario)
+        if team_sizes and scenario not in DETERMINISTIC:
+            tasks += [(f"{scenario} n={n}", base.replace(n_pursuers=n)) for n in team_sizes]
+        else:
+            tasks.append((scenario, base))
     rows = []
-    jobs = [(s, name) for s in scenarios for name in policies if not name.endswith("@runs")]
-    for scenario, name in _progress(jobs):
-        cfg = HuntingConfig.from_scenario(scenario)
-        count = 1 if scenario in DETERMINISTIC else episodes
-        runs = [play(cfg, make(cfg), count) for make in policies[name]]
-        rows.append(summarise(name, scenario, runs))
+    jobs = [(t, name) for t in tasks for name in policies if not name.endswith("@runs")]
+    for (label, base), name in _progress(jobs):
+        count = 1 if label in DETERMINISTIC else episodes
+        runs = []
+        for make in policies[name]:
+            policy = make(base)
+            cfg = base.replace(obs_version=getattr(policy, "obs_version", base.obs_version))
+            runs.append(play(cfg, policy, count, seed=seed))
+        rows.append(summarise(name, label, runs))
     return rows
 
 
@@ -159,21 +238,27 @@ def _progress(items: list):
     return tqdm(items, desc="evaluating", unit="run", leave=False, disable=None)
 
 
-def markdown(rows: list[dict], episodes: int) -> str:
+def markdown(rows: list[dict], episodes: int, seed: int = EVAL_SEED) -> str:
     """The evaluation rows as a Markdown table."""
     lines = [
-        f"Seeded episodes from {EVAL_SEED} ({episodes} per scenario; the paper cases once). "
-        "Success: capture within the time limit, with a 95% interval.",
+        f"Seeded episodes from {seed} ({episodes} per scenario; the paper cases once). "
+        "Success: capture within the time limit, with a 95% interval (Wilson for one policy "
+        "instance; for several training seeds, the IQM over seeds with rliable's stratified "
+        f"bootstrap interval). Hold: the fraction of the {HOLD_SECONDS:.0f} s after capture "
+        "with the whole team within the capture tolerances (over captured episodes).",
         "",
-        "| scenario | policy | success | 95% interval | capture time (s) | mean formation error "
-        "| final formation error | effort |",
-        "|---|---|---|---|---|---|---|---|",
+        "| scenario | policy | success | 95% interval | hold | capture time (s) "
+        "| mean formation error | final formation error | effort |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         time = "–" if r["capture_time"] is None else f"{r['capture_time']:.1f}"
+        hold = "–" if r["hold"] is None else f"{r['hold']:.0%}"
+        if r.get("hold_low") is not None:
+            hold += f" [{r['hold_low']:.0%}, {r['hold_high']:.0%}]"
         lines.append(
             f"| {r['scenario']} | {r['policy']} | {r['success']:.0%} | "
-            f"[{r['success_low']:.0%}, {r['success_high']:.0%}] | {time} | "
+            f"[{r['success_low']:.0%}, {r['success_high']:.0%}] | {hold} | {time} | "
             f"{r['formation_error']:.3f} | {r['final_error']:.3f} | {r['effort']:.3f} |"
         )
     return "\n".join(lines) + "\n"
@@ -214,25 +299,71 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
     written.append(out / "success.png")
 
     curves = {k[: -len("@runs")]: v for k, v in policies.items() if k.endswith("@runs")}
-    if curves:
-        fig, ax = plt.subplots(figsize=(6, 3.5))
-        for name, paths in curves.items():
-            for path in paths:
-                log = Path(path) / "eval" / "evaluations.npz"
-                if log.is_file():
-                    data = np.load(log)
-                    if "successes" in data:
-                        ax.plot(
-                            data["timesteps"],
-                            data["successes"].mean(axis=1),
-                            label=f"{name} {Path(path).name}",
-                        )
-        ax.set(xlabel="agent-steps", ylabel="evaluation success rate")
-        ax.legend(fontsize=7)
-        fig.tight_layout()
-        save_with(lambda p: fig.savefig(p, dpi=80, format="png"), out / "learning_curves.png")
-        written.append(out / "learning_curves.png")
+    figure = learning_curves(curves, out / "learning_curves.png")
+    if figure is not None:
+        written.append(figure)
     return written
+
+
+def learning_curves(curves: dict[str, list[str]], path: Path) -> Path | None:
+    """Validation success over agent-steps and over wall-clock, one thin line per training
+    run and, for several runs, their mean with a 95% bootstrap band (rliable); ``None`` when
+    no run has a validation log."""
+    import matplotlib.pyplot as plt
+
+    logs = {}
+    for name, paths in curves.items():
+        for run in paths:
+            log = Path(run) / "eval" / "evaluations.npz"
+            if log.is_file():
+                data = np.load(log)
+                if "successes" in data and len(data["timesteps"]):
+                    logs.setdefault(name, []).append(data)
+    if not logs:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True)
+    for colour, (name, runs) in enumerate(logs.items()):
+        tint = f"C{colour}"
+        for data in runs:
+            rate = data["successes"].mean(axis=1)
+            axes[0].plot(data["timesteps"], rate, color=tint, alpha=0.3, lw=0.8)
+            if "walltime" in data:
+                axes[1].plot(np.asarray(data["walltime"]) / 60, rate, color=tint, alpha=0.3, lw=0.8)
+        length = min(len(d["timesteps"]) for d in runs)
+        rates = np.stack([d["successes"].mean(axis=1)[:length] for d in runs])
+        steps = runs[0]["timesteps"][:length]
+        label = f"{name} ({len(runs)} runs)"
+        axes[0].plot(steps, rates.mean(axis=0), color=tint, lw=2, label=label)
+        if len(runs) > 1:
+            low, high = _mean_bands(rates)
+            axes[0].fill_between(steps, low, high, color=tint, alpha=0.2)
+        if all("walltime" in d for d in runs):
+            minutes = np.stack([np.asarray(d["walltime"])[:length] for d in runs]).mean(0) / 60
+            axes[1].plot(minutes, rates.mean(axis=0), color=tint, lw=2, label=label)
+            if len(runs) > 1:
+                axes[1].fill_between(minutes, low, high, color=tint, alpha=0.2)
+    axes[0].set(xlabel="agent-steps", ylabel="validation success rate", ylim=(-0.02, 1.02))
+    axes[1].set(xlabel="wall-clock (min, mean over runs)")
+    axes[0].legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    save_with(lambda p: fig.savefig(p, dpi=80, format="png"), path)
+    plt.close(fig)
+    return path
+
+
+def _mean_bands(rates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """95% bootstrap interval of the mean over runs at each evaluation ``(runs, points)``."""
+    from rliable import library as rly
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", "random_state is deprecated", FutureWarning)
+        _, intervals = rly.get_interval_estimates(
+            {"x": rates},
+            lambda x: x.mean(axis=0),
+            reps=2000,
+            random_state=np.random.RandomState(0),
+        )
+    return intervals["x"][0], intervals["x"][1]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -244,10 +375,33 @@ def main(argv: list[str] | None = None) -> int:
         "--scenario", action="append", default=[], help=f"default: {', '.join(SUITE)}"
     )
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per scenario")
+    parser.add_argument(
+        "--team-sizes",
+        type=int,
+        nargs="+",
+        default=None,
+        help="play every randomised scenario at each of these team sizes (e.g. 3 4 5 6 7 8)",
+    )
+    parser.add_argument(
+        "--seed-base",
+        type=int,
+        default=EVAL_SEED,
+        help=f"first episode seed: {EVAL_SEED} for the test suite, {VALIDATION_SEED} to "
+        "choose among runs on validation episodes",
+    )
     parser.add_argument("--out", default="runs/eval", help="output folder")
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error("--episodes must be >= 1")
+    if args.team_sizes and any(not 2 <= n <= 32 for n in args.team_sizes):
+        parser.error(f"--team-sizes {args.team_sizes}: each must be in [2, 32]")
+    if args.seed_base < 0:
+        parser.error(f"--seed-base {args.seed_base}: allowed a non-negative integer")
+    out = Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        parser.error(f"--out {args.out}: cannot create the folder ({exc.strerror})")
     try:
         policies = load_policies(
             args.policy or ["cooperative", "individual", "pure_pursuit", "random"], args.learned
@@ -255,17 +409,17 @@ def main(argv: list[str] | None = None) -> int:
         scenarios = args.scenario or list(SUITE)
         for scenario in scenarios:
             HuntingConfig.from_scenario(scenario)
-        rows = evaluate(policies, scenarios, args.episodes)
+        rows = evaluate(policies, scenarios, args.episodes, args.team_sizes, args.seed_base)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    table = markdown(rows, args.episodes)
+    table = markdown(rows, args.episodes, args.seed_base)
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
     writer.writeheader()
-    writer.writerows(rows)
+    writer.writerows(
+        {**r, "success_per_instance": json.dumps(r["success_per_instance"])} for r in rows
+    )
     write_text(out / "results.csv", buffer.getvalue())
     write_text(out / "results.json", json.dumps({"args": vars(args), "rows": rows}, indent=2))
     write_text(out / "results.md", table)
@@ -274,7 +428,17 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-__all__ = ["SUITE", "EpisodeScores", "evaluate", "play", "summarise"]
+__all__ = [
+    "EVAL_SEED",
+    "HOLD_SECONDS",
+    "SUITE",
+    "VALIDATION_SEED",
+    "EpisodeScores",
+    "evaluate",
+    "learning_curves",
+    "play",
+    "summarise",
+]
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -8,7 +8,18 @@ from typing import Any
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
 ALGOS = ("ppo", "sac")
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
-RUN_KEYS = {"n_timesteps", "policy", "n_envs", "normalize", "policy_kwargs", "env_kwargs"}
+RUN_KEYS = {
+    "n_timesteps",
+    "policy",
+    "n_envs",
+    "normalize",
+    "policy_kwargs",
+    "env_kwargs",
+    "mixture",
+    "validation",
+    "stages",
+}
+SCHEDULES = ("linear",)
 
 
 class HyperparamError(ValueError):
@@ -38,12 +49,36 @@ def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -
         value = params.get(key)
         if not isinstance(value, int) or isinstance(value, bool) or value < 1:
             raise HyperparamError(f"{path} [{scenario}] {key}={value!r}; allowed: an integer >= 1")
-    for key in ("normalize", "policy_kwargs", "env_kwargs"):
+    for key in ("normalize", "policy_kwargs", "env_kwargs", "mixture"):
         value = params.setdefault(key, {})
         if key == "normalize" and isinstance(value, bool):
             params[key] = {"norm_obs": value, "norm_reward": value}
         elif not isinstance(value, dict):
             raise HyperparamError(f"{path} [{scenario}] {key} must be a mapping, got {value!r}")
+    for field, values in params["mixture"].items():
+        if not isinstance(values, list) or not values:
+            raise HyperparamError(
+                f"{path} [{scenario}] mixture.{field}={values!r}; allowed: a non-empty list"
+            )
+    validation = params.setdefault("validation", [])
+    if not isinstance(validation, list) or not all(isinstance(v, str) for v in validation):
+        raise HyperparamError(
+            f"{path} [{scenario}] validation={validation!r}; allowed: a list of scenario names"
+        )
+    stages = params.setdefault("stages", [])
+    if not isinstance(stages, list) or not all(
+        isinstance(end, int) and not isinstance(end, bool) and end >= 1 for end in stages
+    ):
+        raise HyperparamError(
+            f"{path} [{scenario}] stages={stages!r}; allowed: a list of agent-step counts >= 1"
+        )
+    rate = params.get("learning_rate")
+    if isinstance(rate, dict):
+        if rate.get("schedule") not in SCHEDULES or set(rate) != {"schedule", "initial", "final"}:
+            raise HyperparamError(
+                f"{path} [{scenario}] learning_rate={rate!r}; allowed: a number or "
+                "{schedule: linear, initial: <number>, final: <number>}"
+            )
     activation = params["policy_kwargs"].get("activation_fn")
     if activation is not None and activation not in ACTIVATIONS:
         raise HyperparamError(
@@ -57,6 +92,39 @@ def split(params: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
     run = {k: v for k, v in params.items() if k in RUN_KEYS}
     algo_kwargs = {k: v for k, v in params.items() if k not in RUN_KEYS}
     return run, algo_kwargs
+
+
+def mixture_configs(base: Any, mixture: dict[str, list]) -> list[Any]:
+    """Every combination of the ``mixture`` values applied to the config ``base``, in the
+    order of the lists (the last field varies fastest); ``[base]`` for an empty mixture."""
+    import itertools
+
+    fields = list(mixture)
+    combos = itertools.product(*(mixture[f] for f in fields))
+    return [base.replace(**dict(zip(fields, values))) for values in combos] or [base]
+
+
+class LinearSchedule:
+    """A learning rate going linearly from ``initial`` to ``final`` over the run (SB3 calls it
+    with the fraction of the run that remains, 1 at the start and 0 at the end)."""
+
+    def __init__(self, initial: float, final: float) -> None:
+        self.initial, self.final = float(initial), float(final)
+
+    def __call__(self, progress_remaining: float) -> float:
+        # SB3 counts whole rollouts, so a run shorter than one rollout overshoots: clamp, or the
+        # rate would turn negative.
+        remaining = min(max(progress_remaining, 0.0), 1.0)
+        return self.final + (self.initial - self.final) * remaining
+
+
+def algo_kwargs_for_sb3(algo_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """The algorithm's keyword arguments with a scheduled learning rate made a callable."""
+    out = dict(algo_kwargs)
+    rate = out.get("learning_rate")
+    if isinstance(rate, dict):
+        out["learning_rate"] = LinearSchedule(rate["initial"], rate["final"])
+    return out
 
 
 def policy_kwargs(raw: dict[str, Any]) -> dict[str, Any]:

@@ -16,7 +16,10 @@ class CheckpointError(ValueError):
 
 
 class LearnedPolicy:
-    """Observations ``(..., 12)`` to normalised actions ``(..., 2)`` with a trained model.
+    """Observations ``(..., d)`` to normalised actions ``(..., 2)`` with a trained model.
+
+    ``d`` is the size of the observation version the run was trained on (:attr:`obs_version`,
+    from its ``run.json``); evaluation builds its tasks with that version.
 
     Args:
         run: a run folder written by ``training.train`` (``model.zip``, ``vecnormalize.pkl``,
@@ -45,21 +48,55 @@ class LearnedPolicy:
             self.model = algo_class.load(model_path, device="cpu")
         except Exception as exc:  # a truncated or foreign zip fails in many ways inside SB3
             raise CheckpointError(f"{model_path} cannot be loaded: {exc}") from None
-        self.normalizer = None
-        stats = self.run / "vecnormalize.pkl"
-        if stats.is_file():
-            try:
-                with stats.open("rb") as handle:
-                    self.normalizer = pickle.load(handle)
-            except Exception as exc:
-                raise CheckpointError(f"{stats} cannot be loaded: {exc}") from None
+        self.obs_size = int(np.prod(self.model.observation_space.shape))
+        self.normalizer = self._load_normalizer()
         self.deterministic = deterministic
-        self.name = self.record["args"].get("scenario", "") + "/" + self.run.name
+        args = self.record["args"]
+        scenario = args.get("scenario") if isinstance(args, dict) else None
+        if not isinstance(scenario, str):
+            raise CheckpointError(f"{record_path} names scenario {scenario!r}; expected a name")
+        self.name = scenario + "/" + self.run.name
+        config = self.record.get("config") or {}
+        self.obs_version = int(config.get("obs_version", 0)) if isinstance(config, dict) else 0
+
+    def _load_normalizer(self):
+        """The run's ``VecNormalize`` statistics, checked against the model (every run that
+        ``training.train`` writes has them, whether or not it normalises observations)."""
+        stats = self.run / "vecnormalize.pkl"
+        if not stats.is_file():
+            raise CheckpointError(
+                f"{stats} does not exist: without its statistics the run cannot be replayed"
+            )
+        try:
+            with stats.open("rb") as handle:
+                normalizer = pickle.load(handle)
+        except Exception as exc:
+            raise CheckpointError(f"{stats} cannot be loaded: {exc}") from None
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        if not isinstance(normalizer, VecNormalize):
+            raise CheckpointError(
+                f"{stats} holds a {type(normalizer).__name__}, not VecNormalize statistics"
+            )
+        # vars(): a saved VecNormalize has no venv, and its attribute lookup recurses on misses
+        mean = getattr(vars(normalizer).get("obs_rms"), "mean", None)
+        if normalizer.norm_obs and np.shape(mean) != (self.obs_size,):
+            raise CheckpointError(
+                f"{stats} has statistics for observations of shape {np.shape(mean)}; the model "
+                f"takes ({self.obs_size},)"
+            )
+        return normalizer
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = check_observations(obs).astype(np.float32)
+        if obs.shape[-1] != self.obs_size:
+            raise ValueError(
+                f"{self.run} was trained on observations of size {self.obs_size} (observation "
+                f"version {self.obs_version}); got {obs.shape[-1]}: make the task with "
+                f"obs_version={self.obs_version}"
+            )
         flat = obs.reshape(-1, obs.shape[-1])
-        if self.normalizer is not None and self.normalizer.norm_obs:
+        if self.normalizer.norm_obs:
             flat = self.normalizer.normalize_obs(flat)
         actions, _ = self.model.predict(flat, deterministic=self.deterministic)
         return np.clip(actions, -1.0, 1.0).astype(np.float32).reshape(obs.shape[:-1] + (2,))

@@ -1,13 +1,17 @@
-"""Interval estimates for evaluation results: Wilson intervals for success rates, and the
-interquartile mean with stratified bootstrap intervals over training seeds (as rliable does)."""
+"""Interval estimates for evaluation results: Wilson intervals for the success rate of one
+policy instance, and, across training seeds, the interquartile mean with rliable's stratified
+bootstrap interval (Agarwal et al., 2021), which is what rliable exists for."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import warnings
+from collections.abc import Sequence
 
 import numpy as np
 
 Z95 = 1.959963984540054
+BOOTSTRAP_REPS = 5000
+"""Bootstrap replicates of the interval over seeds."""
 
 
 def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float, float]:
@@ -21,39 +25,28 @@ def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float,
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-def iqm(values: Sequence[float]) -> float:
-    """Interquartile mean: the mean of the middle 50% (the trimmed mean at 25%, with the
-    boundary samples weighted fractionally, so that it is defined for any count)."""
-    x = np.sort(np.asarray(values, dtype=np.float64))
-    n = x.size
-    if n == 0:
-        return float("nan")
-    lo, hi = 0.25 * n, 0.75 * n
-    edges = np.arange(n + 1)
-    weights = np.clip(np.minimum(edges[1:], hi) - np.maximum(edges[:-1], lo), 0.0, None)
-    return float((weights * x).sum() / weights.sum())
-
-
-def stratified_bootstrap(
-    scores: Sequence[np.ndarray],
-    statistic: Callable[[np.ndarray], float] = iqm,
-    reps: int = 2000,
-    seed: int = 0,
-    level: float = 0.95,
+def iqm_interval(
+    run_scores: Sequence[float] | np.ndarray, seed: int = 0, reps: int = BOOTSTRAP_REPS
 ) -> tuple[float, float, float]:
-    """Point estimate and percentile interval of ``statistic`` over per-run mean scores.
+    """The interquartile mean of per-run scores ``(runs,)`` or ``(runs, tasks)`` and its 95%
+    stratified bootstrap interval, with rliable (the ``train`` extra)."""
+    from rliable import library as rly
+    from rliable import metrics
 
-    ``scores[k]`` are run ``k``'s per-episode scores. Each replicate resamples the runs, and the
-    episodes within each run, with replacement.
-    """
-    rng = np.random.default_rng(seed)
-    runs = [np.asarray(s, dtype=np.float64) for s in scores]
-    point = statistic(np.array([r.mean() for r in runs]))
-    replicates = np.empty(reps)
-    for k in range(reps):
-        chosen = rng.integers(0, len(runs), len(runs))
-        means = [runs[j][rng.integers(0, runs[j].size, runs[j].size)].mean() for j in chosen]
-        replicates[k] = statistic(np.array(means))
-    alpha = (1.0 - level) / 2.0
-    low, high = np.quantile(replicates, [alpha, 1.0 - alpha])
-    return point, float(low), float(high)
+    scores = np.asarray(run_scores, dtype=np.float64)
+    if scores.ndim == 1:
+        scores = scores[:, None]
+    with warnings.catch_warnings():
+        # arch (under rliable) deprecates the RandomState that keeps the interval reproducible
+        warnings.filterwarnings("ignore", "random_state is deprecated", FutureWarning)
+        point, interval = rly.get_interval_estimates(
+            {"x": scores},
+            lambda x: np.array([metrics.aggregate_iqm(x)]),
+            reps=reps,
+            random_state=np.random.RandomState(seed),
+        )
+    low, high = interval["x"][:, 0]
+    return float(point["x"][0]), float(low), float(high)
+
+
+__all__ = ["iqm_interval", "wilson_interval"]

@@ -1,15 +1,21 @@
 """Train pursuers with Stable-Baselines3 on a named scenario.
 
-    python -m training.train --algo ppo --scenario reactive --seed 0
+    python -m training.train --algo ppo --seed 0              # the recipe of hyperparams/ppo.yml
+    python -m training.train --algo ppo --seeds 0 1           # two seeds side by side
     python -m training.train --algo sac --scenario straight --timesteps 200000
 
 One shared policy acts for every pursuer (parameter sharing) through ``HuntingVecEnv``, the
 batched core as an SB3 ``VecEnv``. Hyperparameters come from ``training/hyperparams/<algo>.yml``
-(RL Zoo's layout). A run writes, under ``<out>/<scenario>/<algo>_s<seed>/``: ``model.zip``,
+(RL Zoo's layout); a section's ``mixture`` trains one policy over every combination of the
+listed config values at once (team sizes, prey behaviours, prey speeds), and its
+``validation`` names the scenarios of the periodic evaluation. A run writes, under
+``<out>/<scenario>/<algo>_s<seed>/``: ``model.zip``,
 ``vecnormalize.pkl`` (observation and reward statistics), ``run.json`` (everything needed to
 rebuild and reload the run: task, hyperparameters, seed, versions, time and steps), periodic
-``checkpoints/``, ``eval/evaluations.npz`` with success rates, ``best/`` and TensorBoard logs in
-``tb/``. The same seed gives the same run.
+``checkpoints/``, ``eval/evaluations.npz`` with success rates and wall-clock, ``best/`` and
+TensorBoard logs in ``tb/``. The same seed gives the same run. Periodic evaluation plays the
+validation seeds (from 2,000,000), disjoint from the training seeds (below 1,000,000) and from
+the evaluation suite's (from 1,000,000), so that choosing a run never looks at test episodes.
 """
 
 from __future__ import annotations
@@ -17,13 +23,16 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import platform
+import subprocess
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import stable_baselines3 as sb3
 import torch
 from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
@@ -32,10 +41,20 @@ from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNorma
 from hunting_env import HuntingConfig
 from hunting_env.vec_env import HuntingVecEnv
 from training.atomic import save_with, write_text
-from training.hyperparams import HyperparamError, load_hyperparams, policy_kwargs, split
+from training.hyperparams import (
+    HyperparamError,
+    algo_kwargs_for_sb3,
+    load_hyperparams,
+    mixture_configs,
+    policy_kwargs,
+    split,
+)
 
 EVAL_SEED = 1_000_000
-"""Evaluation episodes are seeded from here on: disjoint from training seeds (< EVAL_SEED)."""
+"""The evaluation suite's episodes are seeded from here on: disjoint from training seeds."""
+BACKENDS = ("sb3", "rllib")
+VALIDATION_SEED = 2_000_000
+"""Periodic evaluation during training plays episodes seeded from here on."""
 
 
 @dataclass
@@ -46,6 +65,10 @@ class Args:
     """Scenario name (hunting_env.HuntingConfig.from_scenario)."""
     seed: int = 0
     """Seed of the run (model, environments, sampling); below 1,000,000."""
+    seeds: list[int] = field(default_factory=list)
+    """Several seeds, trained side by side in processes of their own (see --jobs)."""
+    jobs: int = 0
+    """With --seeds: runs at once; 0 for one per core."""
     timesteps: int = 0
     """Agent-steps to train for; 0 takes n_timesteps from the hyperparameter file."""
     hyperparams: str = ""
@@ -55,7 +78,7 @@ class Args:
     eval_freq: int = 0
     """Agent-steps between evaluations; 0 for a tenth of the run."""
     eval_episodes: int = 16
-    """Episodes per periodic evaluation."""
+    """Episodes per validation scenario in each periodic evaluation."""
     checkpoints: int = 5
     """How many checkpoints to keep over the run."""
     progress_bar: bool = True
@@ -64,6 +87,8 @@ class Args:
     """Torch threads."""
     resume: bool = False
     """Continue the run in the output folder from its last checkpoint, up to --timesteps."""
+    backend: str = "sb3"
+    """sb3 (this module) or rllib (training/rllib_train.py, in its own virtual environment)."""
 
 
 class FixedSeedReset(VecEnvWrapper):
@@ -82,6 +107,47 @@ class FixedSeedReset(VecEnvWrapper):
     def step_wait(self):
         """Pass the step through."""
         return self.venv.step_wait()
+
+
+class TimedEvalCallback(EvalCallback):
+    """SB3's ``EvalCallback`` that also records the wall-clock of each evaluation since the
+    start of training (``walltime`` in ``evaluations.npz``), for learning curves over time."""
+
+    def __init__(self, *args, clock_offset: float = 0.0, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.walltimes: list[float] = []
+        self._clock_offset = clock_offset
+        self._clock_start = time.perf_counter()
+
+    def continue_log(self, up_to: int) -> None:
+        """On resume: keep the evaluations already logged up to agent-step ``up_to``."""
+        log = Path(f"{self.log_path}.npz")
+        if not log.is_file():
+            return
+        data = np.load(log)
+        keep = np.asarray(data["timesteps"]) <= up_to
+        self.evaluations_timesteps = list(np.asarray(data["timesteps"])[keep])
+        self.evaluations_results = list(np.asarray(data["results"])[keep])
+        self.evaluations_length = list(np.asarray(data["ep_lengths"])[keep])
+        if "successes" in data:
+            self.evaluations_successes = list(np.asarray(data["successes"])[keep])
+        if "walltime" in data:
+            self.walltimes = list(np.asarray(data["walltime"])[keep])
+
+    def _on_step(self) -> bool:
+        evaluations = len(self.evaluations_timesteps)
+        result = super()._on_step()
+        if len(self.evaluations_timesteps) > evaluations and self.log_path is not None:
+            self.walltimes.append(self._clock_offset + time.perf_counter() - self._clock_start)
+            np.savez(
+                self.log_path,
+                timesteps=self.evaluations_timesteps,
+                results=self.evaluations_results,
+                ep_lengths=self.evaluations_length,
+                successes=self.evaluations_successes,
+                walltime=self.walltimes,
+            )
+        return result
 
 
 class AtomicCheckpoints(CheckpointCallback):
@@ -111,7 +177,7 @@ def last_checkpoint(run: Path) -> tuple[Path, Path | None] | None:
 
 
 def make_vec_env(config, episodes: int, normalize: dict[str, Any], eval_seed: int | None = None):
-    """``HuntingVecEnv`` wrapped in ``VecMonitor`` and ``VecNormalize``."""
+    """``HuntingVecEnv`` of one config or a list of them, in ``VecMonitor`` and ``VecNormalize``."""
     venv = VecMonitor(HuntingVecEnv(config, num_episodes=episodes))
     if eval_seed is not None:
         venv = FixedSeedReset(venv, eval_seed)
@@ -119,6 +185,12 @@ def make_vec_env(config, episodes: int, normalize: dict[str, Any], eval_seed: in
             venv, training=False, norm_obs=normalize.get("norm_obs", True), norm_reward=False
         )
     return VecNormalize(venv, **normalize)
+
+
+def stage_ends(stages: list[int], total: int) -> list[int]:
+    """The agent-step counts at which the stages of a run end: the ``stages`` of the
+    hyperparameter file below ``total``, then ``total``."""
+    return sorted({end for end in stages if end < total} | {total})
 
 
 def run_dir(args: Args) -> Path:
@@ -131,13 +203,19 @@ def train(args: Args) -> Path:
     params = load_hyperparams(args.algo, args.scenario, args.hyperparams or None)
     run, algo_kwargs = split(params)
     config = HuntingConfig.from_scenario(args.scenario, **run["env_kwargs"])
+    train_configs = mixture_configs(config, run["mixture"])
+    validation = [
+        HuntingConfig.from_scenario(name, **run["env_kwargs"]) for name in run["validation"]
+    ] or [config]
     total = args.timesteps or run["n_timesteps"]
     torch.set_num_threads(args.threads)
 
     out = run_dir(args)
     out.mkdir(parents=True, exist_ok=True)
-    env = make_vec_env(config, run["n_envs"], run["normalize"])
-    eval_env = make_vec_env(config, args.eval_episodes, run["normalize"], eval_seed=EVAL_SEED)
+    env = make_vec_env(train_configs, run["n_envs"], run["normalize"])
+    eval_env = make_vec_env(
+        validation, args.eval_episodes, run["normalize"], eval_seed=VALIDATION_SEED
+    )
     algo_class = {"ppo": sb3.PPO, "sac": sb3.SAC}[args.algo]
     resumed = last_checkpoint(out) if args.resume else None
     if args.resume and resumed is None:
@@ -157,38 +235,52 @@ def train(args: Args) -> Path:
                 device="cpu",
                 tensorboard_log=str(out / "tb"),
                 policy_kwargs=policy_kwargs(run["policy_kwargs"]),
-                **algo_kwargs,
+                **algo_kwargs_for_sb3(algo_kwargs),
             )
         except TypeError as exc:
             raise HyperparamError(f"a hyperparameter is not one of {args.algo}'s: {exc}") from None
 
-    eval_freq = args.eval_freq or max(total // 10, 1)
+    eval_freq = args.eval_freq or max(total // 20, 1)
     per_call = env.num_envs
+    # No more often than once a rollout: a short run must not evaluate or save at every step.
+    rollout_calls = int(algo_kwargs.get("n_steps", 1))
+    record_path = out / "run.json"
+    previous = (
+        json.loads(record_path.read_text()) if resumed is not None and record_path.is_file() else {}
+    )
     callbacks = [
-        EvalCallback(
+        TimedEvalCallback(
             eval_env,
-            n_eval_episodes=args.eval_episodes * config.n_pursuers,
-            eval_freq=max(eval_freq // per_call, 1),
+            clock_offset=float(previous.get("train_seconds", 0.0)),
+            n_eval_episodes=eval_env.num_envs,
+            eval_freq=max(eval_freq // per_call, rollout_calls),
             log_path=str(out / "eval"),
             best_model_save_path=str(out / "best"),
             deterministic=True,
             verbose=0,
         ),
         AtomicCheckpoints(
-            save_freq=max(total // max(args.checkpoints, 1) // per_call, 1),
+            save_freq=max(total // max(args.checkpoints, 1) // per_call, rollout_calls),
             save_path=str(out / "checkpoints"),
             save_vecnormalize=True,
         ),
     ]
+    if resumed is not None:
+        callbacks[0].continue_log(model.num_timesteps)
     start, start_steps = time.perf_counter(), model.num_timesteps
-    remaining = max(total - model.num_timesteps, 0)
-    model.learn(
-        total_timesteps=remaining,
-        callback=callbacks,
-        progress_bar=args.progress_bar,
-        reset_num_timesteps=resumed is None,
-    )
+    for stage_end in stage_ends(run["stages"], total):
+        if model.num_timesteps >= stage_end:
+            continue
+        # Each stage runs the learning-rate schedule over the horizon up to its own end, from
+        # where the last one stopped: what `--resume --timesteps <end>` does after a run.
+        model.learn(
+            total_timesteps=stage_end - model.num_timesteps,
+            callback=callbacks,
+            progress_bar=args.progress_bar,
+            reset_num_timesteps=model.num_timesteps == 0 and resumed is None,
+        )
     seconds = time.perf_counter() - start
+    total_seconds = seconds + float(previous.get("train_seconds", 0.0))
 
     save_with(model.save, out / "model.zip")
     save_with(env.save, out / "vecnormalize.pkl")
@@ -197,7 +289,8 @@ def train(args: Args) -> Path:
         "config": dataclasses.asdict(config),
         "hyperparams": params,
         "timesteps": int(model.num_timesteps),
-        "train_seconds": seconds,
+        "train_configs": len(train_configs),
+        "train_seconds": total_seconds,
         "agent_steps_per_s": (model.num_timesteps - start_steps) / seconds,
         "machine": f"{platform.machine()}, Python {platform.python_version()}, "
         f"torch {torch.__version__}, stable-baselines3 {sb3.__version__}, threads {args.threads}",
@@ -213,26 +306,86 @@ def train(args: Args) -> Path:
 def parse_args(argv: list[str] | None = None) -> Args:
     """``Args`` from the command line, checked."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    for field in dataclasses.fields(Args):
-        flag = f"--{field.name.replace('_', '-')}"
-        if field.type in ("bool", bool):
-            parser.add_argument(flag, action=argparse.BooleanOptionalAction, default=field.default)
+    for spec in dataclasses.fields(Args):
+        flag = f"--{spec.name.replace('_', '-')}"
+        if spec.type in ("bool", bool):
+            parser.add_argument(flag, action=argparse.BooleanOptionalAction, default=spec.default)
+        elif spec.type in ("list[int]", list[int]):
+            parser.add_argument(flag, type=int, nargs="+", default=[])
         else:
-            kind = int if field.type in ("int", int) else str
-            parser.add_argument(flag, type=kind, default=field.default)
+            kind = int if spec.type in ("int", int) else str
+            parser.add_argument(flag, type=kind, default=spec.default)
     args = Args(**vars(parser.parse_args(argv)))
+    if args.backend not in BACKENDS:
+        parser.error(f"--backend {args.backend!r}; allowed: {', '.join(BACKENDS)}")
     if args.algo not in ("ppo", "sac"):
         parser.error(f"--algo {args.algo!r}: allowed ppo, sac")
-    if not 0 <= args.seed < EVAL_SEED:
-        parser.error(f"--seed {args.seed}: allowed 0 <= seed < {EVAL_SEED}")
+    for seed in [args.seed, *args.seeds]:
+        if not 0 <= seed < EVAL_SEED:
+            parser.error(f"--seed {seed}: allowed 0 <= seed < {EVAL_SEED}")
+    if args.jobs < 0:
+        parser.error(f"--jobs {args.jobs}: allowed an integer >= 0 (0: one per core)")
     if args.timesteps < 0 or args.eval_freq < 0 or args.eval_episodes < 1 or args.threads < 1:
         parser.error("--timesteps and --eval-freq must be >= 0, --eval-episodes and --threads >= 1")
     return args
 
 
+def train_seeds(args: Args, argv: list[str]) -> int:
+    """Train ``args.seeds`` in child processes, ``args.jobs`` at once (one per core by default),
+    each with the other options of ``argv``; each child's output is appended to
+    ``<run>/train.log``.
+    Returns the first non-zero exit code, or 0."""
+    jobs = args.jobs or os.cpu_count() or 1
+    base = _without_seed_options(argv)
+    pending, running, status = list(args.seeds), [], 0
+    while pending or running:
+        while pending and len(running) < jobs:
+            seed = pending.pop(0)
+            run = run_dir(dataclasses.replace(args, seed=seed))
+            run.mkdir(parents=True, exist_ok=True)
+            log = (run / "train.log").open("a")
+            command = [sys.executable, "-m", "training.train", *base, "--seed", str(seed)]
+            command.append("--no-progress-bar")
+            print(f"seed {seed}: {' '.join(command[1:])} > {run / 'train.log'}", flush=True)
+            running.append((seed, subprocess.Popen(command, stdout=log, stderr=log), log))
+        time.sleep(0.5)
+        for item in list(running):
+            seed, process, log = item
+            if process.poll() is not None:
+                log.close()
+                running.remove(item)
+                print(f"seed {seed}: finished with exit code {process.returncode}", flush=True)
+                status = status or process.returncode
+    return status
+
+
+def _without_seed_options(argv: list[str]) -> list[str]:
+    out, skipping = [], False
+    for token in argv:
+        name = token.split("=", 1)[0]
+        if name in ("--seeds", "--seed", "--jobs"):
+            skipping = "=" not in token
+            continue
+        if skipping and not token.startswith("--"):
+            continue
+        skipping = False
+        out.append(token)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command line: train; 2 on a user mistake (unknown scenario, bad hyperparameters)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parse_args(argv)
+    if args.backend == "rllib":
+        print(
+            "error: --backend rllib runs through the command line: hunting-env train --backend "
+            "rllib (or python -m training.rllib_train), in the RLlib environment",
+            file=sys.stderr,
+        )
+        return 2
+    if args.seeds:
+        return train_seeds(args, argv)
     try:
         train(args)
     except ValueError as exc:  # HyperparamError, an unknown scenario, an invalid config field

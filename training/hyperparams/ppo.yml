@@ -1,23 +1,34 @@
 # PPO hyperparameters per scenario, in RL Zoo's layout: a section per scenario name
 # (hunting_env.HuntingConfig.from_scenario), with `default` as the base that `<<:` merges in.
-# n_envs is the number of episodes stepped together; each has n_pursuers SB3 slots (one shared
-# policy acts for every pursuer). env_kwargs are HuntingConfig fields. Version 1.
+# n_envs is the number of episodes stepped together per configuration; each has n_pursuers SB3
+# slots (one shared policy acts for every pursuer). env_kwargs are HuntingConfig fields;
+# `mixture` trains over every combination of the listed field values at once; `validation`
+# names the scenarios of the periodic evaluation (validation seeds, never the test seeds).
+# Version 2: the Hunting-v1 recipe (docs/eval/README.md has its study and results).
 default: &default
-  n_timesteps: 5000000
+  n_timesteps: 50000000
+  # Two stages: the learning rate decays over 30 M agent-steps, then restarts at the value a
+  # 50 M-step horizon has at 30 M (1.3e-4) and decays again to 1.5e-5 by 50 M.
+  stages: [30000000]
   policy: MlpPolicy
-  n_envs: 32
-  normalize: {norm_obs: true, norm_reward: true, gamma: 0.99}
-  n_steps: 128
-  batch_size: 1024
-  n_epochs: 10
+  n_envs: 4
+  env_kwargs: {obs_version: 1, terminate_on_capture: false, capture_bonus: 0.0}
+  mixture:
+    n_pursuers: [3, 4, 5, 6]
+    prey_mode: [straight, reactive]
+    prey_speed: [10.0, 14.0]
+  validation: [straight, reactive, reactive_noisy, random]
+  normalize: {norm_obs: false, norm_reward: true, gamma: 0.99}
+  n_steps: 256
+  batch_size: 4096
+  n_epochs: 5
   gamma: 0.99
   gae_lambda: 0.95
-  learning_rate: 3.0e-4
+  learning_rate: {schedule: linear, initial: 3.0e-4, final: 1.5e-5}
   clip_range: 0.2
   ent_coef: 0.0
   max_grad_norm: 0.5
-  policy_kwargs: {net_arch: [128, 128], activation_fn: tanh, log_std_init: -0.5}
-  env_kwargs: {}
+  policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -0.5}
 
 straight: {<<: *default}
 reactive: {<<: *default}
