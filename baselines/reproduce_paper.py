@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -25,6 +26,10 @@ PAPER_REPORTS = {
     "A": {"capture": "within 30 s", "headings": "within about 12 s"},
     "B": {"capture": "within 30 s, 'relatively small error'", "headings": "not reported"},
 }
+
+
+MAX_DURATION = 3600.0
+"""Longest run the reproduction simulates (s): a longer one only spends memory on the same plot."""
 
 
 @dataclass
@@ -145,10 +150,19 @@ def parse_args(argv: list[str] | None = None) -> Args:
         parser.add_argument(f"--{name.replace('_', '-')}", type=type(value), default=value)
     parsed = parser.parse_args(argv)
     args = Args(**vars(parsed))
-    if not (0 < args.dt <= 0.5 and args.duration > 2 * args.dt):
+    if not (0 < args.dt <= 0.5 and 2 * args.dt < args.duration <= MAX_DURATION):
         parser.error(
-            f"--dt {args.dt} / --duration {args.duration}: need 0 < dt <= 0.5 and duration > 2 dt"
+            f"--dt {args.dt} / --duration {args.duration}: need 0 < dt <= 0.5 and "
+            f"2 dt < duration <= {MAX_DURATION:g} s"
         )
+    for name in ("tol_r", "tol_beta", "heading_tol"):
+        value = getattr(args, name)
+        if not (math.isfinite(value) and value > 0):
+            parser.error(f"--{name.replace('_', '-')} {value}: allowed a finite number > 0")
+    if not (math.isfinite(args.hold) and args.hold >= 0):
+        parser.error(f"--hold {args.hold}: allowed a finite number >= 0")
+    if not args.out:
+        parser.error("--out is empty: name a folder")
     return args
 
 

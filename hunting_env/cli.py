@@ -119,6 +119,9 @@ def backend_option(argv: list[str]) -> tuple[str, list[str]]:
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with one subcommand per job."""
     parser = argparse.ArgumentParser(prog="hunting-env", description=__doc__.split("\n")[0])
+    from hunting_env import __version__
+
+    parser.add_argument("--version", action="version", version=f"hunting-env {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     demo = commands.add_parser(
@@ -185,6 +188,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if getattr(args, "every", 1) < 1 or args.seed < 0:
         parser.error("--every must be >= 1 and --seed >= 0")
+    if args.out is not None and not args.out.strip():
+        parser.error("--out is empty: name a file or folder")
+    if getattr(args, "checkpoint", None) is not None and not args.checkpoint.strip():
+        parser.error("--checkpoint is empty: name a training-run folder")
     try:
         if args.command == "demo":
             demo_command(args)

@@ -170,3 +170,25 @@ def test_train_with_rllib_missing_is_one_line():
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert "ray is not installed; install the 'rllib' extra" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["render", "--checkpoint", ""], "--checkpoint is empty"),
+        (["demo", "--out", ""], "--out is empty"),
+        (["reproduce", "--tol-r", "-1"], "--tol-r -1.0: allowed a finite number > 0"),
+        (["reproduce", "--duration", "inf"], "duration <= 3600"),
+        (["reproduce", "--duration", "1e9"], "duration <= 3600"),
+    ],
+)
+def test_empty_or_impossible_arguments_are_refused(args, message):
+    result = cli(*args, check=False)
+    assert result.returncode == 2 and message in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_version():
+    import hunting_env
+
+    assert cli("--version").stdout.strip() == f"hunting-env {hunting_env.__version__}"

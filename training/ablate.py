@@ -2,12 +2,12 @@
 ``default`` section and trains several seeds at one budget; the table compares their validation
 success (the periodic evaluation on validation seeds, never the test suite's).
 
-    python -m training.ablate --rows recipe terminate_bonus --seeds 0 1 --timesteps 30000000
+    python -m training.ablate --rows recipe no_termination --seeds 0 1 --timesteps 30000000
     python -m training.ablate --table-only --out runs/ablate      # the table from finished runs
 
 A row's runs go to ``<out>/<row>/mixed/ppo_s<seed>/`` (``training.train``'s layout), two seeds
-side by side by default. ``--baseline ROW=GLOB`` takes a row's runs from elsewhere (for example
-the first stage of the recipe's own runs, which is the recipe at a single-stage 30 M budget).
+side by side by default. ``--baseline ROW=GLOB`` takes a row's runs from elsewhere (runs made
+before the recipe changed, say).
 """
 
 from __future__ import annotations
@@ -26,9 +26,10 @@ from training.hyperparams import HYPERPARAMS_DIR
 
 ROWS: dict[str, dict[str, Any]] = {
     "recipe": {},
-    "terminate_bonus": {"env_kwargs": {"terminate_on_capture": True, "capture_bonus": 100.0}},
+    "no_termination": {"env_kwargs": {"terminate_on_capture": False, "capture_bonus": 0.0}},
     "gamma_0.995": {"gamma": 0.995, "normalize": {"gamma": 0.995}},
     "mixed_prey": {"mixture": {"prey_mode": ["mixed"]}},
+    "team_reward": {"env_kwargs": {"reward_sharing": "team"}},
     "norm_obs": {"normalize": {"norm_obs": True}},
     "wide_net": {"policy_kwargs": {"net_arch": [128, 128]}},
 }

@@ -4,15 +4,15 @@
 # slots (one shared policy acts for every pursuer). env_kwargs are HuntingConfig fields;
 # `mixture` trains over every combination of the listed field values at once; `validation`
 # names the scenarios of the periodic evaluation (validation seeds, never the test seeds).
-# Version 2: the Hunting-v1 recipe (docs/eval/README.md has its study and results).
+# Version 3: the Hunting-v1 recipe (docs/eval/README.md has its study and results).
 default: &default
-  n_timesteps: 50000000
-  # Two stages: the learning rate decays over 30 M agent-steps, then restarts at the value a
-  # 50 M-step horizon has at 30 M (1.3e-4) and decays again to 1.5e-5 by 50 M.
-  stages: [30000000]
+  n_timesteps: 30000000
+  stages: []
   policy: MlpPolicy
   n_envs: 4
-  env_kwargs: {obs_version: 1, terminate_on_capture: false, capture_bonus: 0.0}
+  # Capture ends the episode and pays every pursuer +100 (the environment's defaults): in the
+  # ablation this took validation success at 30 M from 41%/34% to 89%/88% (docs/eval/README.md).
+  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0}
   mixture:
     n_pursuers: [3, 4, 5, 6]
     prey_mode: [straight, reactive]
