@@ -69,7 +69,7 @@ class LyapunovPolicy:
         cooperative: add the cooperative term ``-lambda3 sum_j e_j1``.
         coupling: ``"sum"`` for eq. 23; ``"consensus"`` for the paper's first form, read as
             ``-(l1 - l3) e_i1 - l3 sum_j (e_i1 - e_j1)`` (not algebraically equal to eq. 23;
-            see SPEC.md).
+            see the README, "Baselines and the paper's reproduction").
     """
 
     config: HuntingConfig

@@ -24,16 +24,10 @@ turns) and ``mixed`` (one of the first four drawn uniformly per episode)."""
 BASE_PREY_MODES = PREY_MODES[:-1]
 """The prey behaviours a ``mixed`` episode draws from, in the order of their integer codes."""
 
-MIN_DT = 1e-6
-"""Shortest control period (s)."""
-MAX_SPEED = 1e4
-"""Largest speed of any body (m/s), so that every product stays finite."""
-MAX_RATE = 1e6
-"""Largest acceleration bound, turn-rate bound or gain."""
-MAX_DISTANCE = 1e6
-"""Largest radius, start distance, tolerance or observation range (m or multiples of r0)."""
-MAX_HOLD_TIME = 1e9
-"""Longest capture hold time (s): its step count must fit the counters."""
+# Limits beyond which the simulation overflows or cannot count its steps: the shortest control
+# period (s), the largest speed (m/s), rate bound or gain, distance (m or multiples of r0) and
+# capture hold time (s).
+MIN_DT, MAX_SPEED, MAX_RATE, MAX_DISTANCE, MAX_HOLD_TIME = 1e-6, 1e4, 1e6, 1e6, 1e9
 
 SLOT_ASSIGNMENTS = ("fixed", "nearest")
 START_MODES = ("random", "fixed")
@@ -44,7 +38,7 @@ OBS_VERSIONS = (0, 1)
 
 @dataclass(frozen=True)
 class HuntingConfig:
-    """All parameters of a cooperative hunting task (see ``SPEC.md`` for the model).
+    """All parameters of a cooperative hunting task (the model: the README, "The environment").
 
     Lengths are in metres, times in seconds, angles in radians.
     """

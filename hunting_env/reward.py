@@ -9,7 +9,7 @@ Per pursuer ``i``, after the transition (nothing is cached or changed here)::
 
 with ``u_i`` the clipped normalised action. The shaping term alone tends to settle a learner at
 small offsets just outside a tight capture tolerance; the narrow Gaussian pays for precision
-close to the slot (SPEC.md, "What is known about learning"). With ``reward_sharing='team'``
+close to the slot (docs/eval/README.md). With ``reward_sharing='team'``
 every pursuer receives the team mean.
 """
 
