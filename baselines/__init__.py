@@ -13,14 +13,7 @@ from baselines.lyapunov import (
     LyapunovPolicy,
 )
 from baselines.policies import PurePursuitPolicy, RandomPolicy
-
-POLICIES = {
-    "cooperative": CooperativeLyapunovPolicy,
-    "individual": IndividualLyapunovPolicy,
-    "pure_pursuit": PurePursuitPolicy,
-    "random": lambda config, seed=None: RandomPolicy(seed=seed),
-}
-"""Scripted policies by name: each takes the task's ``HuntingConfig``."""
+from baselines.registry import POLICIES, make_policy, policy_factory
 
 __all__ = [
     "POLICIES",
@@ -31,4 +24,6 @@ __all__ = [
     "LyapunovPolicy",
     "PurePursuitPolicy",
     "RandomPolicy",
+    "make_policy",
+    "policy_factory",
 ]

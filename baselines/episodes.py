@@ -16,6 +16,7 @@ import numpy as np
 from baselines.lyapunov import LyapunovGains
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.dynamics import THETA, wrap_angle
+from hunting_env.sim import capture_condition
 
 Policy = Callable[[np.ndarray], np.ndarray]
 
@@ -34,6 +35,7 @@ class EpisodeRecord:
     accel: np.ndarray  # (T, n): effective acceleration applied over the step ending at t
     omega: np.ndarray  # (T, n)
     saturated: np.ndarray  # (T,) bool: some pursuer's action hit a limit on the step ending at t
+    in_tolerance: np.ndarray  # (T,) bool: the environment's capture condition holds at t
     captured_at: float | None  # time of capture by the environment's test, if any
 
     def lyapunov_individual(self, gains: LyapunovGains) -> np.ndarray:
@@ -61,11 +63,14 @@ class EpisodeRecord:
 
 
 def record_episode(cfg: HuntingConfig, policy: Policy, seed: int = 0) -> EpisodeRecord:
-    """Play one episode of ``cfg`` with ``policy`` to its end and record it."""
+    """Play one episode of ``cfg`` with ``policy`` to its end and record it.
+
+    ``captured_at`` is the environment's own capture time (``infos["is_success"]`` first
+    true), so with ``terminate_on_capture=False`` the record goes on past the capture."""
     sim = BatchedHunting(cfg, num_envs=1, seed=seed)
     obs = sim.reset()
     rows: dict[str, list] = {
-        key: [] for key in ("pos", "head", "er", "eb", "rd", "bd", "a", "w", "sat")
+        key: [] for key in ("pos", "head", "er", "eb", "rd", "bd", "a", "w", "sat", "in")
     }
     captured_at = None
 
@@ -80,6 +85,7 @@ def record_episode(cfg: HuntingConfig, policy: Policy, seed: int = 0) -> Episode
         rows["a"].append(state.controls[0, :-1, 0].copy())
         rows["w"].append(state.controls[0, :-1, 1].copy())
         rows["sat"].append(saturated)
+        rows["in"].append(bool(capture_condition(m, cfg)[0]))
 
     sample(False)
     for _ in range(cfg.max_cycles):
@@ -87,7 +93,7 @@ def record_episode(cfg: HuntingConfig, policy: Policy, seed: int = 0) -> Episode
         out = sim.step(actions[None])
         obs = out.obs
         sample(bool((np.abs(actions) >= 1.0).any()))
-        if out.terminated[0] and captured_at is None:
+        if out.infos["is_success"][0] and captured_at is None:
             captured_at = float(out.infos["time"][0])
         if out.terminated[0] or out.truncated[0]:
             break
@@ -102,6 +108,7 @@ def record_episode(cfg: HuntingConfig, policy: Policy, seed: int = 0) -> Episode
         accel=np.array(rows["a"]),
         omega=np.array(rows["w"]),
         saturated=np.array(rows["sat"]),
+        in_tolerance=np.array(rows["in"]),
         captured_at=captured_at,
     )
 

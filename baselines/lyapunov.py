@@ -13,6 +13,8 @@ Regularisation: ``B_i`` is singular at ``v_i = 0`` (``det B_i = v_i / r_i``), wh
 pursuers start. The inverse is taken with ``v`` replaced by ``sign(v) max(|v|, v_eps)``
 (``sign(0) = +1``), which leaves the acceleration row exact and bounds the turn rate; the
 result is then saturated to the action limits ``|a| <= a_max``, ``|omega| <= omega_max``.
+
+The model: docs/model.md, "Errors and the laws".
 """
 
 from __future__ import annotations
@@ -69,7 +71,7 @@ class LyapunovPolicy:
         cooperative: add the cooperative term ``-lambda3 sum_j e_j1``.
         coupling: ``"sum"`` for eq. 23; ``"consensus"`` for the paper's first form, read as
             ``-(l1 - l3) e_i1 - l3 sum_j (e_i1 - e_j1)`` (not algebraically equal to eq. 23;
-            see the README, "Baselines and the paper's reproduction").
+            see docs/model.md, "Errors and the laws").
     """
 
     config: HuntingConfig

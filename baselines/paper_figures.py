@@ -8,6 +8,7 @@ import numpy as np
 
 from baselines.episodes import EpisodeRecord
 from baselines.lyapunov import LyapunovGains
+from hunting_env import palette
 
 
 def _pyplot():
@@ -28,18 +29,45 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def trajectories(record: EpisodeRecord, title: str, path: Path) -> Path:
-    """Figs. 3 and 7: the prey's and the pursuers' paths in the plane."""
+def _colour(i: int) -> tuple[float, float, float]:
+    return palette.to_matplotlib(palette.pursuer(i))
+
+
+PREY_COLOUR = palette.to_matplotlib(palette.PREY)
+
+
+def trajectories(record: EpisodeRecord, r0: float, title: str, path: Path) -> Path:
+    """Figs. 3 and 7: the paths in the plane (left) and, right, the same run seen from the
+    prey (positions minus the prey's, the desired circle of radius ``r0`` drawn), where the
+    encirclement that the plane's scale hides is visible. Colours are the videos'."""
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(5.5, 5))
+    fig, (world, relative) = plt.subplots(1, 2, figsize=(10, 5))
     n = record.err_r.shape[1]
+    prey = record.positions[:, -1]
     for i in range(n):
-        ax.plot(*record.positions[:, i].T, label=f"pursuer {i + 1}")
-        ax.plot(*record.positions[0, i], "o", color=ax.lines[-1].get_color())
-    ax.plot(*record.positions[:, -1].T, "k--", label="prey")
-    ax.plot(*record.positions[0, -1], "k^")
-    ax.set(xlabel="x (m)", ylabel="y (m)", title=title, aspect="equal")
-    ax.legend(fontsize=8)
+        path_i = record.positions[:, i]
+        world.plot(*path_i.T, color=_colour(i), label=f"pursuer {i + 1}")
+        world.plot(*path_i[0], "o", color=_colour(i))
+        relative.plot(*(path_i - prey).T, color=_colour(i), lw=1)
+        relative.plot(*(path_i[0] - prey[0]), "o", color=_colour(i))
+        relative.plot(*(path_i[-1] - prey[-1]), "s", color=_colour(i))
+    world.plot(*prey.T, "--", color=PREY_COLOUR, label="prey")
+    world.plot(*prey[0], "^", color=PREY_COLOUR)
+    world.set(xlabel="x (m)", ylabel="y (m)", title=title, aspect="equal")
+    world.legend(fontsize=8)
+    angle = np.linspace(0.0, 2.0 * np.pi, 200)
+    relative.plot(r0 * np.cos(angle), r0 * np.sin(angle), color="grey", lw=0.8, label="r = r0")
+    relative.plot(0.0, 0.0, "^", color=PREY_COLOUR, label="prey")
+    limit = 3.0 * r0
+    relative.set(
+        xlim=(-limit, limit),
+        ylim=(-limit, limit),
+        aspect="equal",
+        xlabel="x - x_p (m)",
+        ylabel="y - y_p (m)",
+        title="seen from the prey (o start, square end)",
+    )
+    relative.legend(fontsize=8, loc="upper right")
     return _save(fig, path)
 
 
@@ -56,8 +84,8 @@ def _two_panels(
     plt = _pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6, 5), sharex=True)
     for i in range(top_series.shape[1]):
-        top.plot(time, top_series[:, i], label=f"pursuer {i + 1}")
-        bottom.plot(time, bottom_series[:, i])
+        top.plot(time, top_series[:, i], color=_colour(i), label=f"pursuer {i + 1}")
+        bottom.plot(time, bottom_series[:, i], color=_colour(i))
     top.set(ylabel=labels[0], title=title)
     bottom.set(ylabel=labels[1], xlabel="t (s)")
     top.legend(fontsize=8)
@@ -78,8 +106,10 @@ def headings(record: EpisodeRecord, title: str, path: Path) -> Path:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for i in range(record.err_r.shape[1]):
-        ax.plot(record.time, np.unwrap(record.headings[:, i]), label=f"pursuer {i + 1}")
-    ax.plot(record.time, np.unwrap(record.headings[:, -1]), "k--", label="prey")
+        heading = np.unwrap(record.headings[:, i])
+        ax.plot(record.time, heading, color=_colour(i), label=f"pursuer {i + 1}")
+    prey_heading = np.unwrap(record.headings[:, -1])
+    ax.plot(record.time, prey_heading, "--", color=PREY_COLOUR, label="prey")
     ax.set(xlabel="t (s)", ylabel="heading (rad)", title=title)
     ax.legend(fontsize=8)
     return _save(fig, path)
@@ -99,7 +129,7 @@ def lyapunov(record: EpisodeRecord, gains: LyapunovGains, title: str, path: Path
     v_i = record.lyapunov_individual(gains)
     v = record.lyapunov_team(gains)
     for i in range(v_i.shape[1]):
-        ax.semilogy(record.time, v_i[:, i], lw=1, label=f"V_{i + 1} (eq. 20)")
+        ax.semilogy(record.time, v_i[:, i], lw=1, color=_colour(i), label=f"V_{i + 1} (eq. 20)")
     ax.semilogy(record.time, v, "k", lw=1.8, label="V (eq. 24)")
     rising = np.concatenate([[False], np.diff(v) > 0])
     ax.semilogy(record.time[rising], v[rising], "r.", ms=2, label="V rising")
@@ -119,23 +149,42 @@ def lyapunov(record: EpisodeRecord, gains: LyapunovGains, title: str, path: Path
     return _save(fig, path)
 
 
-def write_all(records: dict, gains: LyapunovGains, out: Path) -> list[Path]:
-    """Figures 3–8 for the cooperative law (the paper's), ``V(t)`` for case A, and the
-    individual law's case A errors for comparison."""
-    a, b = records["A", "cooperative"], records["B", "cooperative"]
-    return [
-        trajectories(a, "Fig. 3 - case A: trajectories", out / "fig3_case_a_trajectories.png"),
+def write_all(records: dict, gains: LyapunovGains, r0: float, out: Path) -> list[Path]:
+    """Figures 3–8 for the cooperative law (the paper's) in the paper's variant, ``V(t)`` for
+    case A, the individual law's case A errors, and, for comparison, the trajectories with the
+    nearest slot assignment and the errors without limits. ``records`` maps
+    ``(case, law, variant)`` to an episode record."""
+    a, b = records["A", "cooperative", "paper"], records["B", "cooperative", "paper"]
+    files = [
+        trajectories(a, r0, "Fig. 3 - case A: trajectories", out / "fig3_case_a_trajectories.png"),
         errors(a, "Fig. 4 - case A: relative position errors", out / "fig4_case_a_errors.png"),
         headings(a, "Fig. 5 - case A: headings", out / "fig5_case_a_headings.png"),
         controls(
             a, "Fig. 6 - case A: acceleration and angular rate", out / "fig6_case_a_controls.png"
         ),
-        trajectories(b, "Fig. 7 - case B: trajectories", out / "fig7_case_b_trajectories.png"),
+        trajectories(b, r0, "Fig. 7 - case B: trajectories", out / "fig7_case_b_trajectories.png"),
         errors(b, "Fig. 8 - case B: relative position errors", out / "fig8_case_b_errors.png"),
         lyapunov(a, gains, "Case A: Lyapunov functions", out / "lyapunov_case_a.png"),
         errors(
-            records["A", "individual"],
+            records["A", "individual", "paper"],
             "Case A, individual law (eq. 19): errors",
             out / "case_a_individual_errors.png",
         ),
     ]
+    for case, name in (("A", "case_a"), ("B", "case_b")):
+        files.append(
+            trajectories(
+                records[case, "cooperative", "nearest"],
+                r0,
+                f"Case {case}, nearest slot assignment: trajectories",
+                out / f"{name}_nearest_trajectories.png",
+            )
+        )
+        files.append(
+            errors(
+                records[case, "cooperative", "unbounded"],
+                f"Case {case} without limits: relative position errors",
+                out / f"{name}_unbounded_errors.png",
+            )
+        )
+    return files

@@ -10,14 +10,13 @@ test (1 m, 0.1 rad, held 1 s) and its default 50 s limit.
 
 from __future__ import annotations
 
-import argparse
 import json
 from dataclasses import asdict
-from pathlib import Path
 
 from baselines.episodes import run_batch
 from baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
 from hunting_env import HuntingConfig
+from hunting_env.command_line import CommandParser, output_folder
 
 TEAM_SIZES = (4, 5, 6, 8)
 PREY_MODES = ("straight", "reactive", "reactive_noisy")
@@ -58,16 +57,18 @@ def markdown_table(rows: list[dict]) -> str:
 
 def main(argv: list[str] | None = None) -> list[dict]:
     """Command line: run the sweep and write ``sweep.md`` and ``sweep.json``."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = CommandParser("python -m baselines.sweep", description=__doc__.split("\n")[0])
     parser.add_argument("--out", default="runs/paper", help="folder for sweep.md and sweep.json")
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per row")
     parser.add_argument("--seed", type=int, default=10_000, help="first evaluation seed")
     args = parser.parse_args(argv)
     if args.episodes < 1 or args.seed < 0:
         parser.error("--episodes must be >= 1 and --seed >= 0")
+    try:
+        out = output_folder(args.out)
+    except ValueError as exc:
+        parser.error(str(exc))
     rows = sweep(args.episodes, args.seed)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     table = markdown_table(rows)
     (out / "sweep.md").write_text(table)
     (out / "sweep.json").write_text(json.dumps({"args": vars(args), "rows": rows}, indent=2))

@@ -11,7 +11,6 @@ after a warm-up and at the end; it must not grow.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import time
@@ -20,6 +19,7 @@ import tracemalloc
 import numpy as np
 
 from hunting_env import PREY_MODES, BatchedHunting, HuntingConfig
+from hunting_env.command_line import CommandParser
 
 
 def random_config(rng: np.random.Generator) -> HuntingConfig:
@@ -100,13 +100,15 @@ def soak(agent_steps: int, num_envs: int, seed: int, backend: str = "auto") -> d
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = CommandParser("python -m benchmarks.soak", description=__doc__.split("\n")[0])
     parser.add_argument(
         "--agent-steps", type=int, default=1_000_000, help="agent-steps to run at least"
     )
     parser.add_argument("--num-envs", type=int, default=64, help="episodes stepped together")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--backend", default="auto", choices=("auto", "numpy", "numba"))
+    parser.add_argument("--seed", type=int, default=0, help="first episode seed")
+    parser.add_argument(
+        "--backend", default="auto", choices=("auto", "numpy", "numba"), help="simulator path"
+    )
     args = parser.parse_args(argv)
     if args.agent_steps < 1 or args.num_envs < 1:
         parser.error("--agent-steps and --num-envs must be >= 1")

@@ -19,7 +19,6 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import argparse  # noqa: E402
 import json  # noqa: E402
 import platform  # noqa: E402
 import statistics  # noqa: E402
@@ -33,6 +32,7 @@ import numpy as np  # noqa: E402
 import hunting_env  # noqa: E402
 from baselines.lyapunov import CooperativeLyapunovPolicy  # noqa: E402
 from hunting_env import BatchedHunting, HuntingConfig  # noqa: E402
+from hunting_env.command_line import CommandParser, output_folder  # noqa: E402
 
 
 def pin_to_one_core() -> str:
@@ -304,7 +304,17 @@ def markdown(results: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plot(results: dict, path: Path) -> Path | None:
+def backend_series(rows: list[dict]) -> dict[str, list[dict]]:
+    """The batched-core rows split by backend, each sorted by batch size: one line per path."""
+    series: dict[str, list[dict]] = {}
+    for row in rows:
+        series.setdefault(row["backend"], []).append(row)
+    return {name: sorted(group, key=lambda r: r["B"]) for name, group in series.items()}
+
+
+def figure(results: dict):
+    """Agent-steps/s of the batched core against the batch size, one line per backend, and
+    the MPE anchor; ``None`` without matplotlib."""
     try:
         import matplotlib
 
@@ -312,34 +322,44 @@ def plot(results: dict, path: Path) -> Path | None:
         import matplotlib.pyplot as plt
     except ImportError:
         return None
-    rows = results["batched_core_n4"]
     fig, ax = plt.subplots(figsize=(5.5, 3.5))
-    ax.loglog(
-        [r["B"] for r in rows],
-        [r["agent_steps_per_s"] for r in rows],
-        "o-",
-        label="batched core, n=4",
-    )
+    for backend, rows in backend_series(results["batched_core_n4"]).items():
+        ax.loglog(
+            [r["B"] for r in rows],
+            [r["agent_steps_per_s"] for r in rows],
+            "o-",
+            label=f"batched core, n=4, {backend}",
+        )
     mpe = results["mpe_simple_tag_v3_steps_per_s"]
     if mpe:
         ax.axhline(mpe * 4, color="grey", ls="--", label="MPE simple_tag_v3 (4 agents)")
     ax.set(xlabel="batch size B", ylabel="agent-steps/s")
     ax.legend(fontsize=8)
     fig.tight_layout()
+    return fig
+
+
+def plot(results: dict, path: Path) -> Path | None:
+    """:func:`figure`, saved to ``path``."""
+    fig = figure(results)
+    if fig is None:
+        return None
     fig.savefig(path, dpi=80)
     return path
 
 
 def main(argv: list[str] | None = None) -> dict:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = CommandParser("hunting-env bench", description=__doc__.split("\n")[0])
     parser.add_argument(
         "--out", default="runs/bench", help="folder for bench.json, bench.md, bench.png"
     )
     parser.add_argument("--quick", action="store_true", help="tiny sizes, for tests")
     args = parser.parse_args(argv)
+    try:
+        out = output_folder(args.out)
+    except ValueError as exc:
+        parser.error(str(exc))
     results = run(args.quick)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     table = markdown(results)
     (out / "bench.json").write_text(json.dumps(results, indent=2))
     (out / "bench.md").write_text(table)

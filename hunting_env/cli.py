@@ -21,6 +21,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from hunting_env.command_line import CommandParser, fail, output_folder
+
 FORWARDED = {
     "reproduce": ("baselines.reproduce_paper", "the paper's figures 3-8, V(t) and metrics table"),
     "train": ("training.train", "train pursuers (--backend sb3: PPO/SAC; --backend rllib: RLlib)"),
@@ -34,11 +36,9 @@ def _policy(name: str | None, checkpoint: str | None, config):
         from training.policy import LearnedPolicy
 
         return LearnedPolicy(checkpoint)
-    from baselines import POLICIES
+    from baselines import make_policy
 
-    if name not in POLICIES:
-        raise ValueError(f"unknown policy {name!r}; allowed: {sorted(POLICIES)}")
-    return POLICIES[name](config)
+    return make_policy(name, config)
 
 
 def render_command(args: argparse.Namespace) -> list[Path]:
@@ -82,7 +82,7 @@ def demo_command(args: argparse.Namespace) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     figures = [
         paper_figures.trajectories(
-            record, "Case A, cooperative law: trajectories", out / "trajectories.png"
+            record, config.r0, "Case A, cooperative law: trajectories", out / "trajectories.png"
         ),
         paper_figures.errors(record, "Case A, cooperative law: errors", out / "errors.png"),
     ]
@@ -118,7 +118,7 @@ def backend_option(argv: list[str]) -> tuple[str, list[str]]:
 
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with one subcommand per job."""
-    parser = argparse.ArgumentParser(prog="hunting-env", description=__doc__.split("\n")[0])
+    parser = CommandParser("hunting-env", description=__doc__.split("\n")[0])
     from hunting_env import __version__
 
     parser.add_argument("--version", action="version", version=f"hunting-env {__version__}")
@@ -136,7 +136,11 @@ def build_parser() -> argparse.ArgumentParser:
         "render", help="any policy or checkpoint on any scenario to GIF/MP4"
     )
     who = render.add_mutually_exclusive_group()
-    who.add_argument("--policy", default="cooperative", help="a scripted policy by name")
+    who.add_argument(
+        "--policy",
+        default="cooperative",
+        help="a scripted policy by name, or MODULE:CALLABLE (a factory of a HuntingConfig)",
+    )
     who.add_argument("--checkpoint", help="a training-run folder (model.zip, vecnormalize.pkl)")
     render.add_argument("--scenario", default="paper_case_a", help="scenario name")
     render.add_argument("--seed", type=int, default=0, help="episode seed")
@@ -165,41 +169,38 @@ def main(argv: list[str] | None = None) -> int:
             # which needs no stable-baselines3: the RLlib environment has none)
             backend, without = backend_option(rest)
             if backend not in ("sb3", "rllib"):
-                print(
-                    f"hunting-env train: error: --backend {backend!r}; allowed: sb3, rllib",
-                    file=sys.stderr,
-                )
-                return 2
+                return fail("hunting-env train", f"--backend {backend!r}; allowed: sb3, rllib")
             if backend == "rllib":
                 name, rest = "training.rllib_train", without
         try:
             module = importlib.import_module(name)
         except ImportError as exc:
             extra = "rllib" if name.endswith("rllib_train") else "train"
-            print(
-                f"hunting-env {argv[0]}: error: {exc.name} is not installed; install the "
-                f"'{extra}' extra (see the README)",
-                file=sys.stderr,
+            return fail(
+                f"hunting-env {argv[0]}",
+                f"{exc.name} is not installed; install the '{extra}' extra (see the README)",
             )
-            return 2
         result = module.main(rest)
         return 0 if result is None or isinstance(result, (dict, list)) else int(result)
     parser = build_parser()
     args = parser.parse_args(argv)
+    prog = f"hunting-env {args.command}"
     if getattr(args, "every", 1) < 1 or args.seed < 0:
-        parser.error("--every must be >= 1 and --seed >= 0")
+        return fail(prog, "--every must be >= 1 and --seed >= 0")
     if args.out is not None and not args.out.strip():
-        parser.error("--out is empty: name a file or folder")
+        return fail(prog, "--out is empty: name a file or folder")
     if getattr(args, "checkpoint", None) is not None and not args.checkpoint.strip():
-        parser.error("--checkpoint is empty: name a training-run folder")
+        return fail(prog, "--checkpoint is empty: name a training-run folder")
     try:
         if args.command == "demo":
+            output_folder(args.out)
             demo_command(args)
         else:
+            if args.out is not None:
+                output_folder(Path(args.out).parent or ".")
             render_command(args)
     except (ValueError, ImportError, OSError) as exc:
-        print(f"hunting-env {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        return fail(prog, exc)
     return 0
 
 

@@ -16,6 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from hunting_env.scenarios import PAPER_SETUP, PAPER_UNBOUNDED, SCENARIOS
+
 PREY_MODES = ("straight", "reactive", "reactive_noisy", "random", "mixed")
 """Prey behaviours: ``straight`` (paper case A), ``reactive`` (eq. 26, paper case B),
 ``reactive_noisy`` (eq. 26 plus random turn disturbances), ``random`` (random piecewise-constant
@@ -38,7 +40,7 @@ OBS_VERSIONS = (0, 1)
 
 @dataclass(frozen=True)
 class HuntingConfig:
-    """All parameters of a cooperative hunting task (the model: the README, "The environment").
+    """All parameters of a cooperative hunting task (the model: docs/model.md).
 
     Lengths are in metres, times in seconds, angles in radians.
     """
@@ -238,18 +240,6 @@ class HuntingConfig:
         return 1 + math.ceil(self.capture_hold_time / self.dt - 1e-9)
 
     @property
-    def prey_mode_codes(self) -> frozenset[int]:
-        """Codes (indices into :data:`BASE_PREY_MODES`) of the behaviours that can occur."""
-        if self.prey_mode == "mixed":
-            return frozenset(range(len(BASE_PREY_MODES)))
-        return frozenset({BASE_PREY_MODES.index(self.prey_mode)})
-
-    @property
-    def uses_random_turns(self) -> bool:
-        """Whether the random-turn process can drive the prey."""
-        return self.prey_mode in ("reactive_noisy", "random", "mixed")
-
-    @property
     def prey_turn_switch_probability(self) -> float:
         """Chance per step that the random turn is redrawn (Poisson process of the given rate)."""
         return -math.expm1(-self.prey_turn_switch_rate * self.dt)
@@ -279,14 +269,22 @@ class HuntingConfig:
 
     # --- the paper's experiment (section IV) -------------------------------------------------
     @classmethod
-    def paper_case_a(cls, **changes: Any) -> HuntingConfig:
-        """The paper's case A: a straight-running prey from the paper's initial state."""
-        return cls(**{**_PAPER_SETUP, "prey_mode": "straight", **changes})
+    def paper_case_a(cls, unbounded: bool = False, **changes: Any) -> HuntingConfig:
+        """The paper's case A: a straight-running prey from the paper's initial state.
+
+        Pursuer ``i`` takes slot ``i`` (the paper's ``phi_i = 2 pi (i - 1) / n``); pass
+        ``slot_assignment="nearest"`` for the assignment of least angular travel instead.
+        ``unbounded=True`` lifts the limits the paper does not have (:data:`PAPER_UNBOUNDED`).
+        """
+        bounds = PAPER_UNBOUNDED if unbounded else {}
+        return cls(**{**PAPER_SETUP, **bounds, "prey_mode": "straight", **changes})
 
     @classmethod
-    def paper_case_b(cls, **changes: Any) -> HuntingConfig:
-        """The paper's case B: the reactive prey of eq. 26 from the paper's initial state."""
-        return cls(**{**_PAPER_SETUP, "prey_mode": "reactive", **changes})
+    def paper_case_b(cls, unbounded: bool = False, **changes: Any) -> HuntingConfig:
+        """The paper's case B: the reactive prey of eq. 26 from the paper's initial state
+        (slots and ``unbounded`` as in :meth:`paper_case_a`)."""
+        bounds = PAPER_UNBOUNDED if unbounded else {}
+        return cls(**{**PAPER_SETUP, **bounds, "prey_mode": "reactive", **changes})
 
     @classmethod
     def from_scenario(cls, name: str, **changes: Any) -> HuntingConfig:
@@ -295,35 +293,6 @@ class HuntingConfig:
             raise ValueError(f"unknown scenario {name!r}; allowed: {sorted(SCENARIOS)}")
         _check_names(changes)
         return cls(**{**SCENARIOS[name], **changes})
-
-
-_PAPER_SETUP: dict[str, Any] = {
-    "n_pursuers": 3,
-    "start": "fixed",
-    # Section IV: pursuers at rest at (-30, 40), (0, 50), (50, 0) m, headings 0, 0, pi.
-    "initial_pursuers": (
-        (-30.0, 40.0, 0.0, 0.0),
-        (0.0, 50.0, 0.0, 0.0),
-        (50.0, 0.0, math.pi, 0.0),
-    ),
-    # Prey at the origin, 10 m/s, heading pi/3.
-    "initial_prey": (0.0, 0.0, math.pi / 3.0),
-    "prey_speed": 10.0,
-    "max_cycles": 600,  # 60 s at dt = 0.1
-}
-
-SCENARIOS: dict[str, dict[str, Any]] = {
-    "paper_case_a": {**_PAPER_SETUP, "prey_mode": "straight"},
-    "paper_case_b": {**_PAPER_SETUP, "prey_mode": "reactive"},
-    "straight": {"prey_mode": "straight"},
-    "reactive": {"prey_mode": "reactive"},
-    "reactive_noisy": {"prey_mode": "reactive_noisy"},
-    "random": {"prey_mode": "random"},
-    "mixed": {"prey_mode": "mixed"},
-    "fast_prey": {"prey_mode": "reactive_noisy", "prey_speed": 14.0},
-    "six_pursuers": {"prey_mode": "reactive", "n_pursuers": 6},
-}
-"""Named configurations: the paper's two cases and randomised training/evaluation starts."""
 
 
 def field_names() -> set[str]:

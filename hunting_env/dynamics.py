@@ -11,6 +11,8 @@ and reduces, for the position, to Simpson's rule on ``v(t) (cos theta(t), sin th
 ``t = 0, h/2, h``. The speed limits are applied to the exact ``v(t)``: ``v`` is clipped to
 ``[v_min, v_max]``, so a body that reaches a limit stops accelerating there, and the effective
 acceleration ``(v(h) - v0) / h`` is what the step reports.
+
+The model: docs/model.md, "Bodies and dynamics".
 """
 
 from __future__ import annotations

@@ -2,6 +2,8 @@
 
 Pursuer ``i`` is in its slot when ``beta_i = phi_i`` and ``r_i = r0``, i.e. at
 ``p_prey - r0 (cos phi_i, sin phi_i)``. The slots are ``phi_0 + 2 pi k / n``.
+
+The model: docs/model.md, "The desired encirclement".
 """
 
 from __future__ import annotations

@@ -51,8 +51,7 @@ AVAILABLE = numba is not None
     P_BONUS,
     P_TEAM,
     P_HOLD,
-    P_USES_RANDOM,
-) = range(24)
+) = range(23)
 
 
 def kernel_params(cfg: HuntingConfig) -> np.ndarray:
@@ -82,7 +81,6 @@ def kernel_params(cfg: HuntingConfig) -> np.ndarray:
             cfg.capture_bonus,
             float(cfg.reward_sharing == "team"),
             cfg.capture_hold_steps,
-            float(cfg.uses_random_turns),
         ]
     )
 
@@ -167,7 +165,8 @@ def step_kernel(bodies, slots, prey_mode, random_turn, noise_key, steps, hold_st
     trig = np.empty((4, n))  # cos, sin of theta_i - beta_i; cos, sin of theta_i
     for b in range(batch):
         turn = random_turn[b]
-        if p[P_USES_RANDOM] > 0.5:
+        mode = prey_mode[b]
+        if mode == REACTIVE_NOISY or mode == RANDOM:  # the episode's own behaviour decides
             u_event = counter_uniform(noise_key[b], steps[b], 0)
             u_value = counter_uniform(noise_key[b], steps[b], 1)
             if u_event < p[P_SWITCH_P]:
@@ -176,7 +175,6 @@ def step_kernel(bodies, slots, prey_mode, random_turn, noise_key, steps, hold_st
         for k in range(bodies_n):
             for c in range(4):
                 new_bodies[b, k, c] = bodies[b, k, c]
-        mode = prey_mode[b]
         for _ in range(substeps):
             px, py, ptheta = new_bodies[b, n, 0], new_bodies[b, n, 1], new_bodies[b, n, 2]
             omega_p = 0.0

@@ -3,6 +3,8 @@
 The prey runs at constant speed and steers with a turn rate ``omega_p``; every behaviour's
 ``omega_p`` is bounded by ``prey_omega_max``. Randomness comes in as arrays of uniforms, so the
 functions stay pure.
+
+The model: docs/model.md, "The prey".
 """
 
 from __future__ import annotations
@@ -15,6 +17,15 @@ from hunting_env.relative import R_EPS
 
 STRAIGHT, REACTIVE, REACTIVE_NOISY, RANDOM = range(len(BASE_PREY_MODES))
 """Integer codes of the base behaviours, as stored per episode in the simulator state."""
+
+RANDOM_TURN_MODES = frozenset({REACTIVE_NOISY, RANDOM})
+"""The behaviours that the random-turn process drives."""
+
+
+def modes_in(mode: np.ndarray) -> frozenset[int]:
+    """The behaviour codes that occur in ``mode (B,)``."""
+    counts = np.bincount(np.asarray(mode, dtype=np.int64), minlength=len(BASE_PREY_MODES))
+    return frozenset(np.flatnonzero(counts).tolist())
 
 
 def threat_direction(pursuers: np.ndarray, prey: np.ndarray) -> np.ndarray:
@@ -62,6 +73,6 @@ def prey_turn_rate(
     if uses & {REACTIVE, REACTIVE_NOISY}:
         reactive = reactive_turn_rate(pursuers, prey, k_omega)
         omega = np.where((mode == REACTIVE) | (mode == REACTIVE_NOISY), reactive, omega)
-    if uses & {REACTIVE_NOISY, RANDOM}:
+    if uses & RANDOM_TURN_MODES:
         omega = np.where((mode == REACTIVE_NOISY) | (mode == RANDOM), omega + random_turn, omega)
     return np.clip(omega, -omega_max, omega_max)

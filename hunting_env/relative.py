@@ -2,6 +2,8 @@
 
 Written once and used by the simulator (observations, rewards, capture) and by the Lyapunov
 baselines (which rebuild the same quantities from observations).
+
+The model: docs/model.md, "Relative kinematics" and "Relative dynamics".
 """
 
 from __future__ import annotations

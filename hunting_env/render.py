@@ -12,6 +12,7 @@ from collections import deque
 
 import numpy as np
 
+from hunting_env import palette
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA
 
@@ -21,18 +22,7 @@ TRAIL_LENGTH = 60
 BACKGROUND = (250, 250, 247)
 CIRCLE = (170, 170, 170)
 SLOT = (120, 120, 120)
-PREY = (214, 39, 40)
 TEXT = (30, 30, 30)
-PURSUER_COLOURS = [
-    (31, 119, 180),
-    (44, 160, 44),
-    (148, 103, 189),
-    (255, 127, 14),
-    (23, 190, 207),
-    (140, 86, 75),
-    (227, 119, 194),
-    (127, 127, 127),
-]
 
 
 def _import_pygame():
@@ -89,8 +79,8 @@ class Renderer:
         for phi in slots:
             slot = prey[:2] - cfg.r0 * np.array([np.cos(phi), np.sin(phi)])
             pg.draw.circle(canvas, SLOT, to_screen(slot), 4, width=1)
-        colours = [PURSUER_COLOURS[i % len(PURSUER_COLOURS)] for i in range(len(bodies) - 1)]
-        colours.append(PREY)
+        colours = [palette.pursuer(i) for i in range(len(bodies) - 1)]
+        colours.append(palette.PREY)
         if len(trails) > 1:
             screen_trails = to_screen(trails)
             for body, colour in enumerate(colours):
@@ -102,6 +92,7 @@ class Renderer:
         lines = [f"t = {time:6.1f} s", f"formation error = {formation_error:.3f}", status]
         for row, text in enumerate(lines):
             canvas.blit(self.font.render(text, True, TEXT), (10, 10 + 20 * row))
+        self._legend(canvas, colours)
 
         if self.render_mode == "human":
             self.window.blit(canvas, (0, 0))
@@ -110,6 +101,16 @@ class Renderer:
             self.clock.tick(max(1, round(1.0 / cfg.dt)))
             return None
         return np.transpose(pg.surfarray.array3d(canvas), (1, 0, 2)).copy()
+
+    def _legend(self, canvas, colours) -> None:
+        """The bodies' names in their colours, down the right-hand edge (the prey last)."""
+        names = [f"pursuer {i + 1}" for i in range(len(colours) - 1)] + ["prey"]
+        if len(names) > 9:  # large teams: the first pursuers, then the prey
+            names, colours = names[:8] + ["..."] + names[-1:], colours[:8] + [TEXT] + colours[-1:]
+        step = self.font.get_linesize()
+        for row, (name, colour) in enumerate(zip(names, colours)):
+            label = self.font.render(name, True, colour)
+            canvas.blit(label, (self.size - label.get_width() - 10, 10 + step * row))
 
     def _triangle(self, canvas, centre: np.ndarray, heading: float, colour) -> None:
         # Screen y points down, so the heading is mirrored.

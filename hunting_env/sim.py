@@ -4,6 +4,8 @@ Every array has a leading batch axis ``B`` (independent episodes stepped togethe
 stored together in ``bodies (B, n + 1, 4)``: pursuers ``0 .. n-1``, then the prey at index ``n``,
 so that one integration call advances them all. Nothing here holds a random generator or mutates
 its inputs: randomness enters as arrays of uniforms drawn by the caller (see ``batched.py``).
+
+The model: docs/model.md, "The episode".
 """
 
 from __future__ import annotations
@@ -169,15 +171,20 @@ def transition(
     accel[:, :n] = clipped[..., 0] * cfg.a_max
     omega[:, :n] = clipped[..., 1] * cfg.omega_max
 
+    # Each episode's behaviour code, drawn at reset, decides how its prey steers: a change of
+    # ``prey_mode`` reaches an episode at its next reset, on both backends.
+    modes = prey_law.modes_in(state.prey_mode)
     random_turn = state.prey_random_turn
-    if cfg.uses_random_turns:
-        random_turn = prey_law.update_random_turn(
+    if modes & prey_law.RANDOM_TURN_MODES:
+        redrawn = prey_law.update_random_turn(
             random_turn,
             counter_uniform(state.noise_key, state.step, 0),
             counter_uniform(state.noise_key, state.step, 1),
             cfg.prey_turn_switch_probability,
             cfg.prey_turn_rate,
         )
+        turning = np.isin(state.prey_mode, tuple(prey_law.RANDOM_TURN_MODES))
+        random_turn = np.where(turning, redrawn, random_turn)
 
     v_min, v_max = cfg.body_speed_limits
     h = cfg.dt / cfg.substeps
@@ -193,7 +200,7 @@ def transition(
             random_turn,
             cfg.prey_k_omega,
             cfg.prey_omega_max,
-            cfg.prey_mode_codes,
+            modes,
         )
         bodies, accel_effective = integrate_unicycle(bodies, accel, omega, h, v_min, v_max)
         accel_sum += accel_effective

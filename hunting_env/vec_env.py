@@ -239,7 +239,9 @@ class HuntingVecEnv(VecEnv):
         raise AttributeError(f"HuntingVecEnv slots have no attribute {attr_name!r}")
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        """Set a ``HuntingConfig`` field for every slot (validated; takes effect at once)."""
+        """Set a ``HuntingConfig`` field for every slot (validated). Parameters take effect at
+        the next step; ``prey_mode`` at each episode's next reset, since an episode's prey
+        behaviour is drawn at its reset (``mixed``), on both backends."""
         if len(self._indices(indices)) != self.num_envs:
             raise ValueError("all slots share one configuration: set_attr needs indices=None")
         if attr_name not in field_names():

@@ -28,3 +28,18 @@ def test_quick_benchmark_writes_its_tables(tmp_path):
     }
     assert (tmp_path / "bench.md").read_text().startswith("Machine:")
     assert (tmp_path / "bench.png").stat().st_size > 1000
+
+
+def test_the_figure_draws_one_line_per_backend():
+    import json
+    from pathlib import Path
+
+    from benchmarks.throughput import figure
+
+    results = json.loads((Path(__file__).parents[1] / "docs" / "bench" / "bench.json").read_text())
+    lines = figure(results).axes[0].get_lines()
+    labels = [line.get_label() for line in lines]
+    assert "batched core, n=4, numpy" in labels and "batched core, n=4, numba" in labels
+    for line in lines[:2]:  # each backend's batch sizes rise along its own line
+        xs = list(line.get_xdata())
+        assert xs == sorted(xs) and len(xs) == len(set(xs))

@@ -32,11 +32,11 @@ def test_help_lists_every_subcommand():
 
 def test_demo_writes_video_and_figures(tmp_path):
     result = cli("demo", "--out", str(tmp_path / "demo"), "--size", "160", cwd=tmp_path)
-    assert "captured at t = 16.2 s" in result.stdout
+    assert "captured at t = 24.3 s" in result.stdout  # the paper's slots (docs/model.md)
     video = tmp_path / "demo" / "paper_case_a_cooperative.gif"
     frames = imageio.mimread(video)
-    # 16.2 s at dt = 0.1 is 162 steps; every second step plus the first and the last frame
-    assert len(frames) == 1 + 81 and frames[0].shape[:2] == (160, 160)
+    # 24.3 s at dt = 0.1 is 243 steps: steps 0, 2, ..., 242, and the last one
+    assert len(frames) == 1 + 121 + 1 and frames[0].shape[:2] == (160, 160)
     assert (tmp_path / "demo" / "trajectories.png").stat().st_size > 5000
 
 
@@ -58,8 +58,8 @@ def test_render_mp4_has_expected_frames_and_size(tmp_path):
     reader = imageio.get_reader(out)
     frames = [frame for frame in reader]
     assert frames[0].shape == (128, 128, 3)
-    captured_step = 213  # case B is captured at 21.3 s with dt = 0.1
-    assert len(frames) == 1 + captured_step // 10 + 1
+    captured_step = 270  # case B is captured at 27.0 s with dt = 0.1 (the paper's slots)
+    assert len(frames) == 1 + -(-captured_step // 10)  # steps 0, 10, ..., and the last one
 
 
 def test_reproduce_and_bench_run_through_the_cli(tmp_path):

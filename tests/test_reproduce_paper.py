@@ -9,7 +9,7 @@ import pytest
 
 from baselines.episodes import record_episode, settling_time
 from baselines.lyapunov import CooperativeLyapunovPolicy
-from baselines.reproduce_paper import Args, first_hold_time, metrics, run_case
+from baselines.reproduce_paper import VARIANTS, Args, metrics, run_case
 from hunting_env import HuntingConfig
 
 
@@ -31,18 +31,19 @@ def test_script_writes_figures_and_tables(tmp_path):
         text=True,
         check=True,
     )
-    assert "| A | cooperative |" in result.stdout
+    assert "| A | cooperative | paper |" in result.stdout
     pngs = sorted(p.name for p in out.glob("*.png"))
-    assert len(pngs) == 8 and "fig3_case_a_trajectories.png" in pngs
+    assert len(pngs) == 12 and "fig3_case_a_trajectories.png" in pngs
+    assert "case_a_nearest_trajectories.png" in pngs and "case_b_unbounded_errors.png" in pngs
     assert all((out / name).stat().st_size > 5000 for name in pngs)
     data = json.loads((out / "metrics.json").read_text())
-    assert [(r["case"], r["law"]) for r in data["rows"]] == [
-        ("A", "individual"),
-        ("A", "cooperative"),
-        ("B", "individual"),
-        ("B", "cooperative"),
+    assert [(r["case"], r["law"], r["variant"]) for r in data["rows"]] == [
+        (case, law, variant)
+        for variant in ("paper", "nearest", "unbounded")
+        for case in ("A", "B")
+        for law in ("individual", "cooperative")
     ]
-    assert "| B | individual |" in (out / "metrics.md").read_text()
+    assert "| B | individual | unbounded |" in (out / "metrics.md").read_text()
 
 
 def test_bad_arguments_are_one_clear_error():
@@ -67,5 +68,18 @@ def test_settling_and_hold_helpers():
     inside = np.array([False, True, False, True, True, True])
     assert settling_time(t, inside) == 1.5
     assert settling_time(t, ~inside) is None
-    assert first_hold_time(t, inside, hold=1.0) == 2.5
-    assert first_hold_time(t, inside, hold=5.0) is None
+
+
+def test_capture_uses_the_stated_thresholds_and_goes_on_past_capture():
+    loose = run_case("A", "cooperative", Args(dt=0.1, duration=40.0))
+    assert loose.captured_at is not None and loose.time[-1] == pytest.approx(40.0)
+    strict = run_case("A", "cooperative", Args(dt=0.1, duration=40.0, tol_r=1e-9))
+    assert strict.captured_at is None
+
+
+def test_variants_are_the_papers_slots_the_nearest_slots_and_no_limits():
+    args = Args(dt=0.1, duration=30.0)
+    paper, nearest, unbounded = (run_case("A", "cooperative", args, v) for v in VARIANTS)
+    assert 20.0 < paper.captured_at < 30.0 and nearest.captured_at < 20.0
+    assert np.abs(paper.positions - nearest.positions).max() > 5.0
+    assert not unbounded.saturated.any() and paper.saturated.any()

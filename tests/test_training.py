@@ -376,5 +376,5 @@ def test_evaluate_checks_its_output_folder_before_the_work(tmp_path):
     result = run(
         "training.evaluate", "--scenario", "straight", "--out", str(blocker / "out"), check=False
     )
-    assert result.returncode == 2 and "cannot create the folder" in result.stderr
+    assert result.returncode == 2 and "cannot write there" in result.stderr
     assert "Traceback" not in result.stderr

@@ -155,3 +155,32 @@ def test_the_core_refuses_what_it_cannot_step_alike_on_both_backends(backend):
     v_min, _ = sim.cfg.body_speed_limits
     with pytest.raises(ValueError, match="read-only"):
         v_min[0] = -50.0
+
+
+@pytest.mark.parametrize("old, new", [("reactive", "straight"), ("straight", "reactive_noisy")])
+def test_a_new_prey_mode_reaches_each_episode_at_its_next_reset_on_both_backends(old, new):
+    runs = {}
+    for backend in ("numpy", "numba"):
+        venv = HuntingVecEnv(
+            HuntingConfig(prey_mode=old, max_cycles=60), num_episodes=2, backend=backend
+        )
+        venv.seed(4)
+        venv.reset()
+        zeros = np.zeros((venv.num_envs, 2), dtype=np.float32)
+        for _ in range(20):
+            venv.step(zeros)
+        venv.set_attr("prey_mode", new)
+        turns = []
+        for _ in range(60):  # runs past max_cycles, so every episode resets into the new mode
+            venv.step(zeros)
+            turns.append(venv.sims[0].state.controls[:, -1, 1].copy())
+        runs[backend] = (venv.sims[0].state.bodies.copy(), np.array(turns), venv.sims[0].state)
+    (numpy_bodies, numpy_turns, numpy_state), (numba_bodies, numba_turns, _) = runs.values()
+    assert np.allclose(numpy_bodies, numba_bodies, atol=1e-9)
+    assert np.allclose(numpy_turns, numba_turns, atol=1e-12)
+    # before the reset at step 60 the episodes still steer as `old`; after it, as `new`
+    codes = hunting_env.config.BASE_PREY_MODES
+    assert (numpy_state.prey_mode == codes.index(new)).all()
+    before, after = numpy_turns[:39], numpy_turns[41:]
+    assert (np.abs(before).max() > 0) == (old != "straight")
+    assert (np.abs(after).max() > 0) == (new != "straight")

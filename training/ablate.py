@@ -12,7 +12,6 @@ before the recipe changed, say).
 
 from __future__ import annotations
 
-import argparse
 import copy
 import glob
 import sys
@@ -21,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from hunting_env.command_line import CommandParser
 from training.atomic import write_text
 from training.hyperparams import HYPERPARAMS_DIR
 
@@ -129,12 +129,12 @@ def table(rows: dict[str, list[str]], budget: int) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: train the rows asked for, then write ``<out>/ablation.md``."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = CommandParser("python -m training.ablate", description=__doc__.split("\n")[0])
     parser.add_argument("--rows", nargs="+", default=[], help=f"rows to train: {list(ROWS)}")
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1], help="training seeds")
     parser.add_argument("--timesteps", type=int, default=30_000_000, help="budget per run")
     parser.add_argument("--jobs", type=int, default=0, help="runs at once; 0 for one per core")
-    parser.add_argument("--out", default="runs/ablate")
+    parser.add_argument("--out", default="runs/ablate", help="folder of the rows' runs")
     parser.add_argument(
         "--baseline", action="append", default=[], help="ROW=GLOB: a row's runs from elsewhere"
     )

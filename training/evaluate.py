@@ -3,8 +3,9 @@
     python -m training.evaluate --policy cooperative --policy pure_pursuit \\
         --learned ppo=runs/train/mixed/ppo_s* --episodes 100 --out runs/eval
 
-Policies: the scripted ones by name (``baselines.POLICIES``) and learned ones as
-``NAME=GLOB`` of training-run folders; the runs a glob matches (training seeds) are aggregated.
+Policies: the scripted ones by name (``baselines.POLICIES``), the user's own as
+``--policy MODULE:CALLABLE`` (a factory of a ``HuntingConfig`` returning a batched policy), and
+learned ones as ``NAME=GLOB`` of training-run folders; the runs a glob matches (training seeds) are aggregated.
 Every policy plays the same seeded episodes (seeds from 1,000,000 on, disjoint from training;
 ``--seed-base 2000000`` plays the validation episodes, for choosing among runs).
 ``--team-sizes 3 4 5 6 7 8`` plays every randomised scenario at each team size.
@@ -22,7 +23,6 @@ agent-steps and wall-clock, with a band across seeds).
 
 from __future__ import annotations
 
-import argparse
 import csv
 import glob
 import io
@@ -33,8 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
-from baselines import POLICIES
+from baselines import make_policy, policy_factory
 from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.command_line import CommandParser, fail, output_folder
 from training.atomic import save_with, write_text
 from training.curves import learning_curves
 from training.stats import iqm_interval, wilson_interval
@@ -56,7 +57,7 @@ SUITE = (
     "fast_prey",
 )
 """The evaluation scenarios; the two paper cases are deterministic and played once."""
-DETERMINISTIC = ("paper_case_a", "paper_case_b")
+DETERMINISTIC = ("paper_case_a", "paper_case_b", "paper_case_a_unbounded", "paper_case_b_unbounded")
 
 
 @dataclass
@@ -168,12 +169,13 @@ def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
 
 
 def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
-    """Policy name to instance factories ``config -> policy`` (several for learned globs)."""
+    """Policy name to instance factories ``config -> policy`` (several for learned globs).
+
+    ``scripted`` names are those of ``baselines.POLICIES`` or ``module:callable`` factories."""
     table: dict[str, list] = {}
     for name in scripted:
-        if name not in POLICIES:
-            raise ValueError(f"unknown policy {name!r}; allowed: {sorted(POLICIES)} or NAME=GLOB")
-        table[name] = [lambda cfg, make=POLICIES[name]: make(cfg)]
+        policy_factory(name)  # an unknown name fails here, before any episode is played
+        table[name] = [lambda cfg, name=name: make_policy(name, cfg)]
     for spec in learned:
         name, sep, pattern = spec.partition("=")
         if not sep or not name or not pattern:
@@ -307,8 +309,14 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: evaluate and write the tables and plots; 2 on a user mistake."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--policy", action="append", default=[], help="a scripted policy by name")
+    parser = CommandParser("hunting-env evaluate", description=__doc__.split("\n")[0])
+    parser.add_argument(
+        "--policy",
+        action="append",
+        default=[],
+        help="a scripted policy by name, or MODULE:CALLABLE (a factory of a HuntingConfig that "
+        "returns a batched policy); repeat for several",
+    )
     parser.add_argument("--learned", action="append", default=[], help="NAME=GLOB of training runs")
     parser.add_argument(
         "--scenario", action="append", default=[], help=f"default: {', '.join(SUITE)}"
@@ -336,11 +344,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--team-sizes {args.team_sizes}: each must be in [2, 32]")
     if args.seed_base < 0:
         parser.error(f"--seed-base {args.seed_base}: allowed a non-negative integer")
-    out = Path(args.out)
     try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        parser.error(f"--out {args.out}: cannot create the folder ({exc.strerror})")
+        out = output_folder(args.out)
+    except ValueError as exc:
+        parser.error(str(exc))
     try:
         policies = load_policies(
             args.policy or ["cooperative", "individual", "pure_pursuit", "random"], args.learned
@@ -350,8 +357,7 @@ def main(argv: list[str] | None = None) -> int:
             HuntingConfig.from_scenario(scenario)
         rows = evaluate(policies, scenarios, args.episodes, args.team_sizes, args.seed_base)
     except ValueError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return fail(parser.prog, exc)
     table = markdown(rows, args.episodes, args.seed_base)
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))

@@ -20,11 +20,12 @@ import argparse
 import json
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 from ray.rllib.core.columns import Columns
 from ray.rllib.core.rl_module.rl_module import RLModule
+
+from hunting_env.command_line import CommandParser, fail, output_folder
 
 ENV_NAME = "hunting_env_parallel"
 
@@ -125,7 +126,7 @@ def episode_return(results: dict) -> float | None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = CommandParser("hunting-env train --backend rllib", description=__doc__.split("\n")[0])
     parser.add_argument("--scenario", default="reactive", help="scenario name")
     parser.add_argument("--iterations", type=int, default=20, help="training iterations")
     parser.add_argument(
@@ -159,9 +160,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         HuntingConfig.from_scenario(args.scenario, max_cycles=args.max_cycles)
     except ValueError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return fail(parser.prog, exc)
 
+    try:
+        out = output_folder(args.out)
+    except ValueError as exc:
+        parser.error(str(exc))
     import ray
     from ray.tune.registry import register_env
 
@@ -174,6 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     history = []
     start = time.perf_counter()
     for iteration in range(args.iterations):
+        began = time.perf_counter()
         results = algo.train()
         steps = results["env_runners"]["num_env_steps_sampled_lifetime"]
         history.append(
@@ -181,11 +186,13 @@ def main(argv: list[str] | None = None) -> int:
                 "iteration": iteration + 1,
                 "env_steps": int(steps),
                 "episode_return_mean": episode_return(results),
+                # the first iteration also pays for compiling and warming up the learner
+                "seconds": time.perf_counter() - began,
             }
         )
         print(
             f"iteration {iteration + 1}: {int(steps)} env steps, "
-            f"return {history[-1]['episode_return_mean']}"
+            f"return {history[-1]['episode_return_mean']}, {history[-1]['seconds']:.1f} s"
         )
     seconds = time.perf_counter() - start
     summary = {
@@ -200,8 +207,6 @@ def main(argv: list[str] | None = None) -> int:
         scripted = build_config(args, module="lyapunov").build_algo()
         summary["lyapunov_eval_return"] = episode_return(scripted.evaluate().get("env_runners", {}))
         scripted.stop()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     (out / "rllib_summary.json").write_text(json.dumps(summary, indent=2, default=str))
     print(json.dumps({k: v for k, v in summary.items() if k != "history"}, indent=2, default=str))
     ray.shutdown()

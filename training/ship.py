@@ -10,7 +10,6 @@ took on them, which the tests replay.
 
 from __future__ import annotations
 
-import argparse
 import shutil
 import sys
 from pathlib import Path
@@ -18,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.command_line import CommandParser
 from training.policy import LearnedPolicy
 
 RECORD_SEED = 1_000_000
@@ -51,7 +51,7 @@ def ship(run: Path, out: Path) -> Path:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: ship one run."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = CommandParser("python -m training.ship", description=__doc__.split("\n")[0])
     parser.add_argument("run", help="a training-run folder")
     parser.add_argument("--out", required=True, help="the shipped folder to write")
     args = parser.parse_args(argv)

@@ -39,6 +39,7 @@ from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from hunting_env import HuntingConfig
+from hunting_env.command_line import CommandParser, fail, field_docstrings, output_folder
 from hunting_env.vec_env import HuntingVecEnv
 from training.atomic import save_with, write_text
 from training.hyperparams import (
@@ -305,16 +306,19 @@ def train(args: Args) -> Path:
 
 def parse_args(argv: list[str] | None = None) -> Args:
     """``Args`` from the command line, checked."""
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = CommandParser("hunting-env train", description=__doc__.split("\n")[0])
+    helps = field_docstrings(Args)
     for spec in dataclasses.fields(Args):
-        flag = f"--{spec.name.replace('_', '-')}"
+        flag, help = f"--{spec.name.replace('_', '-')}", helps[spec.name]
         if spec.type in ("bool", bool):
-            parser.add_argument(flag, action=argparse.BooleanOptionalAction, default=spec.default)
+            parser.add_argument(
+                flag, action=argparse.BooleanOptionalAction, default=spec.default, help=help
+            )
         elif spec.type in ("list[int]", list[int]):
-            parser.add_argument(flag, type=int, nargs="+", default=[])
+            parser.add_argument(flag, type=int, nargs="+", default=[], help=help)
         else:
             kind = int if spec.type in ("int", int) else str
-            parser.add_argument(flag, type=kind, default=spec.default)
+            parser.add_argument(flag, type=kind, default=spec.default, help=help)
     args = Args(**vars(parser.parse_args(argv)))
     if args.backend not in BACKENDS:
         parser.error(f"--backend {args.backend!r}; allowed: {', '.join(BACKENDS)}")
@@ -327,6 +331,10 @@ def parse_args(argv: list[str] | None = None) -> Args:
         parser.error(f"--jobs {args.jobs}: allowed an integer >= 0 (0: one per core)")
     if args.timesteps < 0 or args.eval_freq < 0 or args.eval_episodes < 1 or args.threads < 1:
         parser.error("--timesteps and --eval-freq must be >= 0, --eval-episodes and --threads >= 1")
+    try:
+        output_folder(args.out)
+    except ValueError as exc:
+        parser.error(str(exc))
     return args
 
 
@@ -378,19 +386,17 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parse_args(argv)
     if args.backend == "rllib":
-        print(
-            "error: --backend rllib runs through the command line: hunting-env train --backend "
+        return fail(
+            "hunting-env train",
+            "--backend rllib runs through the command line: hunting-env train --backend "
             "rllib (or python -m training.rllib_train), in the RLlib environment",
-            file=sys.stderr,
         )
-        return 2
     if args.seeds:
         return train_seeds(args, argv)
     try:
         train(args)
     except ValueError as exc:  # HyperparamError, an unknown scenario, an invalid config field
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return fail("hunting-env train", exc)
     return 0
 
 

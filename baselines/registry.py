@@ -1,0 +1,58 @@
+"""Policies by name: the scripted ones, and any factory of the user's as ``module:callable``.
+
+A policy is a batched callable ``obs (..., d) -> actions (..., 2)`` of normalised actions; a
+factory takes the task's ``HuntingConfig`` and returns one. The evaluation and the renderer
+accept any of these names (``--policy cooperative``, ``--policy my_package.pursuers:make``).
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from typing import Any
+
+from baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
+from baselines.policies import PurePursuitPolicy, RandomPolicy
+from hunting_env.config import HuntingConfig
+
+POLICIES: dict[str, Callable[..., Any]] = {
+    "cooperative": CooperativeLyapunovPolicy,
+    "individual": IndividualLyapunovPolicy,
+    "pure_pursuit": PurePursuitPolicy,
+    "random": lambda config, seed=0: RandomPolicy(seed=seed),
+}
+"""Scripted policies by name: each takes the task's ``HuntingConfig``. ``random`` is seeded
+(seed 0 unless given), so that two evaluations agree."""
+
+
+def policy_factory(spec: str) -> Callable[[HuntingConfig], Any]:
+    """The factory named by ``spec``: a key of :data:`POLICIES`, or ``module:callable``
+    (imported from the current environment; the callable takes a ``HuntingConfig``)."""
+    if spec in POLICIES:
+        return POLICIES[spec]
+    module_name, sep, attribute = spec.partition(":")
+    if not sep or not module_name or not attribute:
+        raise ValueError(
+            f"unknown policy {spec!r}; allowed: {sorted(POLICIES)} or MODULE:CALLABLE "
+            "(a function of a HuntingConfig that returns a batched policy)"
+        )
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise ValueError(f"policy {spec!r}: cannot import {module_name!r} ({exc})") from None
+    factory = getattr(module, attribute, None)
+    if not callable(factory):
+        raise ValueError(f"policy {spec!r}: {module_name} has no callable {attribute!r}")
+    return factory
+
+
+def make_policy(spec: str, config: HuntingConfig) -> Callable[[Any], Any]:
+    """The policy named by ``spec`` for the task ``config``; ``ValueError`` if the factory
+    does not return a callable."""
+    policy = policy_factory(spec)(config)
+    if not callable(policy):
+        raise ValueError(
+            f"policy {spec!r} returned {type(policy).__name__}, not a callable "
+            "obs (..., d) -> actions (..., 2)"
+        )
+    return policy

@@ -1,0 +1,79 @@
+"""The project's command-line conventions, shared by every ``hunting-env`` command.
+
+A user mistake (a bad option, an unknown scenario, an output folder that cannot be written) ends
+with one line on stderr, ``hunting-env <command>: error: <what was wrong and what is allowed>``,
+and exit status 2; ``--help`` gives the usage. The same holds when a command runs as
+``python -m <module>``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import NoReturn
+
+USER_ERROR = 2
+"""Exit status of a user mistake (argparse's)."""
+
+
+class CommandParser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose errors are one line, with the defaults in ``--help``.
+
+    ``prog`` names the command as a user types it: ``"hunting-env reproduce"`` for the
+    subcommands, ``"python -m training.ablate"`` for the scripts that are not.
+    """
+
+    def __init__(self, prog: str, description: str | None = None, **kwargs) -> None:
+        kwargs.setdefault("formatter_class", argparse.ArgumentDefaultsHelpFormatter)
+        super().__init__(prog=prog, description=description, **kwargs)
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``<prog>: error: message`` and exit with status 2."""
+        self.exit(USER_ERROR, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def fail(prog: str, message: object) -> int:
+    """Report a user mistake found after parsing; returns the exit status to return."""
+    print(f"{prog}: error: {message}", file=sys.stderr)
+    return USER_ERROR
+
+
+def output_folder(path: str | os.PathLike, flag: str = "--out") -> Path:
+    """Create ``path`` (with its parents) and check that a file can be written in it, before
+    any work is done; raises ``ValueError`` naming ``flag``, the path and the reason."""
+    folder = Path(path)
+    if not str(path).strip():
+        raise ValueError(f"{flag} is empty: name a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        raise ValueError(
+            f"{flag} {str(path)!r}: cannot write there ({exc.strerror or exc})"
+        ) from None
+    return folder
+
+
+def field_docstrings(cls: type) -> dict[str, str]:
+    """The docstring under each annotated field of a dataclass, by field name: the help of the
+    command-line option of that name, so that the option's help is written once."""
+    import ast
+    import inspect
+    import textwrap
+
+    body = ast.parse(textwrap.dedent(inspect.getsource(cls))).body[0].body
+    docs = {}
+    for field_node, doc_node in zip(body, body[1:]):
+        if (
+            isinstance(field_node, ast.AnnAssign)
+            and isinstance(field_node.target, ast.Name)
+            and isinstance(doc_node, ast.Expr)
+            and isinstance(doc_node.value, ast.Constant)
+            and isinstance(doc_node.value.value, str)
+        ):
+            docs[field_node.target.id] = " ".join(doc_node.value.value.split())
+    return docs

@@ -1,0 +1,160 @@
+"""One convention for every command's mistakes: ``hunting-env <command>: error: ...`` on one
+line of stderr and exit status 2, checked before any work; options with help and defaults."""
+
+import pytest
+
+from hunting_env.cli import main
+
+
+def _run(capsys, *args):
+    try:
+        status = main(list(args))
+    except SystemExit as exc:  # argparse's own exit
+        status = exc.code
+    return status, capsys.readouterr()
+
+
+@pytest.mark.parametrize(
+    ("command", "extra"),
+    [
+        ("reproduce", []),
+        ("evaluate", ["--policy", "cooperative"]),
+        ("train", []),
+        ("bench", ["--quick"]),
+        ("demo", []),
+    ],
+)
+def test_an_output_folder_that_cannot_be_written_is_refused_before_any_work(
+    capsys, tmp_path, command, extra
+):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    status, out = _run(capsys, command, *extra, "--out", str(blocker / "sub"))
+    assert status == 2
+    lines = out.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"hunting-env {command}: error: --out")
+    assert "cannot write there" in lines[0] and out.out == ""  # nothing ran
+
+
+def test_render_refuses_a_video_in_a_folder_that_cannot_be_written(capsys, tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    status, out = _run(capsys, "render", "--out", str(blocker / "video.gif"))
+    assert status == 2 and out.err.startswith("hunting-env render: error:")
+
+
+@pytest.mark.parametrize(
+    ("args", "prefix"),
+    [
+        (["reproduce", "--dt", "0"], "hunting-env reproduce: error: --dt"),
+        (["evaluate", "--episodes", "0"], "hunting-env evaluate: error: --episodes"),
+        (["evaluate", "--scenario", "nope"], "hunting-env evaluate: error: unknown scenario"),
+        (["train", "--seed", "-1"], "hunting-env train: error: --seed -1"),
+        (["train", "--backend", "jax"], "hunting-env train: error: --backend 'jax'"),
+        (["bench", "--bogus"], "hunting-env bench: error: unrecognized arguments"),
+        (["demo", "--seed", "-1"], "hunting-env demo: error: --every"),
+        (["render", "--scenario", "nope"], "hunting-env render: error: unknown scenario"),
+        (["render", "--format", "avi"], "hunting-env render: error: argument --format"),
+    ],
+)
+def test_every_mistake_is_one_line_with_the_commands_name(capsys, args, prefix):
+    status, out = _run(capsys, *args)
+    assert status == 2
+    lines = out.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(prefix), out.err
+
+
+@pytest.mark.parametrize("command", ["reproduce", "evaluate", "train", "bench", "demo", "render"])
+def test_usage_names_the_subcommand_and_every_option_has_help(capsys, command):
+    status, out = _run(capsys, command, "--help")
+    assert status == 0 and out.out.startswith(f"usage: hunting-env {command}")
+    blocks = out.out.split("options:")[1].split("\n  -")[1:]  # one per option
+    assert blocks and blocks[0].startswith("h, --help")
+    for block in blocks[1:]:
+        assert "(default:" in block, f"{command}: an option without help and default: {block}"
+
+
+USER_POLICY = """
+import numpy as np
+
+
+def make(config):
+    def act(obs):
+        return np.zeros(obs.shape[:-1] + (2,), dtype=np.float32)
+
+    return act
+
+
+NOT_A_FACTORY = 3
+
+
+def returns_nothing(config):
+    return None
+"""
+
+
+@pytest.fixture
+def user_module(tmp_path, monkeypatch):
+    (tmp_path / "my_pursuers.py").write_text(USER_POLICY)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    return "my_pursuers"
+
+
+def test_evaluate_and_render_take_a_policy_of_the_users_own(capsys, tmp_path, user_module):
+    out = tmp_path / "eval"
+    args = ["--scenario", "straight", "--episodes", "2", "--out", str(out)]
+    status, printed = _run(capsys, "evaluate", "--policy", f"{user_module}:make", *args)
+    assert status in (0, None), printed.err
+    assert f"| straight | {user_module}:make | 0% |" in (out / "results.md").read_text()
+    video = tmp_path / "mine.gif"
+    status, printed = _run(
+        capsys,
+        "render",
+        "--policy",
+        f"{user_module}:make",
+        "--scenario",
+        "straight",
+        "--every",
+        "100",
+        "--size",
+        "64",
+        "--out",
+        str(video),
+    )
+    assert status == 0 and video.stat().st_size > 0, printed.err
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ("teleport", "unknown policy 'teleport'"),
+        ("no_such_module_here:make", "cannot import 'no_such_module_here'"),
+        ("my_pursuers:missing", "has no callable 'missing'"),
+        ("my_pursuers:NOT_A_FACTORY", "has no callable 'NOT_A_FACTORY'"),
+        ("my_pursuers:returns_nothing", "returned NoneType, not a callable"),
+    ],
+)
+def test_a_bad_policy_name_is_one_line(capsys, tmp_path, user_module, spec, message):
+    status, out = _run(
+        capsys,
+        "evaluate",
+        "--policy",
+        spec,
+        "--scenario",
+        "straight",
+        "--episodes",
+        "1",
+        "--out",
+        str(tmp_path / "e"),
+    )
+    assert status == 2 and message in out.err and len(out.err.strip().splitlines()) == 1
+
+
+def test_the_random_policy_is_seeded(tmp_path, capsys):
+    tables = []
+    for run in ("a", "b"):
+        out = tmp_path / run
+        args = ["--policy", "random", "--scenario", "random", "--episodes", "3", "--out", str(out)]
+        assert _run(capsys, "evaluate", *args)[0] in (0, None)
+        tables.append((out / "results.csv").read_text())
+    assert tables[0] == tables[1]
