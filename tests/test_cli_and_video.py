@@ -55,8 +55,8 @@ def test_render_mp4_has_expected_frames_and_size(tmp_path):
         "--out",
         str(out),
     )
-    reader = imageio.get_reader(out)
-    frames = [frame for frame in reader]
+    with imageio.get_reader(out) as reader:
+        frames = [frame for frame in reader]
     assert frames[0].shape == (128, 128, 3)
     captured_step = 270  # case B is captured at 27.0 s with dt = 0.1 (the paper's slots)
     assert len(frames) == 1 + -(-captured_step // 10)  # steps 0, 10, ..., and the last one
