@@ -5,15 +5,15 @@ call and reads nothing but the observation, so it is compared with learned polic
 terms. :class:`DictPolicy` drives a PettingZoo environment dict-to-dict.
 """
 
-from baselines.adapter import DictPolicy
-from baselines.lyapunov import (
+from hunting_env.baselines.adapter import DictPolicy
+from hunting_env.baselines.lyapunov import (
     CooperativeLyapunovPolicy,
     IndividualLyapunovPolicy,
     LyapunovGains,
     LyapunovPolicy,
 )
-from baselines.policies import PurePursuitPolicy, RandomPolicy
-from baselines.registry import POLICIES, make_policy, policy_factory
+from hunting_env.baselines.policies import PurePursuitPolicy, RandomPolicy
+from hunting_env.baselines.registry import POLICIES, make_policy, policy_factory
 
 __all__ = [
     "POLICIES",

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from baselines.lyapunov import LyapunovGains
 from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.baselines.lyapunov import LyapunovGains
 from hunting_env.dynamics import THETA, wrap_angle
 from hunting_env.sim import capture_condition
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from baselines.decode import decode
+from hunting_env.baselines.decode import decode
 from hunting_env.config import HuntingConfig
 from hunting_env.relative import R_EPS, dynamics_terms, input_matrix_inverse
 

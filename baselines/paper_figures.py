@@ -6,9 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from baselines.episodes import EpisodeRecord
-from baselines.lyapunov import LyapunovGains
 from hunting_env import palette
+from hunting_env.baselines.episodes import EpisodeRecord
+from hunting_env.baselines.lyapunov import LyapunovGains
 
 
 def _pyplot():

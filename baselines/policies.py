@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from baselines.decode import check_observations, decode
+from hunting_env.baselines.decode import check_observations, decode
 from hunting_env.config import HuntingConfig
 
 

@@ -11,8 +11,8 @@ import importlib
 from collections.abc import Callable
 from typing import Any
 
-from baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
-from baselines.policies import PurePursuitPolicy, RandomPolicy
+from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
+from hunting_env.baselines.policies import PurePursuitPolicy, RandomPolicy
 from hunting_env.config import HuntingConfig
 
 POLICIES: dict[str, Callable[..., Any]] = {

@@ -1,7 +1,7 @@
 """Reproduce the paper's simulation study (section IV): figures 3–8, V(t) and a metrics table.
 
-    python -m baselines.reproduce_paper                 # writes runs/paper/
-    python -m baselines.reproduce_paper --out docs/paper --dt 0.01
+    python -m hunting_env.baselines.reproduce_paper                 # writes runs/paper/
+    python -m hunting_env.baselines.reproduce_paper --out docs/paper --dt 0.01
 
 Runs case A (straight prey) and case B (reactive prey, eq. 26) from the paper's initial state
 with the individual (eq. 19) and cooperative (eq. 23) laws, through the environment's batched
@@ -19,9 +19,18 @@ from pathlib import Path
 
 import numpy as np
 
-from baselines.episodes import EpisodeRecord, heading_error, record_episode, settling_time
-from baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy, LyapunovGains
 from hunting_env import HuntingConfig
+from hunting_env.baselines.episodes import (
+    EpisodeRecord,
+    heading_error,
+    record_episode,
+    settling_time,
+)
+from hunting_env.baselines.lyapunov import (
+    CooperativeLyapunovPolicy,
+    IndividualLyapunovPolicy,
+    LyapunovGains,
+)
 from hunting_env.command_line import CommandParser, output_folder
 
 PAPER_REPORTS = {
@@ -136,7 +145,7 @@ def markdown_table(rows: list[dict], args: Args) -> str:
 
 def run(args: Args) -> dict:
     """Run both cases with both laws; write the figures and the tables."""
-    from baselines import paper_figures
+    from hunting_env.baselines import paper_figures
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

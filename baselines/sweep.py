@@ -1,6 +1,6 @@
 """Beyond the paper: the Lyapunov laws on larger teams from randomised starts.
 
-    python -m baselines.sweep --out docs/paper --episodes 100
+    python -m hunting_env.baselines.sweep --out docs/paper --episodes 100
 
 For ``n = 4, 5, 6, 8`` pursuers and straight, reactive and noisy-reactive prey, plays seeded
 episodes (seeds ``seed .. seed + episodes - 1``) with the individual and cooperative laws and
@@ -13,9 +13,9 @@ from __future__ import annotations
 import json
 from dataclasses import asdict
 
-from baselines.episodes import run_batch
-from baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
 from hunting_env import HuntingConfig
+from hunting_env.baselines.episodes import run_batch
+from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
 from hunting_env.command_line import CommandParser, output_folder
 
 TEAM_SIZES = (4, 5, 6, 8)
@@ -57,7 +57,9 @@ def markdown_table(rows: list[dict]) -> str:
 
 def main(argv: list[str] | None = None) -> list[dict]:
     """Command line: run the sweep and write ``sweep.md`` and ``sweep.json``."""
-    parser = CommandParser("python -m baselines.sweep", description=__doc__.split("\n")[0])
+    parser = CommandParser(
+        "python -m hunting_env.baselines.sweep", description=__doc__.split("\n")[0]
+    )
     parser.add_argument("--out", default="runs/paper", help="folder for sweep.md and sweep.json")
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per row")
     parser.add_argument("--seed", type=int, default=10_000, help="first evaluation seed")

@@ -1,7 +1,7 @@
 """A long soak of the batched core with auto-resets across random configurations.
 
-    python -m benchmarks.soak                        # >= 10^6 agent-steps
-    python -m benchmarks.soak --agent-steps 20000    # what the test suite runs
+    python -m hunting_env.benchmarks.soak                        # >= 10^6 agent-steps
+    python -m hunting_env.benchmarks.soak --agent-steps 20000    # what the test suite runs
 
 Every step is checked: observations inside their bounds and finite, rewards and infos finite,
 speeds within their limits, headings in (-pi, pi], episode time advancing by one step or restarting
@@ -100,7 +100,9 @@ def soak(agent_steps: int, num_envs: int, seed: int, backend: str = "auto") -> d
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = CommandParser("python -m benchmarks.soak", description=__doc__.split("\n")[0])
+    parser = CommandParser(
+        "python -m hunting_env.benchmarks.soak", description=__doc__.split("\n")[0]
+    )
     parser.add_argument(
         "--agent-steps", type=int, default=1_000_000, help="agent-steps to run at least"
     )

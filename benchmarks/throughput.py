@@ -1,7 +1,9 @@
 """Throughput of hunting-env against its anchors, measured in one process on one core.
 
-    python -m benchmarks.throughput                  # full sizes, writes runs/bench/
-    python -m benchmarks.throughput --quick          # tiny sizes (the test suite runs this)
+    hunting-env bench                 # full sizes, writes runs/bench/
+    hunting-env bench --quick         # tiny sizes (the test suite runs this)
+
+(``python -m hunting_env.benchmarks.throughput`` is the same command.)
 
 Measures, with warm-up and repeated rounds (medians reported):
   * ``ParallelEnv.step`` for n = 3, 6 and straight / reactive prey, beside PettingZoo MPE
@@ -30,8 +32,8 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 import hunting_env  # noqa: E402
-from baselines.lyapunov import CooperativeLyapunovPolicy  # noqa: E402
 from hunting_env import BatchedHunting, HuntingConfig  # noqa: E402
+from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy  # noqa: E402
 from hunting_env.command_line import CommandParser, output_folder  # noqa: E402
 
 
@@ -127,14 +129,14 @@ def ppo_env_share(timesteps: int, threads: int = 1) -> dict:
         from stable_baselines3 import PPO
         from stable_baselines3.common.vec_env import VecEnvWrapper, VecNormalize
 
-        from hunting_env.vec_env import HuntingVecEnv
-        from training.hyperparams import (
+        from hunting_env.training.hyperparams import (
             algo_kwargs_for_sb3,
             load_hyperparams,
             mixture_configs,
             policy_kwargs,
             split,
         )
+        from hunting_env.vec_env import HuntingVecEnv
     except ImportError:
         return {"share": None}
 
@@ -179,7 +181,7 @@ def ppo_env_share(timesteps: int, threads: int = 1) -> dict:
 
 def ppo_side_by_side(timesteps: int, runs: int = 2) -> dict:
     """``runs`` PPO runs at once, one torch thread each, in processes of their own (as
-    ``training.train --seeds`` runs seeds): each run's rate and their sum."""
+    ``hunting_env.training.train --seeds`` runs seeds): each run's rate and their sum."""
     import multiprocessing
 
     with multiprocessing.get_context("spawn").Pool(runs) as pool:

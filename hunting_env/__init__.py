@@ -20,7 +20,7 @@ from hunting_env.gym_views import CentralizedHuntingEnv, SinglePursuerHuntingEnv
 from hunting_env.observation import OBS_DIM, OBS_DIM_V1, OBS_FIELDS, OBS_FIELDS_V1
 from hunting_env.parallel_env import HuntingParallelEnv
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 register_envs()
 register_pettingzoo()

@@ -24,19 +24,25 @@ from pathlib import Path
 from hunting_env.command_line import CommandParser, fail, output_folder
 
 FORWARDED = {
-    "reproduce": ("baselines.reproduce_paper", "the paper's figures 3-8, V(t) and metrics table"),
-    "train": ("training.train", "train pursuers (--backend sb3: PPO/SAC; --backend rllib: RLlib)"),
-    "evaluate": ("training.evaluate", "evaluate policies on the scenario suite"),
-    "bench": ("benchmarks.throughput", "throughput against the anchors"),
+    "reproduce": (
+        "hunting_env.baselines.reproduce_paper",
+        "the paper's figures 3-8, V(t) and metrics table",
+    ),
+    "train": (
+        "hunting_env.training.train",
+        "train pursuers (--backend sb3: PPO/SAC; --backend rllib: RLlib)",
+    ),
+    "evaluate": ("hunting_env.training.evaluate", "evaluate policies on the scenario suite"),
+    "bench": ("hunting_env.benchmarks.throughput", "throughput against the anchors"),
 }
 
 
 def _policy(name: str | None, checkpoint: str | None, config):
     if checkpoint:
-        from training.policy import LearnedPolicy
+        from hunting_env.training.policy import LearnedPolicy
 
         return LearnedPolicy(checkpoint)
-    from baselines import make_policy
+    from hunting_env.baselines import make_policy
 
     return make_policy(name, config)
 
@@ -63,8 +69,8 @@ def render_command(args: argparse.Namespace) -> list[Path]:
 
 def demo_command(args: argparse.Namespace) -> list[Path]:
     """The main job on its defaults: the paper's case A with the cooperative law."""
-    from baselines import CooperativeLyapunovPolicy, paper_figures
-    from baselines.episodes import record_episode
+    from hunting_env.baselines import CooperativeLyapunovPolicy, paper_figures
+    from hunting_env.baselines.episodes import record_episode
     from hunting_env.config import HuntingConfig
     from hunting_env.video import episode_frames, write_video
 
@@ -171,7 +177,7 @@ def main(argv: list[str] | None = None) -> int:
             if backend not in ("sb3", "rllib"):
                 return fail("hunting-env train", f"--backend {backend!r}; allowed: sb3, rllib")
             if backend == "rllib":
-                name, rest = "training.rllib_train", without
+                name, rest = "hunting_env.training.rllib_train", without
         try:
             module = importlib.import_module(name)
         except ImportError as exc:

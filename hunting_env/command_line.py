@@ -23,7 +23,7 @@ class CommandParser(argparse.ArgumentParser):
     """An ``ArgumentParser`` whose errors are one line, with the defaults in ``--help``.
 
     ``prog`` names the command as a user types it: ``"hunting-env reproduce"`` for the
-    subcommands, ``"python -m training.ablate"`` for the scripts that are not.
+    subcommands, ``"python -m hunting_env.training.ablate"`` for the scripts that are not.
     """
 
     def __init__(self, prog: str, description: str | None = None, **kwargs) -> None:

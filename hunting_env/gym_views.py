@@ -144,8 +144,8 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
     ## Arguments
     * ``learner``: index of the learning pursuer (default 0).
     * ``teammate_policy``: a callable from observations ``(n-1, 12)`` to actions ``(n-1, 2)``.
-      ``None`` (default) uses ``baselines.CooperativeLyapunovPolicy(config)``, the paper's law
-      (eq. 23), which needs the ``baselines`` package of this distribution.
+      ``None`` (default) uses ``hunting_env.baselines.CooperativeLyapunovPolicy(config)``,
+      the paper's law (eq. 23).
     """
 
     def __init__(
@@ -165,7 +165,7 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
             raise ValueError(f"learner={learner!r} is invalid; allowed: an integer in [0, {n - 1}]")
         self.learner = int(learner)
         if teammate_policy is None:
-            from baselines.lyapunov import CooperativeLyapunovPolicy
+            from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy
 
             teammate_policy = CooperativeLyapunovPolicy(self.config)
         if not callable(teammate_policy):

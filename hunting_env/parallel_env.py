@@ -51,8 +51,8 @@ class HuntingParallelEnv(ParallelEnv):
     turn rate; they must take up equally spaced slots on a circle of radius ``r0`` around a prey
     that runs at constant speed and steers to escape (straight, reactive as in eq. 26 of the
     paper, reactive with random disturbances, or random turns). The scripted baseline is the
-    paper's Lyapunov cooperative controller (``baselines.lyapunov``), which acts through the
-    same observations and actions as a learned policy.
+    paper's Lyapunov cooperative controller (``hunting_env.baselines.lyapunov``), which acts
+    through the same observations and actions as a learned policy.
 
     ## Action Space
 

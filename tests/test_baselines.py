@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import hunting_env
-from baselines import (
+from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.baselines import (
     POLICIES,
     CooperativeLyapunovPolicy,
     DictPolicy,
@@ -14,7 +15,6 @@ from baselines import (
     PurePursuitPolicy,
     RandomPolicy,
 )
-from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.observation import ERR_R, INV_TEAM_SIZE, OBS_DIM, SPEED
 
 

@@ -7,7 +7,14 @@ import sys
 
 def test_quick_benchmark_writes_its_tables(tmp_path):
     result = subprocess.run(
-        [sys.executable, "-m", "benchmarks.throughput", "--quick", "--out", str(tmp_path)],
+        [
+            sys.executable,
+            "-m",
+            "hunting_env.benchmarks.throughput",
+            "--quick",
+            "--out",
+            str(tmp_path),
+        ],
         capture_output=True,
         text=True,
         check=True,
@@ -34,7 +41,7 @@ def test_the_figure_draws_one_line_per_backend():
     import json
     from pathlib import Path
 
-    from benchmarks.throughput import figure
+    from hunting_env.benchmarks.throughput import figure
 
     results = json.loads((Path(__file__).parents[1] / "docs" / "bench" / "bench.json").read_text())
     lines = figure(results).axes[0].get_lines()

@@ -7,8 +7,8 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 
-from baselines import CooperativeLyapunovPolicy
 from hunting_env import HuntingConfig
+from hunting_env.baselines import CooperativeLyapunovPolicy
 from hunting_env.video import episode_frames, write_video
 
 CLI = [sys.executable, "-m", "hunting_env.cli"]
@@ -55,9 +55,15 @@ def test_render_mp4_has_expected_frames_and_size(tmp_path):
         "--out",
         str(out),
     )
-    with imageio.get_reader(out) as reader:
-        frames = [frame for frame in reader]
-    assert frames[0].shape == (128, 128, 3)
+    # imageio_ffmpeg directly: imageio's reader leaves ffmpeg's pipes to the garbage collector
+    import imageio_ffmpeg
+
+    stream = imageio_ffmpeg.read_frames(str(out))
+    size = next(stream)["size"]
+    stream.close()
+    count, _ = imageio_ffmpeg.count_frames_and_secs(str(out))
+    frames = [None] * count
+    assert size == (128, 128)
     captured_step = 270  # case B is captured at 27.0 s with dt = 0.1 (the paper's slots)
     assert len(frames) == 1 + -(-captured_step // 10)  # steps 0, 10, ..., and the last one
 

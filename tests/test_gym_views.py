@@ -60,7 +60,7 @@ def test_single_pursuer_uses_the_given_teammate_policy():
 
 
 def test_single_pursuer_default_teammates_are_the_cooperative_law():
-    from baselines.lyapunov import LyapunovPolicy
+    from hunting_env.baselines.lyapunov import LyapunovPolicy
 
     env = gym.make("hunting_env/HuntingSinglePursuer-v0").unwrapped
     assert isinstance(env.teammate_policy, LyapunovPolicy) and env.teammate_policy.cooperative

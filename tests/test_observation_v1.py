@@ -9,8 +9,8 @@ import pytest
 from pettingzoo.test import parallel_api_test
 
 import hunting_env
-from baselines import POLICIES
 from hunting_env import BatchedHunting, HuntingConfig, hunting_v1
+from hunting_env.baselines import POLICIES
 from hunting_env.dynamics import THETA, X, Y
 from hunting_env.observation import (
     ALONG_VELOCITY,

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from hunting_env import HuntingConfig
-from training.hyperparams import HyperparamError, load_hyperparams
-from training.policy import CheckpointError, LearnedPolicy
-from training.stats import iqm_interval, wilson_interval
+from hunting_env.training.hyperparams import HyperparamError, load_hyperparams
+from hunting_env.training.policy import CheckpointError, LearnedPolicy
+from hunting_env.training.stats import iqm_interval, wilson_interval
 
 
 def run(*args, check=True):
@@ -20,7 +20,7 @@ def run(*args, check=True):
 
 
 TINY_RUN = (
-    "training.train",
+    "hunting_env.training.train",
     "--algo",
     "ppo",
     "--scenario",
@@ -91,7 +91,7 @@ def test_same_seed_same_run(tiny_run, tmp_path):
 
 def test_evaluation_table_for_two_policies(tiny_run, tmp_path):
     result = run(
-        "training.evaluate",
+        "hunting_env.training.evaluate",
         "--policy",
         "cooperative",
         "--learned",
@@ -122,16 +122,18 @@ def test_evaluation_table_for_two_policies(tiny_run, tmp_path):
     ],
 )
 def test_evaluation_user_errors_are_one_line(args, message, tmp_path):
-    result = run("training.evaluate", *args, "--out", str(tmp_path), check=False)
+    result = run("hunting_env.training.evaluate", *args, "--out", str(tmp_path), check=False)
     assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr
 
 
 def test_training_user_errors_are_one_line(tmp_path):
     bad = tmp_path / "bad.yml"
     bad.write_text("default: {n_timesteps: -3, n_envs: 2}\n")
-    result = run("training.train", "--hyperparams", str(bad), "--out", str(tmp_path), check=False)
+    result = run(
+        "hunting_env.training.train", "--hyperparams", str(bad), "--out", str(tmp_path), check=False
+    )
     assert result.returncode == 2 and "n_timesteps=-3" in result.stderr
-    result = run("training.train", "--algo", "dqn", check=False)
+    result = run("hunting_env.training.train", "--algo", "dqn", check=False)
     assert result.returncode == 2 and "--algo 'dqn'" in result.stderr
 
 
@@ -171,7 +173,7 @@ def _damaged_copy(tiny_run, folder):
 def test_damaged_run_folders_fail_at_load_time(tiny_run, tmp_path):
     import pickle
 
-    from training import SHIPPED_POLICY_V0
+    from hunting_env.training import SHIPPED_POLICY_V0
 
     record = json.loads((tiny_run / "run.json").read_text())
     nameless = _damaged_copy(tiny_run, tmp_path / "nameless")
@@ -238,14 +240,14 @@ def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
         "--checkpoints",
         "2",
     ]
-    run("training.train", "--timesteps", "3000", *common)
+    run("hunting_env.training.train", "--timesteps", "3000", *common)
     folder = out / "straight" / "ppo_s0"
     leftovers = [p.name for p in folder.rglob(".*") if p.is_file()]
     assert leftovers == []  # no temporary file left behind
     first_record = json.loads((folder / "run.json").read_text())
     first, first_seconds = first_record["timesteps"], first_record["train_seconds"]
     logged = np.load(folder / "eval" / "evaluations.npz")["timesteps"]
-    result = run("training.train", "--timesteps", "20000", "--resume", *common)
+    result = run("hunting_env.training.train", "--timesteps", "20000", "--resume", *common)
     assert "resuming from" in result.stdout
     record = json.loads((folder / "run.json").read_text())
     # the validation log goes on from where it was, it is not started afresh
@@ -255,11 +257,11 @@ def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
     # the wall-clock of a resumed run counts the time before the resume too
     assert record["train_seconds"] > first_seconds
     with pytest.raises(subprocess.CalledProcessError):
-        run("training.train", "--timesteps", "6000", "--resume", "--seed", "5", *common)
+        run("hunting_env.training.train", "--timesteps", "6000", "--resume", "--seed", "5", *common)
 
 
 def test_the_v0_policy_still_loads_and_reproduces_its_recorded_actions():
-    from training import SHIPPED_POLICY_V0 as SHIPPED_POLICY
+    from hunting_env.training import SHIPPED_POLICY_V0 as SHIPPED_POLICY
 
     record = np.load(SHIPPED_POLICY / "recorded_actions.npz")
     policy = LearnedPolicy(SHIPPED_POLICY)
@@ -271,7 +273,7 @@ def test_the_v0_policy_still_loads_and_reproduces_its_recorded_actions():
 
 
 def test_stages_end_where_the_file_says():
-    from training.train import stage_ends
+    from hunting_env.training.train import stage_ends
 
     assert stage_ends([30_000_000], 50_000_000) == [30_000_000, 50_000_000]
     assert stage_ends([30_000_000], 20_000) == [20_000]  # a short run is one stage
@@ -283,7 +285,7 @@ def test_two_seeds_train_side_by_side_from_one_command(tmp_path):
     recipe.write_text(SMALL_RECIPE)
     out = tmp_path / "runs"
     result = run(
-        "training.train",
+        "hunting_env.training.train",
         "--seeds",
         "4",
         "5",
@@ -305,8 +307,8 @@ def test_two_seeds_train_side_by_side_from_one_command(tmp_path):
 
 
 def test_hold_metric_separates_a_team_that_holds_from_one_that_touches():
-    from baselines import POLICIES
-    from training.evaluate import HOLD_SECONDS, play
+    from hunting_env.baselines import POLICIES
+    from hunting_env.training.evaluate import HOLD_SECONDS, play
 
     cfg = HuntingConfig.from_scenario("straight")
     law = POLICIES["cooperative"](cfg)
@@ -338,7 +340,7 @@ def test_a_tiny_budget_saves_and_evaluates_once_a_rollout_at_most(tmp_path):
     recipe.write_text(SMALL_RECIPE)
     out = tmp_path / "runs"
     run(
-        "training.train",
+        "hunting_env.training.train",
         "--hyperparams",
         str(recipe),
         "--timesteps",
@@ -356,8 +358,8 @@ def test_a_tiny_budget_saves_and_evaluates_once_a_rollout_at_most(tmp_path):
 
 
 def test_the_shipped_policy_reproduces_its_recorded_actions():
-    from training import SHIPPED_POLICY
-    from training.ship import record_actions
+    from hunting_env.training import SHIPPED_POLICY
+    from hunting_env.training.ship import record_actions
 
     record = np.load(SHIPPED_POLICY / "recorded_actions.npz")
     policy = LearnedPolicy(SHIPPED_POLICY)
@@ -374,7 +376,12 @@ def test_evaluate_checks_its_output_folder_before_the_work(tmp_path):
     blocker = tmp_path / "a_file"
     blocker.write_text("not a folder\n")
     result = run(
-        "training.evaluate", "--scenario", "straight", "--out", str(blocker / "out"), check=False
+        "hunting_env.training.evaluate",
+        "--scenario",
+        "straight",
+        "--out",
+        str(blocker / "out"),
+        check=False,
     )
     assert result.returncode == 2 and "cannot write there" in result.stderr
     assert "Traceback" not in result.stderr

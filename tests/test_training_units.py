@@ -4,7 +4,7 @@ import pytest
 
 
 def test_the_learning_rate_schedule_stays_between_its_ends():
-    from training.hyperparams import LinearSchedule
+    from hunting_env.training.hyperparams import LinearSchedule
 
     schedule = LinearSchedule(3e-4, 1.5e-5)
     assert schedule(1.0) == pytest.approx(3e-4) and schedule(0.0) == pytest.approx(1.5e-5)
@@ -16,7 +16,7 @@ def test_the_learning_rate_schedule_stays_between_its_ends():
 def test_written_files_respect_the_umask(tmp_path):
     import os
 
-    from training.atomic import write_text
+    from hunting_env.training.atomic import write_text
 
     old = os.umask(0o022)
     try:

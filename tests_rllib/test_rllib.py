@@ -38,7 +38,7 @@ def test_gymnasium_is_the_version_rllib_pins():
 
 
 def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
-    result = run("training.rllib_train", *tiny(600, 60, 2, tmp_path), "--compare")
+    result = run("hunting_env.training.rllib_train", *tiny(600, 60, 2, tmp_path), "--compare")
     assert result.returncode == 0, result.stderr[-3000:]
     summary = json.loads((tmp_path / "rllib_summary.json").read_text())
     assert summary["history"][0]["env_steps"] >= 600
@@ -49,7 +49,7 @@ def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
 
 
 def test_user_mistake_is_one_line():
-    result = run("training.rllib_train", "--scenario", "nowhere")
+    result = run("hunting_env.training.rllib_train", "--scenario", "nowhere")
     assert result.returncode == 2 and "unknown scenario" in result.stderr
     assert "Traceback" not in result.stderr
 

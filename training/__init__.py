@@ -9,6 +9,6 @@ from pathlib import Path
 
 SHIPPED_POLICY = Path(__file__).parent / "shipped" / "ppo_v1"
 """The shipped PPO run (``model.zip``, ``vecnormalize.pkl``, ``run.json``); load it with
-``training.policy.LearnedPolicy(SHIPPED_POLICY)``."""
+``hunting_env.training.policy.LearnedPolicy(SHIPPED_POLICY)``."""
 SHIPPED_POLICY_V0 = Path(__file__).parent / "shipped" / "ppo_mixed"
 """The first release's PPO run, trained on ``Hunting-v0`` observations."""

@@ -2,12 +2,13 @@
 ``default`` section and trains several seeds at one budget; the table compares their validation
 success (the periodic evaluation on validation seeds, never the test suite's).
 
-    python -m training.ablate --rows recipe no_termination --seeds 0 1 --timesteps 30000000
-    python -m training.ablate --table-only --out runs/ablate      # the table from finished runs
+    python -m hunting_env.training.ablate --rows recipe no_termination --seeds 0 1 \\
+        --timesteps 30000000
+    python -m hunting_env.training.ablate --table-only --out runs/ablate  # from finished runs
 
-A row's runs go to ``<out>/<row>/mixed/ppo_s<seed>/`` (``training.train``'s layout), two seeds
-side by side by default. ``--baseline ROW=GLOB`` takes a row's runs from elsewhere (runs made
-before the recipe changed, say).
+A row's runs go to ``<out>/<row>/mixed/ppo_s<seed>/`` (the layout of
+``hunting_env.training.train``), two seeds side by side by default. ``--baseline ROW=GLOB``
+takes a row's runs from elsewhere (runs made before the recipe changed, say).
 """
 
 from __future__ import annotations
@@ -21,8 +22,8 @@ from typing import Any
 import numpy as np
 
 from hunting_env.command_line import CommandParser
-from training.atomic import write_text
-from training.hyperparams import HYPERPARAMS_DIR
+from hunting_env.training.atomic import write_text
+from hunting_env.training.hyperparams import HYPERPARAMS_DIR
 
 ROWS: dict[str, dict[str, Any]] = {
     "recipe": {},
@@ -55,7 +56,7 @@ def train_row(row: str, seeds: list[int], timesteps: int, out: Path, jobs: int) 
     """Train ``seeds`` of ``row`` side by side; returns the first failing exit code, or 0."""
     import yaml
 
-    from training.train import main as train_main
+    from hunting_env.training.train import main as train_main
 
     folder = out / row
     folder.mkdir(parents=True, exist_ok=True)
@@ -129,7 +130,9 @@ def table(rows: dict[str, list[str]], budget: int) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: train the rows asked for, then write ``<out>/ablation.md``."""
-    parser = CommandParser("python -m training.ablate", description=__doc__.split("\n")[0])
+    parser = CommandParser(
+        "python -m hunting_env.training.ablate", description=__doc__.split("\n")[0]
+    )
     parser.add_argument("--rows", nargs="+", default=[], help=f"rows to train: {list(ROWS)}")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1], help="training seeds")
     parser.add_argument("--timesteps", type=int, default=30_000_000, help="budget per run")

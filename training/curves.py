@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from training.atomic import save_with
+from hunting_env.training.atomic import save_with
 
 
 def learning_curves(curves: dict[str, list[str]], path: Path) -> Path | None:

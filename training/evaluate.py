@@ -1,11 +1,12 @@
 """Evaluate scripted and learned pursuer policies on a suite of scenarios.
 
-    python -m training.evaluate --policy cooperative --policy pure_pursuit \\
+    python -m hunting_env.training.evaluate --policy cooperative --policy pure_pursuit \\
         --learned ppo=runs/train/mixed/ppo_s* --episodes 100 --out runs/eval
 
-Policies: the scripted ones by name (``baselines.POLICIES``), the user's own as
+Policies: the scripted ones by name (``hunting_env.baselines.POLICIES``), the user's own as
 ``--policy MODULE:CALLABLE`` (a factory of a ``HuntingConfig`` returning a batched policy), and
-learned ones as ``NAME=GLOB`` of training-run folders; the runs a glob matches (training seeds) are aggregated.
+learned ones as ``NAME=GLOB`` of training-run folders; the runs a glob matches (training
+seeds) are aggregated.
 Every policy plays the same seeded episodes (seeds from 1,000,000 on, disjoint from training;
 ``--seed-base 2000000`` plays the validation episodes, for choosing among runs).
 ``--team-sizes 3 4 5 6 7 8`` plays every randomised scenario at each team size.
@@ -33,12 +34,12 @@ from pathlib import Path
 
 import numpy as np
 
-from baselines import make_policy, policy_factory
 from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.baselines import make_policy, policy_factory
 from hunting_env.command_line import CommandParser, fail, output_folder
-from training.atomic import save_with, write_text
-from training.curves import learning_curves
-from training.stats import iqm_interval, wilson_interval
+from hunting_env.training.atomic import save_with, write_text
+from hunting_env.training.curves import learning_curves
+from hunting_env.training.stats import iqm_interval, wilson_interval
 
 EVAL_SEED = 1_000_000
 VALIDATION_SEED = 2_000_000
@@ -171,7 +172,8 @@ def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
 def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
     """Policy name to instance factories ``config -> policy`` (several for learned globs).
 
-    ``scripted`` names are those of ``baselines.POLICIES`` or ``module:callable`` factories."""
+    ``scripted`` names are those of ``hunting_env.baselines.POLICIES`` or ``module:callable``
+    factories."""
     table: dict[str, list] = {}
     for name in scripted:
         policy_factory(name)  # an unknown name fails here, before any episode is played
@@ -183,7 +185,7 @@ def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
         paths = sorted(glob.glob(pattern))
         if not paths:
             raise ValueError(f"--learned {spec!r}: no training run matches {pattern!r}")
-        from training.policy import LearnedPolicy
+        from hunting_env.training.policy import LearnedPolicy
 
         instances = [LearnedPolicy(path) for path in paths]
         table[name] = [lambda cfg, p=p: p for p in instances]

@@ -8,7 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
-from baselines.decode import check_observations
+from hunting_env.baselines.decode import check_observations
+
+INFERENCE_ONLY = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
+"""What ``LearnedPolicy`` substitutes for a run's training schedules when it loads the model."""
 
 
 class CheckpointError(ValueError):
@@ -22,8 +25,8 @@ class LearnedPolicy:
     from its ``run.json``); evaluation builds its tasks with that version.
 
     Args:
-        run: a run folder written by ``training.train`` (``model.zip``, ``vecnormalize.pkl``,
-            ``run.json``).
+        run: a run folder written by ``hunting_env.training.train`` (``model.zip``,
+            ``vecnormalize.pkl``, ``run.json``).
         deterministic: act with the policy's mean action.
     """
 
@@ -45,7 +48,9 @@ class LearnedPolicy:
         if algo_class is None:
             raise CheckpointError(f"{record_path} names algorithm {algo!r}; allowed: ppo, sac")
         try:
-            self.model = algo_class.load(model_path, device="cpu")
+            # Playing needs no schedules: runs saved by other versions pickle them under
+            # module names that may not exist here (``training.hyperparams`` before 0.3).
+            self.model = algo_class.load(model_path, device="cpu", custom_objects=INFERENCE_ONLY)
         except Exception as exc:  # a truncated or foreign zip fails in many ways inside SB3
             raise CheckpointError(f"{model_path} cannot be loaded: {exc}") from None
         self.obs_size = int(np.prod(self.model.observation_space.shape))
@@ -61,7 +66,8 @@ class LearnedPolicy:
 
     def _load_normalizer(self):
         """The run's ``VecNormalize`` statistics, checked against the model (every run that
-        ``training.train`` writes has them, whether or not it normalises observations)."""
+        ``hunting_env.training.train`` writes has them, whether or not it normalises
+        observations)."""
         stats = self.run / "vecnormalize.pkl"
         if not stats.is_file():
             raise CheckpointError(

@@ -1,7 +1,7 @@
 """Multi-agent PPO with one shared policy in RLlib, locally or on a Ray cluster.
 
-    python -m training.rllib_train --scenario reactive --iterations 50
-    python -m training.rllib_train --address auto --num-env-runners 8 --num-learners 2
+    python -m hunting_env.training.rllib_train --scenario reactive --iterations 50
+    python -m hunting_env.training.rllib_train --address auto --num-env-runners 8 --num-learners 2
 
 The PettingZoo environment enters RLlib through ``ParallelPettingZooEnv``; every pursuer maps to
 the module ``shared`` (parameter sharing). The paper's cooperative Lyapunov law runs inside
@@ -37,8 +37,8 @@ class LyapunovRLModule(RLModule):
     """
 
     def setup(self) -> None:
-        from baselines import CooperativeLyapunovPolicy
         from hunting_env import HuntingConfig
+        from hunting_env.baselines import CooperativeLyapunovPolicy
 
         model_config = self.model_config or {}
         config = HuntingConfig.from_scenario(

@@ -1,6 +1,6 @@
 """Copy a training run into ``training/shipped/`` with recorded actions for its test.
 
-    python -m training.ship runs/v1/mixed/ppo_s1 --out training/shipped/ppo_v1
+    python -m hunting_env.training.ship runs/v1/mixed/ppo_s1 --out training/shipped/ppo_v1
 
 The folder gets the run's ``model.zip``, ``vecnormalize.pkl`` and ``run.json``, and
 ``recorded_actions.npz``: the observations of a seeded episode of the run's observation version
@@ -18,7 +18,7 @@ import numpy as np
 
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.command_line import CommandParser
-from training.policy import LearnedPolicy
+from hunting_env.training.policy import LearnedPolicy
 
 RECORD_SEED = 1_000_000
 RECORD_STEPS = range(0, 200, 25)
@@ -51,7 +51,9 @@ def ship(run: Path, out: Path) -> Path:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: ship one run."""
-    parser = CommandParser("python -m training.ship", description=__doc__.split("\n")[0])
+    parser = CommandParser(
+        "python -m hunting_env.training.ship", description=__doc__.split("\n")[0]
+    )
     parser.add_argument("run", help="a training-run folder")
     parser.add_argument("--out", required=True, help="the shipped folder to write")
     args = parser.parse_args(argv)

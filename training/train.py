@@ -1,8 +1,10 @@
 """Train pursuers with Stable-Baselines3 on a named scenario.
 
-    python -m training.train --algo ppo --seed 0              # the recipe of hyperparams/ppo.yml
-    python -m training.train --algo ppo --seeds 0 1           # two seeds side by side
-    python -m training.train --algo sac --scenario straight --timesteps 200000
+    hunting-env train --algo ppo --seed 0         # the recipe of hyperparams/ppo.yml
+    hunting-env train --algo ppo --seeds 0 1      # two seeds side by side
+    hunting-env train --algo sac --scenario straight --timesteps 200000
+
+(``python -m hunting_env.training.train`` is the same command.)
 
 One shared policy acts for every pursuer (parameter sharing) through ``HuntingVecEnv``, the
 batched core as an SB3 ``VecEnv``. Hyperparameters come from ``training/hyperparams/<algo>.yml``
@@ -40,9 +42,8 @@ from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNorma
 
 from hunting_env import HuntingConfig
 from hunting_env.command_line import CommandParser, fail, field_docstrings, output_folder
-from hunting_env.vec_env import HuntingVecEnv
-from training.atomic import save_with, write_text
-from training.hyperparams import (
+from hunting_env.training.atomic import save_with, write_text
+from hunting_env.training.hyperparams import (
     HyperparamError,
     algo_kwargs_for_sb3,
     load_hyperparams,
@@ -50,6 +51,7 @@ from training.hyperparams import (
     policy_kwargs,
     split,
 )
+from hunting_env.vec_env import HuntingVecEnv
 
 EVAL_SEED = 1_000_000
 """The evaluation suite's episodes are seeded from here on: disjoint from training seeds."""
@@ -352,7 +354,14 @@ def train_seeds(args: Args, argv: list[str]) -> int:
             run = run_dir(dataclasses.replace(args, seed=seed))
             run.mkdir(parents=True, exist_ok=True)
             log = (run / "train.log").open("a")
-            command = [sys.executable, "-m", "training.train", *base, "--seed", str(seed)]
+            command = [
+                sys.executable,
+                "-m",
+                "hunting_env.training.train",
+                *base,
+                "--seed",
+                str(seed),
+            ]
             command.append("--no-progress-bar")
             print(f"seed {seed}: {' '.join(command[1:])} > {run / 'train.log'}", flush=True)
             running.append((seed, subprocess.Popen(command, stdout=log, stderr=log), log))
@@ -389,7 +398,7 @@ def main(argv: list[str] | None = None) -> int:
         return fail(
             "hunting-env train",
             "--backend rllib runs through the command line: hunting-env train --backend "
-            "rllib (or python -m training.rllib_train), in the RLlib environment",
+            "rllib (or python -m hunting_env.training.rllib_train), in the RLlib environment",
         )
     if args.seeds:
         return train_seeds(args, argv)

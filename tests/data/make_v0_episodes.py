@@ -10,7 +10,10 @@ import sys
 
 import numpy as np
 
-from baselines import POLICIES
+try:  # this release's import names
+    from hunting_env.baselines import POLICIES
+except ImportError:  # release 0.1.0's, with which the committed file was made
+    from baselines import POLICIES
 from hunting_env import BatchedHunting, HuntingConfig
 
 out = {}

@@ -1,0 +1,96 @@
+"""A curriculum on the capture tolerances: capture is easy at first and tightens to the task's.
+
+Capture, and with it the bonus that ends the episode, needs every pursuer within ``capture_tol_r``
+of the circle and ``capture_tol_beta`` of its slot at once. Early in training, while the policy
+still explores widely, that conjunction is rare, and a run that finds it late, with its action
+noise and learning rate already small, can stay in a local optimum. The curriculum starts the
+tolerances at ``start_factor`` times the task's and shrinks them linearly to the task's own by
+agent-step ``until``; from then on the training task is the evaluated one. The periodic
+validation always uses the task's tolerances.
+
+In the hyperparameter file::
+
+    tolerance_curriculum: {start_factor: 3.0, until: 10000000}
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from stable_baselines3.common.callbacks import BaseCallback
+
+TOLERANCES = ("capture_tol_r", "capture_tol_beta")
+"""The config fields the curriculum scales."""
+
+
+@dataclass(frozen=True)
+class ToleranceCurriculum:
+    """Capture tolerances ``start_factor`` times the task's at agent-step 0, the task's at
+    ``until`` and after, linear in between."""
+
+    start_factor: float
+    until: int
+
+    @classmethod
+    def from_hyperparams(cls, value: Any, where: str) -> ToleranceCurriculum | None:
+        """The curriculum of a hyperparameter section's ``tolerance_curriculum`` (``None``
+        when absent); ``ValueError`` naming ``where`` for anything else."""
+        if value is None:
+            return None
+        if (
+            not isinstance(value, dict)
+            or set(value) != {"start_factor", "until"}
+            or isinstance(value["until"], bool)
+            or not isinstance(value["until"], int)
+            or value["until"] < 1
+            or not isinstance(value["start_factor"], (int, float))
+            or not 1.0 <= value["start_factor"] <= 10.0
+        ):
+            raise ValueError(
+                f"{where} tolerance_curriculum={value!r}; allowed: "
+                "{start_factor: <number in [1, 10]>, until: <agent-steps >= 1>}"
+            )
+        return cls(float(value["start_factor"]), value["until"])
+
+    def factor(self, agent_steps: int) -> float:
+        """The tolerance multiplier at ``agent_steps``."""
+        remaining = max(0.0, 1.0 - agent_steps / self.until)
+        return 1.0 + (self.start_factor - 1.0) * remaining
+
+
+class ToleranceCurriculumCallback(BaseCallback):
+    """Sets the training env's capture tolerances from :class:`ToleranceCurriculum` before
+    every rollout (``HuntingVecEnv.set_attr``, which reaches every episode at its next step).
+
+    Args:
+        curriculum: the schedule.
+        base: the task's own tolerances, by field name.
+    """
+
+    def __init__(self, curriculum: ToleranceCurriculum, base: dict[str, float]) -> None:
+        super().__init__()
+        self.curriculum = curriculum
+        self.base = dict(base)
+        self.factor = None
+
+    def _apply(self) -> None:
+        factor = self.curriculum.factor(self.model.num_timesteps)
+        if factor == self.factor:
+            return
+        for name in TOLERANCES:
+            value = self.base[name] * factor
+            if name == "capture_tol_beta":
+                value = min(value, 3.14159)  # a bearing tolerance beyond pi means nothing
+            self.training_env.set_attr(name, value)
+        self.factor = factor
+        self.logger.record("curriculum/tolerance_factor", factor)
+
+    def _on_training_start(self) -> None:
+        self._apply()
+
+    def _on_rollout_start(self) -> None:
+        self._apply()
+
+    def _on_step(self) -> bool:
+        return True
