@@ -24,3 +24,55 @@ def test_written_files_respect_the_umask(tmp_path):
     finally:
         os.umask(old)
     assert path.stat().st_mode & 0o777 == 0o644
+
+
+def test_the_tolerance_curriculum_shrinks_linearly_to_the_tasks_own():
+    from hunting_env.training.curriculum import ToleranceCurriculum
+
+    curriculum = ToleranceCurriculum(start_factor=3.0, until=1000)
+    assert curriculum.factor(0) == 3.0 and curriculum.factor(500) == pytest.approx(2.0)
+    assert curriculum.factor(1000) == 1.0 and curriculum.factor(10**9) == 1.0
+
+
+@pytest.mark.parametrize(
+    "value",
+    [
+        {"start_factor": 0.5, "until": 100},
+        {"start_factor": 3.0, "until": 0},
+        {"start_factor": 3.0, "until": True},
+        {"start_factor": 3.0},
+        [3.0, 100],
+    ],
+)
+def test_a_bad_tolerance_curriculum_is_refused_by_name(tmp_path, value):
+    import yaml
+
+    from hunting_env.training.hyperparams import HyperparamError, load_hyperparams
+
+    path = tmp_path / "ppo.yml"
+    path.write_text(
+        yaml.safe_dump({"default": {"n_timesteps": 10, "n_envs": 1, "tolerance_curriculum": value}})
+    )
+    with pytest.raises(HyperparamError, match="tolerance_curriculum=.*allowed"):
+        load_hyperparams("ppo", "straight", path)
+
+
+def test_the_curriculum_sets_the_training_envs_tolerances_before_each_rollout():
+    import stable_baselines3 as sb3
+
+    from hunting_env import HuntingConfig
+    from hunting_env.training.curriculum import ToleranceCurriculum, ToleranceCurriculumCallback
+    from hunting_env.vec_env import HuntingVecEnv
+
+    venv = HuntingVecEnv([HuntingConfig(n_pursuers=3), HuntingConfig(n_pursuers=4)], num_episodes=1)
+    model = sb3.PPO("MlpPolicy", venv, n_steps=8, batch_size=56, n_epochs=1, seed=0)
+    callback = ToleranceCurriculumCallback(
+        ToleranceCurriculum(start_factor=3.0, until=7 * 8 * 4),
+        {"capture_tol_r": 1.0, "capture_tol_beta": 0.1},
+    )
+    model.learn(total_timesteps=7 * 8 * 2, callback=callback)  # two rollouts of 56 agent-steps
+    # the second rollout started at agent-step 56 of 224: factor 1 + 2 * (1 - 56 / 224) = 2.5
+    assert venv.get_attr("capture_tol_r") == [pytest.approx(2.5)] * 7
+    assert venv.get_attr("capture_tol_beta") == [pytest.approx(0.25)] * 7
+    model.learn(total_timesteps=7 * 8 * 4, callback=callback, reset_num_timesteps=False)
+    assert venv.get_attr("capture_tol_r") == [1.0] * 7  # the task's own from `until` on

@@ -18,6 +18,7 @@ RUN_KEYS = {
     "mixture",
     "validation",
     "stages",
+    "tolerance_curriculum",
 }
 SCHEDULES = ("linear",)
 
@@ -72,6 +73,14 @@ def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -
         raise HyperparamError(
             f"{path} [{scenario}] stages={stages!r}; allowed: a list of agent-step counts >= 1"
         )
+    from hunting_env.training.curriculum import ToleranceCurriculum
+
+    try:
+        ToleranceCurriculum.from_hyperparams(
+            params.get("tolerance_curriculum"), f"{path} [{scenario}]"
+        )
+    except ValueError as exc:
+        raise HyperparamError(str(exc)) from None
     rate = params.get("learning_rate")
     if isinstance(rate, dict):
         if rate.get("schedule") not in SCHEDULES or set(rate) != {"schedule", "initial", "final"}:

@@ -34,15 +34,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import stable_baselines3 as sb3
 import torch
-from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from hunting_env import HuntingConfig
 from hunting_env.command_line import CommandParser, fail, field_docstrings, output_folder
 from hunting_env.training.atomic import save_with, write_text
+from hunting_env.training.callbacks import AtomicCheckpoints, TimedEvalCallback
+from hunting_env.training.curriculum import (
+    TOLERANCES,
+    ToleranceCurriculum,
+    ToleranceCurriculumCallback,
+)
 from hunting_env.training.hyperparams import (
     HyperparamError,
     algo_kwargs_for_sb3,
@@ -110,60 +114,6 @@ class FixedSeedReset(VecEnvWrapper):
     def step_wait(self):
         """Pass the step through."""
         return self.venv.step_wait()
-
-
-class TimedEvalCallback(EvalCallback):
-    """SB3's ``EvalCallback`` that also records the wall-clock of each evaluation since the
-    start of training (``walltime`` in ``evaluations.npz``), for learning curves over time."""
-
-    def __init__(self, *args, clock_offset: float = 0.0, **kwargs) -> None:
-        super().__init__(*args, **kwargs)
-        self.walltimes: list[float] = []
-        self._clock_offset = clock_offset
-        self._clock_start = time.perf_counter()
-
-    def continue_log(self, up_to: int) -> None:
-        """On resume: keep the evaluations already logged up to agent-step ``up_to``."""
-        log = Path(f"{self.log_path}.npz")
-        if not log.is_file():
-            return
-        data = np.load(log)
-        keep = np.asarray(data["timesteps"]) <= up_to
-        self.evaluations_timesteps = list(np.asarray(data["timesteps"])[keep])
-        self.evaluations_results = list(np.asarray(data["results"])[keep])
-        self.evaluations_length = list(np.asarray(data["ep_lengths"])[keep])
-        if "successes" in data:
-            self.evaluations_successes = list(np.asarray(data["successes"])[keep])
-        if "walltime" in data:
-            self.walltimes = list(np.asarray(data["walltime"])[keep])
-
-    def _on_step(self) -> bool:
-        evaluations = len(self.evaluations_timesteps)
-        result = super()._on_step()
-        if len(self.evaluations_timesteps) > evaluations and self.log_path is not None:
-            self.walltimes.append(self._clock_offset + time.perf_counter() - self._clock_start)
-            np.savez(
-                self.log_path,
-                timesteps=self.evaluations_timesteps,
-                results=self.evaluations_results,
-                ep_lengths=self.evaluations_length,
-                successes=self.evaluations_successes,
-                walltime=self.walltimes,
-            )
-        return result
-
-
-class AtomicCheckpoints(CheckpointCallback):
-    """SB3's checkpoints (model and normalisation statistics), each written whole or not at all."""
-
-    def _on_step(self) -> bool:
-        if self.n_calls % self.save_freq == 0:
-            model_path = self._checkpoint_path(extension="zip")
-            save_with(self.model.save, model_path)
-            env = self.model.get_vec_normalize_env()
-            if self.save_vecnormalize and env is not None:
-                save_with(env.save, self._checkpoint_path("vecnormalize_", extension="pkl"))
-        return True
 
 
 def last_checkpoint(run: Path) -> tuple[Path, Path | None] | None:
@@ -268,6 +218,10 @@ def train(args: Args) -> Path:
             save_vecnormalize=True,
         ),
     ]
+    curriculum = ToleranceCurriculum.from_hyperparams(run.get("tolerance_curriculum"), "run")
+    if curriculum is not None:
+        base = {name: getattr(config, name) for name in TOLERANCES}
+        callbacks.append(ToleranceCurriculumCallback(curriculum, base))
     if resumed is not None:
         callbacks[0].continue_log(model.num_timesteps)
     start, start_steps = time.perf_counter(), model.num_timesteps
