@@ -37,9 +37,14 @@ PREY_COLOUR = palette.to_matplotlib(palette.PREY)
 
 
 def trajectories(record: EpisodeRecord, r0: float, title: str, path: Path) -> Path:
-    """Figs. 3 and 7: the paths in the plane (left) and, right, the same run seen from the
-    prey (positions minus the prey's, the desired circle of radius ``r0`` drawn), where the
-    encirclement that the plane's scale hides is visible. Colours are the videos'."""
+    """Figs. 3 and 7 (:func:`trajectory_figure`), saved to ``path``."""
+    return _save(trajectory_figure(record, r0, title), path)
+
+
+def trajectory_figure(record: EpisodeRecord, r0: float, title: str):
+    """The paths in the plane (left) and, right, the same run seen from the prey (positions
+    minus the prey's, the desired circle of radius ``r0`` drawn), where the encirclement that
+    the plane's scale hides is visible. Colours are the videos' (``hunting_env.palette``)."""
     plt = _pyplot()
     fig, (world, relative) = plt.subplots(1, 2, figsize=(10, 5))
     n = record.err_r.shape[1]
@@ -68,7 +73,7 @@ def trajectories(record: EpisodeRecord, r0: float, title: str, path: Path) -> Pa
         title="seen from the prey (o start, square end)",
     )
     relative.legend(fontsize=8, loc="upper right")
-    return _save(fig, path)
+    return fig
 
 
 def _two_panels(

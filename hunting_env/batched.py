@@ -63,12 +63,17 @@ class BatchStep(NamedTuple):
     """With auto-reset, the infos of the episodes that ended, at their last step."""
 
 
+MAX_NUM_ENVS = 2**18
+"""The largest batch: every episode owns a random generator (about 50 µs to make), so a larger
+batch would take tens of seconds to set up, silently, and gigabytes at large team sizes."""
+
+
 class BatchedHunting:
     """``num_envs`` independent episodes of one :class:`HuntingConfig`.
 
     Args:
         cfg: the task.
-        num_envs: the batch size ``B``.
+        num_envs: the batch size ``B``, from 1 to :data:`MAX_NUM_ENVS`.
         autoreset: reset an episode as soon as it ends (vector-environment semantics), returning
             its last observation in ``final_obs``.
         seed: passed to :meth:`seed`.
@@ -95,9 +100,13 @@ class BatchedHunting:
         if (
             isinstance(num_envs, bool)
             or not isinstance(num_envs, (int, np.integer))
-            or num_envs < 1
+            or not 1 <= num_envs <= MAX_NUM_ENVS
         ):
-            raise ValueError(f"num_envs={num_envs!r} is invalid; allowed: an integer >= 1")
+            raise ValueError(
+                f"num_envs={num_envs!r} is invalid; allowed: an integer from 1 to "
+                f"{MAX_NUM_ENVS:,} (each episode owns a random generator; for more, step "
+                "several batches)"
+            )
         self.cfg = cfg
         self.num_envs = int(num_envs)
         self.autoreset = autoreset

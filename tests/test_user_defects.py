@@ -184,3 +184,13 @@ def test_a_new_prey_mode_reaches_each_episode_at_its_next_reset_on_both_backends
     before, after = numpy_turns[:39], numpy_turns[41:]
     assert (np.abs(before).max() > 0) == (old != "straight")
     assert (np.abs(after).max() > 0) == (new != "straight")
+
+
+@pytest.mark.parametrize("count", [10**7, 2**18 + 1, 0])
+def test_a_batch_too_large_to_set_up_is_refused_at_once(count):
+    from hunting_env.batched import MAX_NUM_ENVS
+
+    with pytest.raises(ValueError, match=f"allowed: an integer from 1 to {MAX_NUM_ENVS:,}"):
+        BatchedHunting(HuntingConfig(), num_envs=count)
+    with pytest.raises(ValueError, match="num_envs="):
+        HuntingVecEnv(num_episodes=count)  # checked before any episode is built
