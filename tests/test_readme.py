@@ -31,3 +31,22 @@ def test_readme_example_runs(index):
         if expected.startswith(("or ", "e.g.")):
             continue
         assert expected in printed, (expected, printed)
+
+
+SESSIONS = re.findall(r"```\n\$ (hunting-env [^\n]*)\n(.*?)```", README.read_text(), flags=re.S)
+
+
+def test_the_readme_shows_a_command_session():
+    assert SESSIONS
+
+
+@pytest.mark.parametrize(("command", "shown"), SESSIONS)
+def test_a_command_prints_what_the_readme_shows(capsys, command, shown):
+    from hunting_env.cli import main
+
+    try:
+        main(command.split()[1:])
+    except SystemExit:
+        pass
+    captured = capsys.readouterr()
+    assert (captured.out + captured.err).strip() == shown.strip()
