@@ -295,6 +295,20 @@ class HuntingConfig:
         return cls(**{**SCENARIOS[name], **changes})
 
 
+def make_config(
+    config: HuntingConfig | None, scenario: str | None, overrides: dict
+) -> HuntingConfig:
+    """The configuration an environment is built with: a base ``config`` or a ``scenario``
+    name, with ``overrides`` (``HuntingConfig`` fields), validated."""
+    if config is not None and scenario is not None:
+        raise ValueError("pass either config or scenario, not both")
+    if config is not None and not isinstance(config, HuntingConfig):
+        raise ValueError(f"config must be a HuntingConfig, got {type(config).__name__}")
+    if scenario is not None:
+        return HuntingConfig.from_scenario(scenario).replace(**overrides)
+    return (config or HuntingConfig()).replace(**overrides)
+
+
 def field_names() -> set[str]:
     """The names of every :class:`HuntingConfig` field."""
     return {f.name for f in dataclasses.fields(HuntingConfig)}

@@ -20,9 +20,8 @@ import numpy as np
 from gymnasium import spaces
 
 from hunting_env.batched import INFO_KEYS, BatchedHunting
-from hunting_env.config import HuntingConfig
+from hunting_env.config import HuntingConfig, make_config
 from hunting_env.observation import OBS_DIM
-from hunting_env.parallel_env import make_config
 from hunting_env.render import EpisodeView
 from hunting_env.validation import batch_actions
 

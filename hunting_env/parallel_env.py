@@ -11,25 +11,12 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from hunting_env.batched import INFO_KEYS, BatchedHunting
-from hunting_env.config import HuntingConfig
+from hunting_env.config import HuntingConfig, make_config
 from hunting_env.render import EpisodeView
 from hunting_env.validation import actions_by_agent
 
 RESET_OPTIONS: tuple[str, ...] = ()
 """Reset options the environment understands (none yet); others are ignored with a warning."""
-
-
-def make_config(
-    config: HuntingConfig | None, scenario: str | None, overrides: dict
-) -> HuntingConfig:
-    """The configuration from a base ``config`` or a ``scenario`` name, with ``overrides``."""
-    if config is not None and scenario is not None:
-        raise ValueError("pass either config or scenario, not both")
-    if config is not None and not isinstance(config, HuntingConfig):
-        raise ValueError(f"config must be a HuntingConfig, got {type(config).__name__}")
-    if scenario is not None:
-        return HuntingConfig.from_scenario(scenario).replace(**overrides)
-    return (config or HuntingConfig()).replace(**overrides)
 
 
 class HuntingParallelEnv(ParallelEnv):

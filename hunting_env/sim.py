@@ -104,7 +104,8 @@ def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) ->
         bodies[:, :n, V] = np.clip(0.0, cfg.v_min, cfg.v_max)
 
     if cfg.prey_mode == "mixed":
-        prey_mode = np.minimum((u_mode * len(BASE_PREY_MODES)).astype(np.int64), 3)
+        count = len(BASE_PREY_MODES)  # one of the base behaviours, uniformly
+        prey_mode = np.minimum((u_mode * count).astype(np.int64), count - 1)
     else:
         prey_mode = np.full(batch, BASE_PREY_MODES.index(cfg.prey_mode), dtype=np.int64)
 

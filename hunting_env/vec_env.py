@@ -26,8 +26,7 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from hunting_env.batched import BatchedHunting
-from hunting_env.config import HuntingConfig, field_names
-from hunting_env.parallel_env import make_config
+from hunting_env.config import HuntingConfig, field_names, make_config
 from hunting_env.render import EpisodeView
 from hunting_env.validation import batch_actions, check_seed
 
