@@ -111,6 +111,9 @@ class BatchedHunting:
         self.num_envs = int(num_envs)
         self.autoreset = autoreset
         self.obs_low, self.obs_high = observation_bounds(cfg)
+        # the compiled step writes the version-0 fields; observation.extend adds the rest
+        self._obs_low_v0 = np.ascontiguousarray(self.obs_low[:OBS_DIM])
+        self._obs_high_v0 = np.ascontiguousarray(self.obs_high[:OBS_DIM])
         self._generators: list[np.random.Generator] = []
         self.seed(seed)
         self.state: HuntingState | None = None
@@ -271,6 +274,8 @@ class BatchedHunting:
                 s.hold_steps,
                 np.ascontiguousarray(actions, dtype=np.float64),
                 self._params,
+                self._obs_low_v0,
+                self._obs_high_v0,
             )
         )
         self.state = s._replace(

@@ -224,6 +224,11 @@ class HuntingConfig:
         return self.max_cycles * self.dt
 
     @property
+    def pursuer_speed_scale(self) -> float:
+        """Largest pursuer speed magnitude, ``max(|v_min|, v_max)``: it normalises speeds."""
+        return max(abs(self.v_min), self.v_max)
+
+    @property
     def speed_scale(self) -> float:
         """Largest possible relative speed, ``max(|v_min|, v_max) + v_p``: it normalises rates."""
         return max(abs(self.v_min), self.v_max) + self.prey_speed

@@ -17,7 +17,11 @@ The model: docs/model.md, "Bodies and dynamics".
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from hunting_env.compiled import njit
 
 X, Y, THETA, V = 0, 1, 2, 3
 """Columns of a body's state."""
@@ -68,3 +72,44 @@ def integrate_unicycle(
     new[..., THETA] = wrap_angle(theta_end)
     new[..., V] = v_end
     return new, (v_end - v) / h
+
+
+# --- scalar forms, for the compiled step (kernels.py) ------------------------------------------
+
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+
+
+@njit
+def wrap_angle_one(angle):
+    """:func:`wrap_angle` of one angle."""
+    return _PI - np.remainder(_PI - angle, _TWO_PI)
+
+
+@njit
+def clip_one(x, lo, hi):
+    """``np.clip`` of one number."""
+    return lo if x < lo else (hi if x > hi else x)
+
+
+@njit
+def integrate_unicycle_one(x, y, theta, v, a, w, h, v_min, v_max):
+    """:func:`integrate_unicycle` for one body: the new ``(x, y, theta, v)``, the effective
+    acceleration, and the cosine and sine of the new heading.
+
+    The same Simpson's rule on the exact ``v(t)``, ``theta(t)``; the headings at ``h/2`` and
+    ``h`` come from angle-sum identities, so that only two sines and cosines are taken.
+    """
+    cos0, sin0 = math.cos(theta), math.sin(theta)
+    half = 0.5 * h * w
+    cos_d, sin_d = math.cos(half), math.sin(half)
+    cos_mid = cos0 * cos_d - sin0 * sin_d
+    sin_mid = sin0 * cos_d + cos0 * sin_d
+    cos_end = cos_mid * cos_d - sin_mid * sin_d
+    sin_end = sin_mid * cos_d + cos_mid * sin_d
+    v_mid = clip_one(v + 0.5 * h * a, v_min, v_max)
+    v_end = clip_one(v + h * a, v_min, v_max)
+    dx = (h / 6.0) * (v * cos0 + 4.0 * v_mid * cos_mid + v_end * cos_end)
+    dy = (h / 6.0) * (v * sin0 + 4.0 * v_mid * sin_mid + v_end * sin_end)
+    new_theta = wrap_angle_one(theta + h * w)
+    return x + dx, y + dy, new_theta, v_end, (v_end - v) / h, cos_end, sin_end

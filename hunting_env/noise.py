@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hunting_env.compiled import njit
+
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
 _MIX2 = np.uint64(0x94D049BB133111EB)
@@ -31,3 +33,17 @@ def counter_uniform(key: np.ndarray, counter: np.ndarray, stream: int) -> np.nda
         z = z + np.uint64(stream) * _STREAM
         bits = _splitmix64(z) >> np.uint64(11)
     return bits.astype(np.float64) * _TO_UNIT
+
+
+_ONE = np.uint64(1)
+_S30, _S27, _S31, _S11 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11)
+
+
+@njit
+def counter_uniform_one(key, counter, stream):
+    """:func:`counter_uniform` for one ``uint64`` key and counter: the compiled step's form."""
+    z = key + (np.uint64(counter) + _ONE) * _GOLDEN + np.uint64(stream) * _STREAM
+    z = (z ^ (z >> _S30)) * _MIX1
+    z = (z ^ (z >> _S27)) * _MIX2
+    z = z ^ (z >> _S31)
+    return float(z >> _S11) * _TO_UNIT

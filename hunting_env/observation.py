@@ -51,8 +51,11 @@ spare the network a product of inputs; both measured in ``docs/eval/README.md``.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from hunting_env.compiled import njit
 from hunting_env.config import HuntingConfig
 from hunting_env.sim import Measurement
 
@@ -153,7 +156,7 @@ def observe(
     scale = 1.0 / cfg.speed_scale
     obs[..., RANGE_RATE] = rel.r_dot * scale
     obs[..., TANGENTIAL_RATE] = rel.tangential * scale
-    obs[..., SPEED] = speeds / max(abs(cfg.v_min), cfg.v_max)
+    obs[..., SPEED] = speeds / cfg.pursuer_speed_scale
     obs[..., HEADING_SIN] = np.sin(rel.alpha)
     obs[..., HEADING_COS] = np.cos(rel.alpha)
     obs[..., TEAM_ERR_R] = err_r.mean(axis=-1, keepdims=True)
@@ -162,6 +165,40 @@ def observe(
     # Rounding to float32 can step a value a hair past its bound: keep the space's promise.
     low, high = observation_bounds(cfg) if bounds is None else bounds
     return np.clip(obs, low[:OBS_DIM], high[:OBS_DIM], out=obs)
+
+
+@njit
+def observe_one(out, rel, trig, err_beta, speeds, n, scales, low, high):
+    """:func:`observe` for one episode, written into ``out (n, OBS_DIM)``.
+
+    ``rel (6, n)`` holds ``r, beta, r_dot, tangential, beta_dot, alpha``; ``trig (2, n)`` the
+    cosine and sine of ``alpha``; ``err_beta (n,)`` the bearing errors; ``speeds (n,)`` the
+    pursuers' speeds; ``scales`` is ``(r0, obs_distance_clip, speed_scale,
+    pursuer_speed_scale)``; ``low``, ``high`` are :func:`observation_bounds`.
+    """
+    r0, distance_clip, speed_scale, pursuer_speed_scale = scales
+    err_r_sum = 0.0
+    err_beta_sum = 0.0
+    for i in range(n):
+        e_r = min(rel[0, i], distance_clip * r0) / r0 - 1.0
+        e_b = err_beta[i] / math.pi
+        err_r_sum += e_r
+        err_beta_sum += e_b
+        out[i, ERR_R] = e_r
+        out[i, ERR_BETA] = e_b
+        out[i, ERR_BETA_SIN] = math.sin(err_beta[i])
+        out[i, ERR_BETA_COS] = math.cos(err_beta[i])
+        out[i, RANGE_RATE] = rel[2, i] / speed_scale
+        out[i, TANGENTIAL_RATE] = rel[3, i] / speed_scale
+        out[i, SPEED] = speeds[i] / pursuer_speed_scale
+        out[i, HEADING_SIN] = trig[1, i]
+        out[i, HEADING_COS] = trig[0, i]
+    for i in range(n):
+        out[i, TEAM_ERR_R] = err_r_sum / n
+        out[i, TEAM_ERR_BETA] = err_beta_sum / n
+        out[i, INV_TEAM_SIZE] = 1.0 / n
+        for f in range(OBS_DIM):
+            out[i, f] = min(max(out[i, f], low[f]), high[f])
 
 
 def extend(
@@ -197,7 +234,7 @@ def extend(
     out[..., PREY_HEADING_COS] = np.cos(prey_alpha)
     out[..., FINE_ERR_R] = np.tanh(meas.err_r / (2.0 * cfg.capture_tol_r))
     out[..., FINE_ERR_BETA] = np.tanh(meas.err_beta / (2.0 * cfg.capture_tol_beta))
-    speed = speeds / max(abs(cfg.v_min), cfg.v_max)
+    speed = speeds / cfg.pursuer_speed_scale
     out[..., CROSS_VELOCITY] = speed * np.sin(rel.alpha)
     out[..., ALONG_VELOCITY] = speed * np.cos(rel.alpha)
     # The new fields lie in [-1, 1]; rounding to float32 can step one a hair past.

@@ -9,10 +9,14 @@ The model: docs/model.md, "The prey".
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from hunting_env.compiled import njit
 from hunting_env.config import BASE_PREY_MODES
-from hunting_env.dynamics import THETA, X, Y, wrap_angle
+from hunting_env.dynamics import THETA, X, Y, clip_one, wrap_angle, wrap_angle_one
+from hunting_env.noise import counter_uniform_one
 from hunting_env.relative import R_EPS
 
 STRAIGHT, REACTIVE, REACTIVE_NOISY, RANDOM = range(len(BASE_PREY_MODES))
@@ -76,3 +80,36 @@ def prey_turn_rate(
     if uses & RANDOM_TURN_MODES:
         omega = np.where((mode == REACTIVE_NOISY) | (mode == RANDOM), omega + random_turn, omega)
     return np.clip(omega, -omega_max, omega_max)
+
+
+# --- scalar forms, for the compiled step (kernels.py) ------------------------------------------
+
+
+@njit
+def random_turn_one(turn, mode, key, step, switch_probability, turn_rate):
+    """:func:`update_random_turn` for one episode whose behaviour code is ``mode``, with its
+    uniforms from its noise key and step (streams 0 and 1, as ``sim.transition`` draws them):
+    only the behaviours the random-turn process drives redraw the turn."""
+    if mode == REACTIVE_NOISY or mode == RANDOM:
+        if counter_uniform_one(key, step, 0) < switch_probability:
+            return turn_rate * (2.0 * counter_uniform_one(key, step, 1) - 1.0)
+    return turn
+
+
+@njit
+def prey_turn_rate_one(bodies, n, mode, random_turn, k_omega, omega_max):
+    """:func:`prey_turn_rate` for one episode's ``bodies (n + 1, 4)``, the prey last."""
+    omega = 0.0
+    if mode == REACTIVE or mode == REACTIVE_NOISY:  # eq. 26
+        sx = 0.0
+        sy = 0.0
+        for i in range(n):
+            dx = bodies[n, X] - bodies[i, X]
+            dy = bodies[n, Y] - bodies[i, Y]
+            weight = 1.0 / max(dx * dx + dy * dy, R_EPS * R_EPS)
+            sx += dx * weight
+            sy += dy * weight
+        omega = k_omega * wrap_angle_one(math.atan2(sy, sx) - bodies[n, THETA])
+    if mode == REACTIVE_NOISY or mode == RANDOM:
+        omega = omega + random_turn
+    return clip_one(omega, -omega_max, omega_max)

@@ -8,11 +8,13 @@ The model: docs/model.md, "Relative kinematics" and "Relative dynamics".
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
 
-from hunting_env.dynamics import THETA, V, X, Y, wrap_angle
+from hunting_env.compiled import njit
+from hunting_env.dynamics import THETA, V, X, Y, wrap_angle, wrap_angle_one
 
 R_EPS = 1e-6
 """Distances below this are treated as this when dividing: the model breaks down at ``r -> 0``."""
@@ -97,3 +99,30 @@ def input_matrix_inverse(r: np.ndarray, speed: np.ndarray, alpha: np.ndarray) ->
 def formation_errors(rel: Relative, slots: np.ndarray, r0: float) -> tuple[np.ndarray, np.ndarray]:
     """``e_i1 = (r_i - r0, wrap(beta_i - phi_i))`` (eq. 17), each ``(..., n)``."""
     return rel.r - r0, wrap_angle(rel.beta - slots)
+
+
+# --- scalar forms, for the compiled step (kernels.py) ------------------------------------------
+
+
+@njit
+def relative_kinematics_one(px, py, cos_p, sin_p, prey_speed, x, y, theta, speed, cos_t, sin_t):
+    """:func:`relative_kinematics` of one pursuer ``(x, y, theta, speed)`` to the prey at
+    ``(px, py)``, given the cosines and sines of both headings (which the integrator returns):
+    ``r, beta, r_dot, tangential, beta_dot, alpha`` and the cosine and sine of ``alpha``."""
+    dx = px - x
+    dy = py - y
+    r = math.hypot(dx, dy)
+    beta = math.atan2(dy, dx)
+    # cos and sin of the line of sight from the offsets (atan2(0, 0) = 0 on top of the prey)
+    cos_b, sin_b = (dx / r, dy / r) if r > 0.0 else (1.0, 0.0)
+    cos_a, sin_a = cos_t * cos_b + sin_t * sin_b, sin_t * cos_b - cos_t * sin_b
+    r_dot = prey_speed * (cos_p * cos_b + sin_p * sin_b) - speed * cos_a
+    tangential = prey_speed * (sin_p * cos_b - cos_p * sin_b) - speed * sin_a
+    beta_dot = tangential / max(r, R_EPS)
+    return r, beta, r_dot, tangential, beta_dot, wrap_angle_one(theta - beta), cos_a, sin_a
+
+
+@njit
+def formation_errors_one(r, beta, slot, r0):
+    """:func:`formation_errors` of one pursuer."""
+    return r - r0, wrap_angle_one(beta - slot)

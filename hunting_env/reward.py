@@ -15,8 +15,11 @@ every pursuer receives the team mean.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from hunting_env.compiled import njit
 from hunting_env.config import HuntingConfig
 from hunting_env.sim import Measurement
 
@@ -49,3 +52,21 @@ def reward(
     if cfg.reward_sharing == "team":
         rewards = np.broadcast_to(rewards.mean(axis=-1, keepdims=True), rewards.shape).copy()
     return rewards
+
+
+@njit
+def reward_one(err_r, err_beta, u0, u1, completed, weights):
+    """:func:`reward` of one pursuer, before any team sharing, and its shaping error
+    (:func:`formation_error`). ``u0``, ``u1`` are the clipped normalised action; ``completed``
+    whether the capture hold time is completed at this step; ``weights`` is ``(r0, tol_r,
+    tol_beta, w_err, w_prec, w_ctrl, capture_bonus)``."""
+    r0, tol_r, tol_beta, w_err, w_prec, w_ctrl, bonus = weights
+    shaping = min(abs(err_r) / r0, ERROR_CLIP) + abs(err_beta) / math.pi
+    precision = math.exp(-0.5 * (err_r / tol_r) ** 2 - 0.5 * (err_beta / tol_beta) ** 2)
+    value = (
+        -w_err * shaping
+        + w_prec * precision
+        - w_ctrl * (u0 * u0 + u1 * u1)
+        + (bonus if completed else 0.0)
+    )
+    return value, shaping

@@ -15,6 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hunting_env import prey as prey_law
+from hunting_env.compiled import njit
 from hunting_env.config import BASE_PREY_MODES, HuntingConfig
 from hunting_env.dynamics import STATE_DIM, THETA, V, X, Y, integrate_unicycle
 from hunting_env.formation import assign_slots
@@ -138,6 +139,13 @@ def capture_condition(meas: Measurement, cfg: HuntingConfig) -> np.ndarray:
         np.abs(meas.err_beta) <= cfg.capture_tol_beta
     )
     return inside.all(axis=-1)
+
+
+@njit
+def in_tolerance_one(err_r, err_beta, tol_r, tol_beta):
+    """:func:`capture_condition`'s test for one pursuer: the team is in the condition when
+    every pursuer is."""
+    return abs(err_r) <= tol_r and abs(err_beta) <= tol_beta
 
 
 def is_captured(state: HuntingState, cfg: HuntingConfig) -> np.ndarray:

@@ -1,0 +1,163 @@
+"""Each part of the model has a numpy form and, beside it, the scalar form the compiled step
+calls: here each pair is checked equal on random inputs (the compiled step as a whole is
+checked against the numpy path in test_kernels.py)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from hunting_env import HuntingConfig, noise, observation, prey, relative, reward, sim
+from hunting_env.dynamics import (
+    clip_one,
+    integrate_unicycle,
+    integrate_unicycle_one,
+    wrap_angle,
+    wrap_angle_one,
+)
+
+RNG = np.random.default_rng(12)
+
+
+def _bodies(n, batch=64):
+    bodies = np.empty((batch, n + 1, 4))
+    bodies[..., :2] = RNG.uniform(-60, 60, (batch, n + 1, 2))
+    bodies[..., 2] = RNG.uniform(-np.pi, np.pi, (batch, n + 1))
+    bodies[..., 3] = RNG.uniform(0, 20, (batch, n + 1))
+    return bodies
+
+
+def test_angles_and_clipping():
+    angles = RNG.uniform(-20, 20, 500)
+    assert np.allclose([wrap_angle_one(a) for a in angles], wrap_angle(angles), atol=1e-12)
+    values = RNG.uniform(-3, 3, 100)
+    assert [clip_one(v, -1.0, 1.0) for v in values] == list(np.clip(values, -1.0, 1.0))
+
+
+def test_dynamics_integrate_one_body_as_the_batch_does():
+    state = _bodies(1, 200)[:, 0]
+    accel, omega = RNG.uniform(-10, 10, 200), RNG.uniform(-3, 3, 200)
+    batch, effective = integrate_unicycle(state, accel, omega, 0.1, 0.0, 20.0)
+    for k in range(200):
+        x, y, th, v, a_eff, cos_t, sin_t = integrate_unicycle_one(
+            *state[k], accel[k], omega[k], 0.1, 0.0, 20.0
+        )
+        assert np.allclose((x, y, th, v, a_eff), (*batch[k], effective[k]), atol=1e-10)
+        assert math.isclose(cos_t, math.cos(th), abs_tol=1e-12)
+        assert math.isclose(sin_t, math.sin(th), abs_tol=1e-12)
+
+
+def test_noise_is_the_same_hash():
+    keys = RNG.integers(0, 2**63, 50, dtype=np.uint64)
+    counters = RNG.integers(0, 10**6, 50)
+    for stream in (0, 1):
+        batch = noise.counter_uniform(keys, counters, stream)
+        one = [noise.counter_uniform_one(k, c, stream) for k, c in zip(keys, counters)]
+        assert np.array_equal(batch, one)
+
+
+@pytest.mark.parametrize("mode", range(4))
+def test_prey_steers_alike(mode):
+    n = 4
+    bodies = _bodies(n)
+    turn = RNG.uniform(-0.5, 0.5, len(bodies))
+    codes = np.full(len(bodies), mode)
+    batch = prey.prey_turn_rate(
+        bodies[:, :n], bodies[:, n], codes, turn, 1.0, 1.0, frozenset({mode})
+    )
+    one = [prey.prey_turn_rate_one(b, n, mode, t, 1.0, 1.0) for b, t in zip(bodies, turn)]
+    assert np.allclose(batch, one, atol=1e-12)
+
+
+@pytest.mark.parametrize("mode", range(4))
+def test_the_random_turn_is_redrawn_alike(mode):
+    keys = RNG.integers(0, 2**63, 200, dtype=np.uint64)
+    steps = RNG.integers(0, 1000, 200)
+    turn = RNG.uniform(-0.5, 0.5, 200)
+    redrawn = prey.update_random_turn(
+        turn, noise.counter_uniform(keys, steps, 0), noise.counter_uniform(keys, steps, 1), 0.3, 0.5
+    )
+    expected = redrawn if mode in prey.RANDOM_TURN_MODES else turn
+    one = [prey.random_turn_one(t, mode, k, s, 0.3, 0.5) for t, k, s in zip(turn, keys, steps)]
+    assert np.array_equal(expected, one)
+
+
+def test_relative_kinematics_and_errors_alike():
+    n = 3
+    bodies = _bodies(n)
+    batch = relative.relative_kinematics(bodies[:, :n], bodies[:, n])
+    slots = RNG.uniform(-np.pi, np.pi, (len(bodies), n))
+    err_r, err_beta = relative.formation_errors(batch, slots, 10.0)
+    for b, body in enumerate(bodies):
+        px, py, pth, pv = body[n]
+        for i in range(n):
+            x, y, th, v = body[i]
+            out = relative.relative_kinematics_one(
+                px, py, math.cos(pth), math.sin(pth), pv, x, y, th, v, math.cos(th), math.sin(th)
+            )
+            expected = [getattr(batch, f)[b, i] for f in batch._fields]
+            assert np.allclose(out[:6], expected, atol=1e-9)
+            assert np.allclose(out[6:], (math.cos(expected[5]), math.sin(expected[5])), atol=1e-9)
+            errors = relative.formation_errors_one(out[0], out[1], slots[b, i], 10.0)
+            assert np.allclose(errors, (err_r[b, i], err_beta[b, i]), atol=1e-9)
+
+
+def _measurement(cfg, batch=64):
+    n = cfg.n_pursuers
+    bodies = _bodies(n, batch)
+    rel = relative.relative_kinematics(bodies[:, :n], bodies[:, n])
+    slots = RNG.uniform(-np.pi, np.pi, (batch, n))
+    err_r, err_beta = relative.formation_errors(rel, slots, cfg.r0)
+    # some pursuers close to their slots, so that the tolerance test goes both ways
+    err_r[::2] *= 1e-2
+    err_beta[::2] *= 1e-2
+    return bodies, sim.Measurement(rel, err_r, err_beta)
+
+
+def test_the_capture_condition_alike():
+    cfg = HuntingConfig(capture_tol_r=0.5, capture_tol_beta=0.05)
+    _, meas = _measurement(cfg, 400)
+    batch = sim.capture_condition(meas, cfg)
+    one = [
+        all(
+            sim.in_tolerance_one(meas.err_r[b, i], meas.err_beta[b, i], 0.5, 0.05)
+            for i in range(cfg.n_pursuers)
+        )
+        for b in range(400)
+    ]
+    assert list(batch) == one and 0 < batch.sum() < 400
+
+
+@pytest.mark.parametrize("clip", [50.0, 2.5])
+def test_observations_alike(clip):
+    cfg = HuntingConfig(n_pursuers=4, obs_distance_clip=clip, v_min=-5.0)
+    bodies, meas = _measurement(cfg)
+    speeds = bodies[:, :4, 3]
+    batch = observation.observe(meas, speeds, cfg)
+    low, high = (b[: observation.OBS_DIM] for b in observation.observation_bounds(cfg))
+    scales = (cfg.r0, cfg.obs_distance_clip, cfg.speed_scale, cfg.pursuer_speed_scale)
+    for b in range(len(bodies)):
+        out = np.empty((4, observation.OBS_DIM), dtype=np.float32)
+        rel = np.stack([getattr(meas.rel, f)[b] for f in meas.rel._fields])
+        trig = np.stack([np.cos(rel[5]), np.sin(rel[5])])
+        observation.observe_one(out, rel, trig, meas.err_beta[b], speeds[b], 4, scales, low, high)
+        assert np.allclose(out, batch[b], atol=1e-6)
+
+
+@pytest.mark.parametrize("completed", [False, True])
+def test_rewards_alike(completed):
+    cfg = HuntingConfig(capture_bonus=50.0, reward_control_weight=0.3)
+    _, meas = _measurement(cfg)
+    actions = RNG.uniform(-1.5, 1.5, (64, 3, 2))
+    flags = np.full(64, completed)
+    batch = reward.reward(meas, actions, flags, cfg)
+    shaping = reward.formation_error(meas, cfg)
+    weights = (cfg.r0, cfg.capture_tol_r, cfg.capture_tol_beta, 1.0, 1.0, 0.3, 50.0)
+    for b in range(64):
+        for i in range(3):
+            u0, u1 = np.clip(actions[b, i], -1.0, 1.0)
+            value, error = reward.reward_one(
+                meas.err_r[b, i], meas.err_beta[b, i], u0, u1, completed, weights
+            )
+            assert math.isclose(value, batch[b, i], abs_tol=1e-9)
+            assert math.isclose(error, shaping[b, i], abs_tol=1e-12)
