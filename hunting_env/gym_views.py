@@ -23,7 +23,7 @@ from hunting_env.batched import INFO_KEYS, BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.observation import OBS_DIM
 from hunting_env.render import EpisodeView
-from hunting_env.validation import batch_actions
+from hunting_env.validation import batch_actions, check_render_mode
 
 TeammatePolicy = Callable[[np.ndarray], np.ndarray]
 """Maps observations ``(k, OBS_DIM)`` float32 to normalised actions ``(k, 2)``."""
@@ -40,11 +40,7 @@ class _HuntingGymBase(gym.Env):
         backend: str = "auto",
         **overrides: Any,
     ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is invalid; allowed: "
-                f"{self.metadata['render_modes']} or None"
-            )
+        check_render_mode(render_mode, self.metadata["render_modes"])
         self.config = make_config(config, scenario, overrides)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}

@@ -13,7 +13,7 @@ from pettingzoo import ParallelEnv
 from hunting_env.batched import INFO_KEYS, BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.render import EpisodeView
-from hunting_env.validation import actions_by_agent
+from hunting_env.validation import actions_by_agent, check_render_mode
 
 RESET_OPTIONS: tuple[str, ...] = ()
 """Reset options the environment understands (none yet); others are ignored with a warning."""
@@ -111,11 +111,7 @@ class HuntingParallelEnv(ParallelEnv):
         backend: str = "auto",
         **overrides: Any,
     ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode={render_mode!r} is invalid; allowed: "
-                f"{self.metadata['render_modes']} or None"
-            )
+        check_render_mode(render_mode, self.metadata["render_modes"])
         self.config = make_config(config, scenario, overrides)
         self.render_mode = render_mode
         self.metadata = {

@@ -110,3 +110,9 @@ def batch_actions(actions: Any, shape: tuple[int, ...], who: str = "actions") ->
             f"{who} contain a non-finite value at index {bad}; allowed: finite numbers"
         )
     return out
+
+
+def check_render_mode(render_mode: str | None, allowed: list[str]) -> None:
+    """``ValueError`` naming the allowed modes unless ``render_mode`` is one of them or None."""
+    if render_mode is not None and render_mode not in allowed:
+        raise ValueError(f"render_mode={render_mode!r} is invalid; allowed: {allowed} or None")
