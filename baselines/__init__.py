@@ -1,8 +1,9 @@
 """Scripted pursuer policies for hunting-env: the paper's Lyapunov laws and lower references.
 
-Every policy maps observations ``(..., 12)`` to normalised actions ``(..., 2)`` in one batched
-call and reads nothing but the observation, so it is compared with learned policies on equal
-terms. :class:`DictPolicy` drives a PettingZoo environment dict-to-dict.
+Every policy maps observations ``(..., d)`` (either version) to normalised actions
+``(..., 2)`` in one batched call and reads nothing but the observation, so it is compared
+with learned policies on equal terms. :class:`DictPolicy` drives a PettingZoo environment
+dict-to-dict.
 """
 
 from hunting_env.baselines.adapter import DictPolicy

@@ -7,7 +7,7 @@ from collections.abc import Callable, Mapping
 import numpy as np
 
 Policy = Callable[[np.ndarray], np.ndarray]
-"""Observations ``(..., 12)`` to normalised actions ``(..., 2)``."""
+"""Observations ``(..., d)`` to normalised actions ``(..., 2)``."""
 
 
 class DictPolicy:

@@ -84,7 +84,8 @@ class LyapunovPolicy:
             raise ValueError(f"coupling={self.coupling!r} is invalid; allowed: 'sum', 'consensus'")
 
     def controls(self, obs: np.ndarray) -> np.ndarray:
-        """Unsaturated ``(a, omega)`` ``(..., 2)`` in SI units for observations ``(..., 12)``."""
+        """Unsaturated ``(a, omega)`` ``(..., 2)`` in SI units for observations ``(..., d)``
+        of either version."""
         d = decode(obs, self.config)
         g = self.gains
         l1, l2, l3 = (np.asarray(x) for x in (g.lambda1, g.lambda2, g.lambda3))

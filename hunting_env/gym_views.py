@@ -131,14 +131,14 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
     ``Box(-1, 1, (2,), float32)``: the learner's normalised ``(a, omega)``.
 
     ## Observation Space
-    ``Box((12,), float32)``: the learner's PettingZoo observation.
+    ``Box((d,), float32)``: the learner's PettingZoo observation (``d = obs_dim(config)``).
 
     ## Rewards
     The learner's own reward (see ``HuntingParallelEnv``).
 
     ## Arguments
     * ``learner``: index of the learning pursuer (default 0).
-    * ``teammate_policy``: a callable from observations ``(n-1, 12)`` to actions ``(n-1, 2)``.
+    * ``teammate_policy``: a callable from observations ``(n-1, d)`` to actions ``(n-1, 2)``.
       ``None`` (default) uses ``hunting_env.baselines.CooperativeLyapunovPolicy(config)``,
       the paper's law (eq. 23).
     """
@@ -165,7 +165,7 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
             teammate_policy = CooperativeLyapunovPolicy(self.config)
         if not callable(teammate_policy):
             raise ValueError(
-                "teammate_policy must be callable: observations (k, 12) -> actions (k, 2)"
+                "teammate_policy must be callable: observations (k, d) -> actions (k, 2)"
             )
         self.teammate_policy = teammate_policy
         self._teammates = np.array([i for i in range(n) if i != self.learner])
