@@ -16,15 +16,13 @@ from typing import Any
 
 import numpy as np
 
+from hunting_env.prey import BASE_PREY_MODES
 from hunting_env.scenarios import PAPER_SETUP, PAPER_UNBOUNDED, SCENARIOS
 
-PREY_MODES = ("straight", "reactive", "reactive_noisy", "random", "mixed")
-"""Prey behaviours: ``straight`` (paper case A), ``reactive`` (eq. 26, paper case B),
-``reactive_noisy`` (eq. 26 plus random turn disturbances), ``random`` (random piecewise-constant
-turns) and ``mixed`` (one of the first four drawn uniformly per episode)."""
-
-BASE_PREY_MODES = PREY_MODES[:-1]
-"""The prey behaviours a ``mixed`` episode draws from, in the order of their integer codes."""
+PREY_MODES = (*BASE_PREY_MODES, "mixed")
+"""Prey behaviours: those of ``hunting_env.prey.BASE_PREY_MODES`` (straight, reactive as in
+eq. 26, reactive with random turn disturbances, random turns) and ``mixed`` (one of them drawn
+uniformly per episode)."""
 
 # Limits beyond which the simulation overflows or cannot count its steps: the shortest control
 # period (s), the largest speed (m/s), rate bound or gain, distance (m or multiples of r0) and

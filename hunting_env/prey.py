@@ -14,10 +14,17 @@ import math
 import numpy as np
 
 from hunting_env.compiled import njit
-from hunting_env.config import BASE_PREY_MODES
 from hunting_env.dynamics import THETA, X, Y, clip_one, wrap_angle, wrap_angle_one
 from hunting_env.noise import counter_uniform_one
 from hunting_env.relative import R_EPS
+
+BASE_PREY_MODES = ("straight", "reactive", "reactive_noisy", "random")
+"""The prey's behaviours, in the order of their integer codes: ``straight`` (paper case A),
+``reactive`` (eq. 26, paper case B), ``reactive_noisy`` (eq. 26 plus random turn
+disturbances), ``random`` (random piecewise-constant turns). A behaviour is written here
+alone: its name, its code, and its turn rate in :func:`prey_turn_rate` and
+:func:`prey_turn_rate_one`; the configuration and a ``mixed`` episode's draw take the list
+from here."""
 
 STRAIGHT, REACTIVE, REACTIVE_NOISY, RANDOM = range(len(BASE_PREY_MODES))
 """Integer codes of the base behaviours, as stored per episode in the simulator state."""
