@@ -1,9 +1,10 @@
 """Run scripted policies through the batched core and record what the paper plots.
 
 ``record_episode`` keeps the time series of one episode (positions, errors, headings, controls
-and the Lyapunov functions of eqs. 20 and 24); ``run_batch`` plays many seeded episodes at once
-and summarises them. Both step through ``hunting_env.BatchedHunting``, the same core as the
-PettingZoo environment.
+and the Lyapunov functions of eqs. 20 and 24); ``play`` plays many seeded episodes at once and
+scores each (capture, the hold after it, errors, effort), the one loop that the evaluation
+suite and ``run_batch``'s summaries use. Both step through ``hunting_env.BatchedHunting``, the
+same core as the PettingZoo environment.
 """
 
 from __future__ import annotations
@@ -126,6 +127,86 @@ def heading_error(record: EpisodeRecord) -> np.ndarray:
     return wrap_angle(record.headings[:, :-1] - record.headings[:, -1:])
 
 
+HOLD_SECONDS = 10.0
+"""After capture the episode runs on this long; the hold metric is the fraction of it spent
+with the whole team within the capture tolerances."""
+
+
+@dataclass
+class EpisodeScores:
+    """Per-episode results of one policy instance on one scenario."""
+
+    success: np.ndarray
+    capture_time: np.ndarray  # NaN where not captured
+    hold: np.ndarray  # fraction of the HOLD_SECONDS after capture in tolerance; NaN if none
+    formation_error: np.ndarray  # mean over the episode's steps up to capture or time-out
+    final_error: np.ndarray  # at capture or time-out
+    final_err_r: np.ndarray  # mean over pursuers of |e_r| (m) at capture or time-out
+    final_err_beta: np.ndarray  # the same for |e_beta| (rad)
+    effort: np.ndarray
+
+
+def play(
+    cfg: HuntingConfig,
+    policy,
+    episodes: int,
+    seed: int = 0,
+    hold_seconds: float = HOLD_SECONDS,
+) -> EpisodeScores:
+    """Play ``episodes`` seeded episodes of ``cfg`` at once with a batched ``policy``.
+
+    Success is capture within ``cfg.max_cycles`` steps, as in the environment. The episodes
+    do not end there: each runs on for ``hold_seconds`` after its capture (with
+    ``terminate_on_capture=False``, which changes nothing else), and the hold metric counts
+    the steps of that window at which every pursuer is within the capture tolerances.
+    """
+    window = max(1, round(hold_seconds / cfg.dt))
+    limit = cfg.max_cycles
+    sim = BatchedHunting(
+        cfg.replace(terminate_on_capture=False, max_cycles=limit + window),
+        num_envs=episodes,
+        seed=seed,
+    )
+    obs = sim.reset()
+    live = np.ones(episodes, dtype=bool)  # before capture, within the time limit
+    steps = np.zeros(episodes)
+    error_sum = np.zeros(episodes)
+    effort_sum = np.zeros(episodes)
+    capture_step = np.full(episodes, -1)
+    held = np.zeros(episodes)
+    final_error = np.zeros(episodes)
+    final_err_r = np.zeros(episodes)
+    final_err_beta = np.zeros(episodes)
+    for step in range(1, limit + window + 1):
+        actions = np.asarray(policy(obs), dtype=np.float64)
+        out = sim.step(actions)
+        obs = out.obs
+        steps += live
+        error_sum += live * out.infos["formation_error"]
+        effort_sum += live * (np.clip(actions, -1, 1) ** 2).sum(-1).mean(-1)
+        final_error = np.where(live, out.infos["formation_error"], final_error)
+        final_err_r = np.where(live, np.abs(out.infos["distance_error"]).mean(-1), final_err_r)
+        final_err_beta = np.where(live, np.abs(out.infos["bearing_error"]).mean(-1), final_err_beta)
+        newly = live & out.infos["captured"] & (step <= limit)
+        capture_step[newly] = step
+        in_window = (capture_step >= 0) & (step > capture_step) & (step <= capture_step + window)
+        held += in_window & (sim.state.hold_steps > 0)
+        live &= ~newly & (step < limit)
+        if not live.any() and np.all((capture_step < 0) | (step >= capture_step + window)):
+            break
+    captured = capture_step >= 0
+    return EpisodeScores(
+        success=captured.astype(float),
+        capture_time=np.where(captured, capture_step * cfg.dt, np.nan),
+        hold=np.where(captured, held / window, np.nan),
+        formation_error=error_sum / steps,
+        final_error=final_error,
+        final_err_r=final_err_r,
+        final_err_beta=final_err_beta,
+        effort=effort_sum / steps,
+    )
+
+
 @dataclass
 class BatchSummary:
     """Outcome of many seeded episodes of one configuration and policy."""
@@ -139,30 +220,15 @@ class BatchSummary:
 
 
 def run_batch(cfg: HuntingConfig, policy: Policy, episodes: int, seed: int) -> BatchSummary:
-    """Play ``episodes`` seeded episodes (seeds ``seed .. seed + episodes - 1``) at once."""
-    sim = BatchedHunting(cfg, num_envs=episodes, seed=seed)
-    obs = sim.reset()
-    done = np.zeros(episodes, dtype=bool)
-    capture_time = np.full(episodes, np.nan)
-    final_r = np.zeros(episodes)
-    final_beta = np.zeros(episodes)
-    for _ in range(cfg.max_cycles):
-        out = sim.step(policy(obs))
-        obs = out.obs
-        ended = (out.terminated | out.truncated) & ~done
-        capture_time[ended & out.terminated] = out.infos["time"][ended & out.terminated]
-        final_r[ended] = np.abs(out.infos["distance_error"][ended]).mean(axis=1)
-        final_beta[ended] = np.abs(out.infos["bearing_error"][ended]).mean(axis=1)
-        done |= ended
-        if done.all():
-            break
-    captured = np.isfinite(capture_time)
-    times = capture_time[captured]
+    """Play ``episodes`` seeded episodes (seeds ``seed .. seed + episodes - 1``) at once
+    (:func:`play`) and summarise them."""
+    scores = play(cfg, policy, episodes, seed)
+    times = scores.capture_time[np.isfinite(scores.capture_time)]
     return BatchSummary(
         episodes=episodes,
-        success_rate=float(captured.mean()),
+        success_rate=float(scores.success.mean()),
         capture_time_mean=float(times.mean()) if times.size else None,
         capture_time_median=float(np.median(times)) if times.size else None,
-        final_err_r=float(final_r.mean()),
-        final_err_beta=float(final_beta.mean()),
+        final_err_r=float(scores.final_err_r.mean()),
+        final_err_beta=float(scores.final_err_beta.mean()),
     )

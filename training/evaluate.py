@@ -29,13 +29,13 @@ import glob
 import io
 import json
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env import HuntingConfig
 from hunting_env.baselines import make_policy, policy_factory
+from hunting_env.baselines.episodes import HOLD_SECONDS, EpisodeScores, play
 from hunting_env.command_line import CommandParser, fail, output_folder
 from hunting_env.training.atomic import save_with, write_text
 from hunting_env.training.curves import learning_curves
@@ -44,9 +44,6 @@ from hunting_env.training.stats import iqm_interval, wilson_interval
 EVAL_SEED = 1_000_000
 VALIDATION_SEED = 2_000_000
 """Seeds of the validation episodes (``--seed-base``), used to choose a run; never the suite's."""
-HOLD_SECONDS = 10.0
-"""After capture the episode runs on this long; the hold metric is the fraction of it spent
-with the whole team within the capture tolerances."""
 SUITE = (
     "paper_case_a",
     "paper_case_b",
@@ -59,73 +56,6 @@ SUITE = (
 )
 """The evaluation scenarios; the two paper cases are deterministic and played once."""
 DETERMINISTIC = ("paper_case_a", "paper_case_b", "paper_case_a_unbounded", "paper_case_b_unbounded")
-
-
-@dataclass
-class EpisodeScores:
-    """Per-episode results of one policy instance on one scenario."""
-
-    success: np.ndarray
-    capture_time: np.ndarray  # NaN where not captured
-    hold: np.ndarray  # fraction of the HOLD_SECONDS after capture in tolerance; NaN if none
-    formation_error: np.ndarray  # mean over the episode's steps up to capture or time-out
-    final_error: np.ndarray  # at capture or time-out
-    effort: np.ndarray
-
-
-def play(
-    cfg: HuntingConfig,
-    policy,
-    episodes: int,
-    seed: int = EVAL_SEED,
-    hold_seconds: float = HOLD_SECONDS,
-) -> EpisodeScores:
-    """Play ``episodes`` seeded episodes of ``cfg`` at once with a batched ``policy``.
-
-    Success is capture within ``cfg.max_cycles`` steps, as in the environment. The episodes
-    do not end there: each runs on for ``hold_seconds`` after its capture (with
-    ``terminate_on_capture=False``, which changes nothing else), and the hold metric counts
-    the steps of that window at which every pursuer is within the capture tolerances.
-    """
-    window = max(1, round(hold_seconds / cfg.dt))
-    limit = cfg.max_cycles
-    sim = BatchedHunting(
-        cfg.replace(terminate_on_capture=False, max_cycles=limit + window),
-        num_envs=episodes,
-        seed=seed,
-    )
-    obs = sim.reset()
-    live = np.ones(episodes, dtype=bool)  # before capture, within the time limit
-    steps = np.zeros(episodes)
-    error_sum = np.zeros(episodes)
-    effort_sum = np.zeros(episodes)
-    capture_step = np.full(episodes, -1)
-    held = np.zeros(episodes)
-    final_error = np.zeros(episodes)
-    for step in range(1, limit + window + 1):
-        actions = np.asarray(policy(obs), dtype=np.float64)
-        out = sim.step(actions)
-        obs = out.obs
-        steps += live
-        error_sum += live * out.infos["formation_error"]
-        effort_sum += live * (np.clip(actions, -1, 1) ** 2).sum(-1).mean(-1)
-        final_error = np.where(live, out.infos["formation_error"], final_error)
-        newly = live & out.infos["captured"] & (step <= limit)
-        capture_step[newly] = step
-        in_window = (capture_step >= 0) & (step > capture_step) & (step <= capture_step + window)
-        held += in_window & (sim.state.hold_steps > 0)
-        live &= ~newly & (step < limit)
-        if not live.any() and np.all((capture_step < 0) | (step >= capture_step + window)):
-            break
-    captured = capture_step >= 0
-    return EpisodeScores(
-        success=captured.astype(float),
-        capture_time=np.where(captured, capture_step * cfg.dt, np.nan),
-        hold=np.where(captured, held / window, np.nan),
-        formation_error=error_sum / steps,
-        final_error=final_error,
-        effort=effort_sum / steps,
-    )
 
 
 def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
