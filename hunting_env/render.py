@@ -134,7 +134,7 @@ __all__ = ["Renderer"]
 
 
 class EpisodeView:
-    """The trail of episode slot 0 of a ``BatchedHunting`` and a renderer made on first draw.
+    """The trail of one episode of a ``BatchedHunting`` and a renderer made on first draw.
 
     Shared by the PettingZoo environment and the Gymnasium views; pickles without its
     renderer (a pygame surface), which is rebuilt when next drawn.
@@ -149,28 +149,29 @@ class EpisodeView:
         self.trails: deque[np.ndarray] = deque(maxlen=TRAIL_LENGTH)
         self.renderer: Renderer | None = None
 
-    def record(self, sim, restart: bool = False) -> None:
-        """Append the bodies' positions (``restart``: after clearing the trail)."""
+    def record(self, sim, episode: int = 0, restart: bool = False) -> None:
+        """Append the bodies' positions of the batch's ``episode`` (``restart``: after
+        clearing the trail)."""
         if self.render_mode is None:
             return
         if restart:
             self.trails.clear()
-        self.trails.append(sim.state.bodies[0, :, :2].copy())
+        self.trails.append(sim.state.bodies[episode, :, :2].copy())
 
-    def draw(self, sim) -> np.ndarray | None:
-        """Draw slot 0's current state with its trail."""
+    def draw(self, sim, episode: int = 0) -> np.ndarray | None:
+        """Draw the batch's ``episode`` in its current state, with its trail."""
         if sim.state is None:
             raise RuntimeError("render() called before reset()")
         if self.renderer is None:
             self.renderer = Renderer(self.cfg, self.render_mode, self.size)
         info = sim.infos()
         return self.renderer.draw(
-            bodies=sim.state.bodies[0],
-            slots=sim.state.slots[0],
+            bodies=sim.state.bodies[episode],
+            slots=sim.state.slots[episode],
             trails=np.stack(self.trails),
-            time=float(info["time"][0]),
-            formation_error=float(info["formation_error"][0]),
-            captured=bool(info["captured"][0]),
+            time=float(info["time"][episode]),
+            formation_error=float(info["formation_error"][episode]),
+            captured=bool(info["captured"][episode]),
         )
 
     def close(self) -> None:

@@ -145,7 +145,7 @@ class HuntingVecEnv(VecEnv):
                 sim.seed(self._episode_seeds[first:last])
             parts.append(sim.reset().reshape(-1, self.observation_space.shape[0]))
             for b, view in enumerate(self._views[g]):
-                view.record(_Slot(sim, b), restart=True)
+                view.record(sim, b, restart=True)
         self._reset_seeds()
         self._reset_options()
         self._set_last_infos([sim.infos() for sim in self.sims])
@@ -191,7 +191,7 @@ class HuntingVecEnv(VecEnv):
                     }
             if self.render_mode is not None:
                 for b, view in enumerate(self._views[g]):
-                    view.record(_Slot(sim, b), restart=bool(ended[b]))
+                    view.record(sim, b, restart=bool(ended[b]))
             obs_parts.append(out.obs.reshape(-1, self.observation_space.shape[0]))
             reward_parts.append(out.rewards.reshape(-1))
             done_parts.append(np.repeat(ended, n))
@@ -220,7 +220,7 @@ class HuntingVecEnv(VecEnv):
         for g, sim in enumerate(self.sims):
             n = self._team_sizes[g]
             for b, view in enumerate(self._views[g]):
-                frames.extend([view.draw(_Slot(sim, b))] * n)
+                frames.extend([view.draw(sim, b)] * n)
         return frames
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
@@ -285,18 +285,3 @@ class HuntingVecEnv(VecEnv):
                 f"slot indices {bad} are out of range; allowed: 0..{self.num_envs - 1}"
             )
         return chosen
-
-
-class _Slot:
-    """Episode ``b`` of a batch, seen as a one-episode batch by :class:`EpisodeView`."""
-
-    def __init__(self, sim: BatchedHunting, b: int) -> None:
-        self._sim, self._b = sim, b
-
-    @property
-    def state(self):
-        state = self._sim.state
-        return None if state is None else type(state)(*(x[self._b : self._b + 1] for x in state))
-
-    def infos(self) -> dict[str, np.ndarray]:
-        return {k: v[self._b : self._b + 1] for k, v in self._sim.infos().items()}
