@@ -69,6 +69,7 @@ def test_attributes_methods_and_images():
     images = venv.get_images()
     assert len(images) == 6 and images[0].shape == (600, 600, 3)
     assert images[0] is images[2] and images[3] is not images[0]
+    assert not np.array_equal(images[0], images[3])  # each episode draws its own bodies
     with pytest.raises(ValueError, match="non-finite"):
         venv.step(np.full((6, 2), np.nan))
 
