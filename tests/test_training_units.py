@@ -76,3 +76,12 @@ def test_the_curriculum_sets_the_training_envs_tolerances_before_each_rollout():
     assert venv.get_attr("capture_tol_beta") == [pytest.approx(0.25)] * 7
     model.learn(total_timesteps=7 * 8 * 4, callback=callback, reset_num_timesteps=False)
     assert venv.get_attr("capture_tol_r") == [1.0] * 7  # the task's own from `until` on
+
+
+def test_the_recipe_has_the_curriculum_and_its_ablation_row_drops_it():
+    from hunting_env.training.ablate import row_hyperparams
+    from hunting_env.training.curriculum import ToleranceCurriculum
+
+    recipe = row_hyperparams("recipe")["tolerance_curriculum"]
+    assert ToleranceCurriculum.from_hyperparams(recipe, "recipe").factor(0) == 3.0
+    assert row_hyperparams("no_curriculum")["tolerance_curriculum"] is None

@@ -33,7 +33,7 @@ ROWS: dict[str, dict[str, Any]] = {
     "team_reward": {"env_kwargs": {"reward_sharing": "team"}},
     "norm_obs": {"normalize": {"norm_obs": True}},
     "wide_net": {"policy_kwargs": {"net_arch": [128, 128]}},
-    "tolerance_curriculum": {"tolerance_curriculum": {"start_factor": 3.0, "until": 10_000_000}},
+    "no_curriculum": {"tolerance_curriculum": None},
 }
 """Row name to the change it makes to the recipe (mappings are merged one level deep)."""
 

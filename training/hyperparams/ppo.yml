@@ -4,7 +4,8 @@
 # slots (one shared policy acts for every pursuer). env_kwargs are HuntingConfig fields;
 # `mixture` trains over every combination of the listed field values at once; `validation`
 # names the scenarios of the periodic evaluation (validation seeds, never the test seeds).
-# Version 3: the Hunting-v1 recipe (docs/eval/README.md has its study and results).
+# Version 4: the Hunting-v1 recipe of version 3 with a curriculum on the capture tolerances
+# (docs/eval/README.md has its study and results).
 default: &default
   n_timesteps: 30000000
   stages: []
@@ -13,6 +14,10 @@ default: &default
   # Capture ends the episode and pays every pursuer +100 (the environment's defaults): in the
   # ablation this took validation success at 30 M from 41%/34% to 89%/88% (docs/eval/README.md).
   env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0}
+  # Capture tolerances 3x the task's at the start, the task's own from 10 M agent-steps on
+  # (training/curriculum.py): on the seeds where version 3 stalled (0 and 2), validation
+  # success at 30 M went from 89% and 36% to about 100% (docs/eval/README.md).
+  tolerance_curriculum: {start_factor: 3.0, until: 10000000}
   mixture:
     n_pursuers: [3, 4, 5, 6]
     prey_mode: [straight, reactive]
