@@ -169,12 +169,16 @@ def main(argv: list[str] | None = None) -> int:
     import ray
     from ray.tune.registry import register_env
 
+    launched = time.perf_counter()
     if args.address:
         ray.init(address=args.address)
     else:
         ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     register_env(ENV_NAME, make_env)
     algo = build_config(args).build_algo()
+    # Ray's start and the algorithm's build come before the first iteration: tens of seconds
+    setup_seconds = time.perf_counter() - launched
+    print(f"Ray started and the algorithm built in {setup_seconds:.1f} s")
     history = []
     start = time.perf_counter()
     for iteration in range(args.iterations):
@@ -198,6 +202,7 @@ def main(argv: list[str] | None = None) -> int:
     summary = {
         "args": vars(args),
         "history": history,
+        "setup_seconds": setup_seconds,
         "train_seconds": seconds,
         "env_steps_per_s": history[-1]["env_steps"] / seconds,
         "learned_eval_return": episode_return(algo.evaluate().get("env_runners", {})),
