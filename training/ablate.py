@@ -82,27 +82,21 @@ def train_row(row: str, seeds: list[int], timesteps: int, out: Path, jobs: int) 
 
 
 def row_scores(runs: list[str], budget: int) -> dict[str, Any]:
-    """Validation results of a row's runs at the last evaluation within ``budget``."""
-    per_run, per_scenario, best = [], [], []
+    """Validation results of a row's runs at the last evaluation within ``budget``.
+
+    Only the overall rate is read: SB3's evaluation logs episodes in the order they end, not
+    grouped by validation scenario, so ``evaluations.npz`` cannot be split by scenario (the
+    test suite, ``hunting_env.training.evaluate``, gives the per-scenario figures)."""
+    per_run, best = [], []
     for run in runs:
         data = np.load(Path(run) / "eval" / "evaluations.npz")
         within = np.flatnonzero(data["timesteps"] <= budget)
         if within.size == 0:
             continue
         rates = data["successes"][within].mean(axis=1)
-        last = within[-1]
         per_run.append(float(rates[-1]))
         best.append(float(rates.max()))
-        groups = (
-            data["successes"][last].reshape(4, -1) if data["successes"].shape[1] % 4 == 0 else None
-        )
-        per_scenario.append(groups.mean(axis=1) if groups is not None else np.full(4, np.nan))
-    return {
-        "runs": len(per_run),
-        "final": per_run,
-        "best": best,
-        "per_scenario": np.mean(per_scenario, axis=0).tolist() if per_scenario else [],
-    }
+    return {"runs": len(per_run), "final": per_run, "best": best}
 
 
 def table(rows: dict[str, list[str]], budget: int) -> str:
@@ -110,21 +104,19 @@ def table(rows: dict[str, list[str]], budget: int) -> str:
     lines = [
         f"Validation success (periodic evaluation on validation seeds from 2,000,000; 16 "
         f"episodes of each validation scenario at n = 3) at the last evaluation within "
-        f"{budget:,} agent-steps, per seed, and the mean per validation scenario.",
+        f"{budget:,} agent-steps, per seed.",
         "",
-        "| row | change | seeds | success per seed | best during the run | straight | reactive "
-        "| reactive_noisy | random |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| row | change | seeds | success per seed | best during the run |",
+        "|---|---|---|---|---|",
     ]
     for row, runs in rows.items():
         scores = row_scores(runs, budget)
         if not scores["runs"]:
             continue
-        scen = " | ".join(f"{v:.0%}" for v in scores["per_scenario"]) or "– | – | – | –"
         lines.append(
             f"| {row} | `{ROWS.get(row, {})}` | {scores['runs']} | "
             f"{', '.join(f'{v:.0%}' for v in scores['final'])} | "
-            f"{', '.join(f'{v:.0%}' for v in scores['best'])} | {scen} |"
+            f"{', '.join(f'{v:.0%}' for v in scores['best'])} |"
         )
     return "\n".join(lines) + "\n"
 
