@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +31,7 @@ from hunting_env.baselines.lyapunov import (
     IndividualLyapunovPolicy,
     LyapunovGains,
 )
-from hunting_env.command_line import CommandParser, output_folder
+from hunting_env.command_line import CommandParser, add_dataclass_options, output_folder
 
 PAPER_REPORTS = {
     "A": {"capture": "within 30 s", "headings": "within about 12 s"},
@@ -52,23 +52,24 @@ MAX_DURATION = 3600.0
 """Longest run the reproduction simulates (s): a longer one only spends memory on the same plot."""
 
 
-def _option(default, help: str):
-    return field(default=default, metadata={"help": help})
-
-
 @dataclass
 class Args:
     """The reproduction's options; each field is the command-line option of its name."""
 
-    out: str = _option("runs/paper", "folder for the figures and tables")
-    dt: float = _option(0.01, "integration and control step (s); the paper does not state its step")
-    duration: float = _option(60.0, "simulated seconds per run")
-    tol_r: float = _option(1.0, "capture threshold on every |r_i - r0| (m)")
-    tol_beta: float = _option(0.1, "capture threshold on every |wrap(beta_i - phi_i)| (rad)")
-    hold: float = _option(1.0, "seconds the thresholds must hold for a capture")
-    heading_tol: float = _option(
-        0.1, "headings count as converged once every |theta_i - theta_p| stays below this (rad)"
-    )
+    out: str = "runs/paper"
+    """Folder for the figures and tables."""
+    dt: float = 0.01
+    """Integration and control step (s); the paper does not state its step."""
+    duration: float = 60.0
+    """Simulated seconds per run."""
+    tol_r: float = 1.0
+    """Capture threshold on every |r_i - r0| (m)."""
+    tol_beta: float = 0.1
+    """Capture threshold on every |wrap(beta_i - phi_i)| (rad)."""
+    hold: float = 1.0
+    """Seconds the thresholds must hold for a capture."""
+    heading_tol: float = 0.1
+    """Headings count as converged once every |theta_i - theta_p| stays below this (rad)."""
 
 
 def case_config(case: str, args: Args, variant: str = "paper") -> HuntingConfig:
@@ -170,10 +171,7 @@ def run(args: Args) -> dict:
 def parse_args(argv: list[str] | None = None) -> Args:
     """``Args`` from the command line, with the step and duration checked."""
     parser = CommandParser("hunting-env reproduce", description=__doc__.split("\n")[0])
-    for spec in fields(Args):
-        flag = f"--{spec.name.replace('_', '-')}"
-        kind = type(spec.default)
-        parser.add_argument(flag, type=kind, default=spec.default, help=spec.metadata["help"])
+    add_dataclass_options(parser, Args)
     parsed = parser.parse_args(argv)
     args = Args(**vars(parsed))
     if not (0 < args.dt <= 0.5 and 2 * args.dt < args.duration <= MAX_DURATION):

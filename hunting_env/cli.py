@@ -203,7 +203,7 @@ def main(argv: list[str] | None = None) -> int:
             demo_command(args)
         else:
             if args.out is not None:
-                output_folder(Path(args.out).parent or ".")
+                output_folder(Path(args.out).parent)
             render_command(args)
     except (ValueError, ImportError, OSError) as exc:
         return fail(prog, exc)

@@ -77,3 +77,24 @@ def field_docstrings(cls: type) -> dict[str, str]:
         ):
             docs[field_node.target.id] = " ".join(doc_node.value.value.split())
     return docs
+
+
+def add_dataclass_options(parser: argparse.ArgumentParser, cls: type) -> None:
+    """One option per field of the dataclass ``cls``: ``--field-name`` with the field's default,
+    its docstring as help, and its type (``bool`` as ``--x/--no-x``, ``list[int]`` as several
+    integers, ``int``, ``float`` or ``str``)."""
+    import dataclasses
+
+    helps = field_docstrings(cls)
+    kinds = {"int": int, "float": float, "str": str}
+    for spec in dataclasses.fields(cls):
+        flag, help = f"--{spec.name.replace('_', '-')}", helps[spec.name]
+        kind = spec.type if isinstance(spec.type, str) else spec.type.__name__
+        if kind == "bool":
+            parser.add_argument(
+                flag, action=argparse.BooleanOptionalAction, default=spec.default, help=help
+            )
+        elif kind == "list[int]":
+            parser.add_argument(flag, type=int, nargs="+", default=[], help=help)
+        else:
+            parser.add_argument(flag, type=kinds[kind], default=spec.default, help=help)

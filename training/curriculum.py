@@ -15,6 +15,7 @@ In the hyperparameter file::
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -81,7 +82,7 @@ class ToleranceCurriculumCallback(BaseCallback):
         for name in TOLERANCES:
             value = self.base[name] * factor
             if name == "capture_tol_beta":
-                value = min(value, 3.14159)  # a bearing tolerance beyond pi means nothing
+                value = min(value, math.pi)  # a bearing tolerance beyond pi means nothing
             self.training_env.set_attr(name, value)
         self.factor = factor
         self.logger.record("curriculum/tolerance_factor", factor)

@@ -22,7 +22,6 @@ the evaluation suite's (from 1,000,000), so that choosing a run never looks at t
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 import os
@@ -39,7 +38,7 @@ import torch
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from hunting_env import HuntingConfig
-from hunting_env.command_line import CommandParser, fail, field_docstrings, output_folder
+from hunting_env.command_line import CommandParser, add_dataclass_options, fail, output_folder
 from hunting_env.training.atomic import save_with, write_text
 from hunting_env.training.callbacks import AtomicCheckpoints, TimedEvalCallback
 from hunting_env.training.curriculum import (
@@ -263,18 +262,7 @@ def train(args: Args) -> Path:
 def parse_args(argv: list[str] | None = None) -> Args:
     """``Args`` from the command line, checked."""
     parser = CommandParser("hunting-env train", description=__doc__.split("\n")[0])
-    helps = field_docstrings(Args)
-    for spec in dataclasses.fields(Args):
-        flag, help = f"--{spec.name.replace('_', '-')}", helps[spec.name]
-        if spec.type in ("bool", bool):
-            parser.add_argument(
-                flag, action=argparse.BooleanOptionalAction, default=spec.default, help=help
-            )
-        elif spec.type in ("list[int]", list[int]):
-            parser.add_argument(flag, type=int, nargs="+", default=[], help=help)
-        else:
-            kind = int if spec.type in ("int", int) else str
-            parser.add_argument(flag, type=kind, default=spec.default, help=help)
+    add_dataclass_options(parser, Args)
     args = Args(**vars(parser.parse_args(argv)))
     if args.backend not in BACKENDS:
         parser.error(f"--backend {args.backend!r}; allowed: {', '.join(BACKENDS)}")
