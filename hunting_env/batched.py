@@ -264,7 +264,7 @@ class BatchedHunting:
     def _step_compiled(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         s = self.state
         bodies, controls, turn, steps, hold, rel, err, obs, rewards, captured, error = (
-            kernels.step_kernel(
+            kernels.step_kernel_for_registry()(
                 s.bodies,
                 s.slots,
                 s.prey_mode,

@@ -13,17 +13,18 @@ Needs the ``fast`` extra (numba); without it, ``BatchedHunting`` uses the numpy 
 
 from __future__ import annotations
 
-from collections import namedtuple
+import types
 
 import numpy as np
 
-from hunting_env.compiled import AVAILABLE, njit
+from hunting_env import prey
+from hunting_env.compiled import AVAILABLE, field_positions, njit, pack
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA, V, X, Y, clip_one, integrate_unicycle_one
-from hunting_env.observation import OBS_DIM, observe_one
+from hunting_env.observation import OBS_DIM, observation_params, observe_one
 from hunting_env.prey import prey_turn_rate_one, random_turn_one
 from hunting_env.relative import formation_errors_one, relative_kinematics_one
-from hunting_env.reward import reward_one
+from hunting_env.reward import REWARD_PARAMS, reward_one, reward_params
 from hunting_env.sim import in_tolerance_one
 
 PARAMS = (
@@ -41,28 +42,39 @@ PARAMS = (
     "r0",
     "capture_tol_r",
     "capture_tol_beta",
-    "obs_distance_clip",
-    "speed_scale",
-    "pursuer_speed_scale",
-    "reward_error_weight",
-    "reward_precision_weight",
-    "reward_control_weight",
-    "capture_bonus",
     "team_reward",
     "capture_hold_steps",
 )
-"""The ``HuntingConfig`` fields and properties the kernel reads, by name, in the order of the
-array :func:`kernel_params` packs (``team_reward`` is ``reward_sharing == "team"``)."""
+"""The ``HuntingConfig`` fields and properties the loop itself reads, by name, in the order
+:func:`kernel_params` packs them (``team_reward`` is ``reward_sharing == "team"``). The
+reward's and the observation's own parameters follow, as ``reward.REWARD_PARAMS`` and
+``observation.OBSERVATION_PARAMS`` name them."""
 
-ParamIndex = namedtuple("ParamIndex", PARAMS)
-P = ParamIndex(*range(len(PARAMS)))
+P = field_positions("KernelParam", PARAMS)
 """Where each of :data:`PARAMS` sits in the packed array: the kernel reads ``p[P.dt]``."""
+
+REWARD_AT = len(PARAMS)
+OBSERVATION_AT = REWARD_AT + len(REWARD_PARAMS)
+"""Where the reward's and the observation's parameters start in the packed array."""
+
+
+class _KernelView:
+    """The attributes of :data:`PARAMS`: the configuration's, and the derived ``team_reward``."""
+
+    def __init__(self, cfg: HuntingConfig) -> None:
+        self._cfg = cfg
+        self.team_reward = cfg.reward_sharing == "team"
+
+    def __getattr__(self, name: str):
+        return getattr(self._cfg, name)
 
 
 def kernel_params(cfg: HuntingConfig) -> np.ndarray:
-    """The configuration as the float array the kernel reads, packed by :data:`PARAMS`."""
-    derived = {"team_reward": float(cfg.reward_sharing == "team")}
-    return np.array([derived[name] if name in derived else getattr(cfg, name) for name in PARAMS])
+    """The configuration as the float array the kernel reads: :data:`PARAMS`, then
+    ``reward.reward_params`` and ``observation.observation_params``."""
+    return np.concatenate(
+        [pack(_KernelView(cfg), PARAMS), reward_params(cfg), observation_params(cfg)]
+    )
 
 
 @njit
@@ -89,16 +101,8 @@ def step_kernel(
     shaping_error = np.empty((batch, n))
     captured = np.empty(batch, dtype=np.bool_)
     trig = np.empty((4, n))  # cos, sin of theta_i - beta_i; cos, sin of theta_i
-    scales = (p[P.r0], p[P.obs_distance_clip], p[P.speed_scale], p[P.pursuer_speed_scale])
-    weights = (
-        p[P.r0],
-        p[P.capture_tol_r],
-        p[P.capture_tol_beta],
-        p[P.reward_error_weight],
-        p[P.reward_precision_weight],
-        p[P.reward_control_weight],
-        p[P.capture_bonus],
-    )
+    weights = p[REWARD_AT:OBSERVATION_AT]
+    scales = p[OBSERVATION_AT:]
     for b in range(batch):
         mode = prey_mode[b]
         turn = random_turn_one(
@@ -191,6 +195,36 @@ def step_kernel(
         captured,
         shaping_error,
     )
+
+
+_built: dict[int, object] = {}
+
+
+def step_kernel_for_registry():
+    """The compiled step for the prey behaviours registered now (``prey.prey_behaviours``).
+
+    For the built-in behaviours it is :func:`step_kernel`, cached on disk. After
+    ``prey.register_prey_behaviour`` it is the same function compiled again, with the prey's
+    scalar laws built for the new registry in place of the built-in ones: the loop is written
+    once, and the registry's laws are compiled into it (numba calls a function it knows when it
+    compiles, not one looked up at run time).
+    """
+    version = prey.registry_version()
+    kernel = _built.get(version)
+    if kernel is None:
+        behaviours = prey.prey_behaviours()
+        if behaviours == prey.BUILT_IN:
+            kernel = step_kernel
+        else:
+            turn_rate_one, turn_one = prey.compile_prey_laws(behaviours)
+            loop = step_kernel.py_func
+            scope = {**loop.__globals__, "prey_turn_rate_one": turn_rate_one}
+            scope["random_turn_one"] = turn_one
+            function = types.FunctionType(loop.__code__, scope, loop.__name__)
+            kernel = njit(function, cache=False)  # the registry is this process's own
+        _built.clear()
+        _built[version] = kernel
+    return kernel
 
 
 if not AVAILABLE:

@@ -5,9 +5,16 @@ Each episode draws one 64-bit key at reset from its own generator; the uniforms 
 not on how many other episodes share the batch or in which order they are stepped: the same
 seeded episode is the same whether it runs alone in a ``ParallelEnv`` or in a slot of a large
 batch. The hash is SplitMix64's finaliser, vectorised with numpy's wrapping ``uint64`` arithmetic.
+
+A random quantity drawn at reset that was added after version 0 takes its uniforms from
+:func:`start_uniforms`: a stream of the episode's key of its own, named after the quantity, so
+that adding one leaves every other draw of every seeded episode as it was. (The version-0
+quantities come from the episode's generator, in the layout of ``sim.draws_per_episode``.)
 """
 
 from __future__ import annotations
+
+import zlib
 
 import numpy as np
 
@@ -33,6 +40,20 @@ def counter_uniform(key: np.ndarray, counter: np.ndarray, stream: int) -> np.nda
         z = z + np.uint64(stream) * _STREAM
         bits = _splitmix64(z) >> np.uint64(11)
     return bits.astype(np.float64) * _TO_UNIT
+
+
+def named_stream(name: str) -> int:
+    """The stream number of the quantity ``name``: from ``2**32`` up, clear of the streams
+    ``0, 1, ...`` that the noise inside an episode uses."""
+    return (1 << 32) + zlib.crc32(name.encode())
+
+
+def start_uniforms(keys: np.ndarray, name: str, count: int) -> np.ndarray:
+    """``(B, count)`` uniforms in ``[0, 1)`` for the reset-time quantity ``name`` of episodes
+    with noise keys ``keys (B,)``: a function of the key and the name alone."""
+    counters = np.arange(count, dtype=np.uint64)
+    keys = np.asarray(keys, dtype=np.uint64)
+    return counter_uniform(keys[:, None], counters[None, :], named_stream(name))
 
 
 _ONE = np.uint64(1)

@@ -55,7 +55,7 @@ import math
 
 import numpy as np
 
-from hunting_env.compiled import njit
+from hunting_env.compiled import field_positions, njit, pack
 from hunting_env.config import HuntingConfig
 from hunting_env.sim import Measurement
 
@@ -167,16 +167,30 @@ def observe(
     return np.clip(obs, low[:OBS_DIM], high[:OBS_DIM], out=obs)
 
 
+OBSERVATION_PARAMS = ("r0", "obs_distance_clip", "speed_scale", "pursuer_speed_scale")
+"""The ``HuntingConfig`` fields and properties :func:`observe_one` reads, in the order
+:func:`observation_params` packs them."""
+
+Q = field_positions("ObservationParam", OBSERVATION_PARAMS)
+"""Where each of :data:`OBSERVATION_PARAMS` sits in :func:`observation_params`."""
+
+
+def observation_params(cfg: HuntingConfig) -> np.ndarray:
+    """The configuration's :data:`OBSERVATION_PARAMS`, packed for :func:`observe_one`."""
+    return pack(cfg, OBSERVATION_PARAMS)
+
+
 @njit
-def observe_one(out, rel, trig, err_beta, speeds, n, scales, low, high):
+def observe_one(out, rel, trig, err_beta, speeds, n, q, low, high):
     """:func:`observe` for one episode, written into ``out (n, OBS_DIM)``.
 
     ``rel (6, n)`` holds ``r, beta, r_dot, tangential, beta_dot, alpha``; ``trig (2, n)`` the
     cosine and sine of ``alpha``; ``err_beta (n,)`` the bearing errors; ``speeds (n,)`` the
-    pursuers' speeds; ``scales`` is ``(r0, obs_distance_clip, speed_scale,
-    pursuer_speed_scale)``; ``low``, ``high`` are :func:`observation_bounds`.
+    pursuers' speeds; ``q`` is :func:`observation_params`; ``low``, ``high`` are
+    :func:`observation_bounds`.
     """
-    r0, distance_clip, speed_scale, pursuer_speed_scale = scales
+    r0, distance_clip = q[Q.r0], q[Q.obs_distance_clip]
+    speed_scale, pursuer_speed_scale = q[Q.speed_scale], q[Q.pursuer_speed_scale]
     err_r_sum = 0.0
     err_beta_sum = 0.0
     for i in range(n):

@@ -4,12 +4,19 @@ The prey runs at constant speed and steers with a turn rate ``omega_p``; every b
 ``omega_p`` is bounded by ``prey_omega_max``. Randomness comes in as arrays of uniforms, so the
 functions stay pure.
 
+Every behaviour is one entry of a registry (:class:`PreyBehaviour`: its name, its turn rate in
+numpy and in scalar form, and whether the random-turn process drives it). The configuration's
+``prey_mode`` names, a ``mixed`` episode's draw and both backends of the simulator read the
+registry, so a behaviour is added by :func:`register_prey_behaviour` alone.
+
 The model: docs/model.md, "The prey".
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -17,26 +24,6 @@ from hunting_env.compiled import njit
 from hunting_env.dynamics import THETA, X, Y, clip_one, wrap_angle, wrap_angle_one
 from hunting_env.noise import counter_uniform_one
 from hunting_env.relative import R_EPS
-
-BASE_PREY_MODES = ("straight", "reactive", "reactive_noisy", "random")
-"""The prey's behaviours, in the order of their integer codes: ``straight`` (paper case A),
-``reactive`` (eq. 26, paper case B), ``reactive_noisy`` (eq. 26 plus random turn
-disturbances), ``random`` (random piecewise-constant turns). A behaviour is written here
-alone: its name, its code, and its turn rate in :func:`prey_turn_rate` and
-:func:`prey_turn_rate_one`; the configuration and a ``mixed`` episode's draw take the list
-from here."""
-
-STRAIGHT, REACTIVE, REACTIVE_NOISY, RANDOM = range(len(BASE_PREY_MODES))
-"""Integer codes of the base behaviours, as stored per episode in the simulator state."""
-
-RANDOM_TURN_MODES = frozenset({REACTIVE_NOISY, RANDOM})
-"""The behaviours that the random-turn process drives."""
-
-
-def modes_in(mode: np.ndarray) -> frozenset[int]:
-    """The behaviour codes that occur in ``mode (B,)``."""
-    counts = np.bincount(np.asarray(mode, dtype=np.int64), minlength=len(BASE_PREY_MODES))
-    return frozenset(np.flatnonzero(counts).tolist())
 
 
 def threat_direction(pursuers: np.ndarray, prey: np.ndarray) -> np.ndarray:
@@ -66,6 +53,139 @@ def update_random_turn(
     return np.where(u_event < switch_probability, redrawn, turn)
 
 
+def no_turn(pursuers: np.ndarray, prey: np.ndarray, k_omega: float) -> np.ndarray:
+    """The straight runner's own turn rate: ``0``. Shape ``(...)``."""
+    return np.zeros(prey.shape[:-1])
+
+
+@njit
+def no_turn_one(bodies, n, k_omega):
+    """:func:`no_turn` for one episode."""
+    return 0.0
+
+
+@njit
+def reactive_turn_rate_one(bodies, n, k_omega):
+    """:func:`reactive_turn_rate` for one episode's ``bodies (n + 1, 4)``, the prey last."""
+    sx = 0.0
+    sy = 0.0
+    for i in range(n):
+        dx = bodies[n, X] - bodies[i, X]
+        dy = bodies[n, Y] - bodies[i, Y]
+        weight = 1.0 / max(dx * dx + dy * dy, R_EPS * R_EPS)
+        sx += dx * weight
+        sy += dy * weight
+    return k_omega * wrap_angle_one(math.atan2(sy, sx) - bodies[n, THETA])
+
+
+# --- the registry ------------------------------------------------------------------------------
+
+
+class PreyBehaviour(NamedTuple):
+    """One way for the prey to steer, as the registry holds it."""
+
+    name: str
+    """The value of ``HuntingConfig.prey_mode`` that selects it."""
+    turn_rate: Callable[[np.ndarray, np.ndarray, float], np.ndarray]
+    """``turn_rate(pursuers (..., n, 4), prey (..., 4), k_omega) -> (...)``: the prey's own turn
+    rate, before the random turn is added and the bound ``prey_omega_max`` applied."""
+    turn_rate_one: Callable[..., float]
+    """``turn_rate_one(bodies (n + 1, 4), n, k_omega) -> float``: the same for one episode,
+    the prey last; compiled with ``hunting_env.compiled.njit`` for the compiled step."""
+    random_turns: bool
+    """Whether the random-turn process adds its piecewise-constant turn rate."""
+
+
+_REGISTRY: list[PreyBehaviour] = [
+    PreyBehaviour("straight", no_turn, no_turn_one, False),  # paper case A
+    PreyBehaviour("reactive", reactive_turn_rate, reactive_turn_rate_one, False),  # case B
+    PreyBehaviour("reactive_noisy", reactive_turn_rate, reactive_turn_rate_one, True),
+    PreyBehaviour("random", no_turn, no_turn_one, True),
+]
+BUILT_IN = tuple(_REGISTRY)
+"""The behaviours the package ships, in the order of their integer codes."""
+
+STRAIGHT, REACTIVE, REACTIVE_NOISY, RANDOM = range(len(BUILT_IN))
+"""Integer codes of the built-in behaviours, as stored per episode in the simulator state."""
+
+RESERVED_NAMES = frozenset({"mixed"})
+"""Names that select something other than one behaviour (``mixed`` draws one per episode)."""
+
+
+def prey_behaviours() -> tuple[PreyBehaviour, ...]:
+    """The registered behaviours; an episode's behaviour code is its position here."""
+    return tuple(_REGISTRY)
+
+
+def prey_behaviour_names() -> tuple[str, ...]:
+    """The names of :func:`prey_behaviours`, in the order of their codes."""
+    return tuple(behaviour.name for behaviour in _REGISTRY)
+
+
+def register_prey_behaviour(
+    name: str,
+    turn_rate: Callable[[np.ndarray, np.ndarray, float], np.ndarray],
+    turn_rate_one: Callable[..., float],
+    *,
+    random_turns: bool = False,
+) -> int:
+    """Add a behaviour that ``HuntingConfig(prey_mode=name)`` selects and ``mixed`` draws;
+    returns its integer code.
+
+    ``turn_rate`` and ``turn_rate_one`` are the numpy and the scalar form of its turn rate (see
+    :class:`PreyBehaviour`); decorate the scalar form with ``hunting_env.compiled.njit`` so that
+    the compiled backend can call it. Episodes already running keep their codes; the compiled
+    step is rebuilt for the new registry on its next use (a few seconds, uncached).
+    """
+    if not isinstance(name, str) or not name.isidentifier():
+        raise ValueError(f"prey behaviour name {name!r} is invalid; allowed: a Python identifier")
+    if name in RESERVED_NAMES or name in prey_behaviour_names():
+        taken = sorted(RESERVED_NAMES | set(prey_behaviour_names()))
+        raise ValueError(f"prey behaviour {name!r} exists already; taken: {taken}")
+    for label, law in (("turn_rate", turn_rate), ("turn_rate_one", turn_rate_one)):
+        if not callable(law):
+            raise TypeError(f"{label} of prey behaviour {name!r} must be callable")
+    _REGISTRY.append(PreyBehaviour(name, turn_rate, turn_rate_one, bool(random_turns)))
+    _changed()
+    return len(_REGISTRY) - 1
+
+
+def unregister_prey_behaviour(name: str) -> None:
+    """Remove a behaviour added by :func:`register_prey_behaviour` (the built-in ones stay).
+    The codes of behaviours registered after it move down by one."""
+    if name in (behaviour.name for behaviour in BUILT_IN):
+        raise ValueError(f"prey behaviour {name!r} is built in and cannot be removed")
+    names = prey_behaviour_names()
+    if name not in names:
+        raise ValueError(f"no prey behaviour {name!r}; registered: {list(names)}")
+    del _REGISTRY[names.index(name)]
+    _changed()
+
+
+_version = [0]
+
+
+def _changed() -> None:
+    _version[0] += 1
+
+
+def registry_version() -> int:
+    """A number that changes whenever the registry does (what compiled steps are keyed on)."""
+    return _version[0]
+
+
+def random_turn_codes(behaviours: tuple[PreyBehaviour, ...] | None = None) -> tuple[int, ...]:
+    """The codes of the behaviours that the random-turn process drives."""
+    behaviours = prey_behaviours() if behaviours is None else behaviours
+    return tuple(code for code, behaviour in enumerate(behaviours) if behaviour.random_turns)
+
+
+def modes_in(mode: np.ndarray) -> frozenset[int]:
+    """The behaviour codes that occur in ``mode (B,)``."""
+    counts = np.bincount(np.asarray(mode, dtype=np.int64), minlength=len(_REGISTRY))
+    return frozenset(np.flatnonzero(counts).tolist())
+
+
 def prey_turn_rate(
     pursuers: np.ndarray,
     prey: np.ndarray,
@@ -77,46 +197,76 @@ def prey_turn_rate(
 ) -> np.ndarray:
     """The prey's turn rate ``(B,)`` for per-episode behaviour codes ``mode (B,)``.
 
-    ``uses`` is the set of behaviour codes that can occur, so that a batch of straight runners
-    does not pay for eq. 26.
+    ``uses`` is the set of behaviour codes that can occur: each law is evaluated once, for the
+    behaviours that use it, so that a batch of straight runners does not pay for eq. 26.
     """
+    behaviours = prey_behaviours()
     omega = np.zeros(prey.shape[:-1])
-    if uses & {REACTIVE, REACTIVE_NOISY}:
-        reactive = reactive_turn_rate(pursuers, prey, k_omega)
-        omega = np.where((mode == REACTIVE) | (mode == REACTIVE_NOISY), reactive, omega)
-    if uses & RANDOM_TURN_MODES:
-        omega = np.where((mode == REACTIVE_NOISY) | (mode == RANDOM), omega + random_turn, omega)
+    laws: dict[Callable, list[int]] = {}
+    for code in sorted(uses):
+        if behaviours[code].turn_rate is not no_turn:
+            laws.setdefault(behaviours[code].turn_rate, []).append(code)
+    for law, codes in laws.items():
+        omega = np.where(np.isin(mode, codes), law(pursuers, prey, k_omega), omega)
+    turning = [code for code in uses if behaviours[code].random_turns]
+    if turning:
+        omega = np.where(np.isin(mode, turning), omega + random_turn, omega)
     return np.clip(omega, -omega_max, omega_max)
 
 
 # --- scalar forms, for the compiled step (kernels.py) ------------------------------------------
 
 
-@njit
-def random_turn_one(turn, mode, key, step, switch_probability, turn_rate):
-    """:func:`update_random_turn` for one episode whose behaviour code is ``mode``, with its
-    uniforms from its noise key and step (streams 0 and 1, as ``sim.transition`` draws them):
-    only the behaviours the random-turn process drives redraw the turn."""
-    if mode == REACTIVE_NOISY or mode == RANDOM:
-        if counter_uniform_one(key, step, 0) < switch_probability:
-            return turn_rate * (2.0 * counter_uniform_one(key, step, 1) - 1.0)
-    return turn
+def compile_prey_laws(behaviours: tuple[PreyBehaviour, ...]) -> tuple[Callable, Callable]:
+    """The scalar forms of :func:`prey_turn_rate` and of the random-turn update for the
+    behaviours ``behaviours``, coded by position:
+
+    - ``prey_turn_rate_one(bodies, n, mode, random_turn, k_omega, omega_max)``;
+    - ``random_turn_one(turn, mode, key, step, switch_probability, turn_rate)``, which takes
+      its uniforms from the episode's noise key and step (streams 0 and 1, as
+      ``sim.transition`` draws them).
+    """
+    own_turn_rate = _dispatch(tuple(behaviour.turn_rate_one for behaviour in behaviours))
+    turning = tuple(behaviour.random_turns for behaviour in behaviours)
+
+    @njit
+    def random_turn_one(turn, mode, key, step, switch_probability, turn_rate):
+        if turning[mode]:
+            if counter_uniform_one(key, step, 0) < switch_probability:
+                return turn_rate * (2.0 * counter_uniform_one(key, step, 1) - 1.0)
+        return turn
+
+    @njit
+    def prey_turn_rate_one(bodies, n, mode, random_turn, k_omega, omega_max):
+        omega = own_turn_rate(mode, bodies, n, k_omega)
+        if turning[mode]:
+            omega = omega + random_turn
+        return clip_one(omega, -omega_max, omega_max)
+
+    return prey_turn_rate_one, random_turn_one
 
 
-@njit
-def prey_turn_rate_one(bodies, n, mode, random_turn, k_omega, omega_max):
-    """:func:`prey_turn_rate` for one episode's ``bodies (n + 1, 4)``, the prey last."""
-    omega = 0.0
-    if mode == REACTIVE or mode == REACTIVE_NOISY:  # eq. 26
-        sx = 0.0
-        sy = 0.0
-        for i in range(n):
-            dx = bodies[n, X] - bodies[i, X]
-            dy = bodies[n, Y] - bodies[i, Y]
-            weight = 1.0 / max(dx * dx + dy * dy, R_EPS * R_EPS)
-            sx += dx * weight
-            sy += dy * weight
-        omega = k_omega * wrap_angle_one(math.atan2(sy, sx) - bodies[n, THETA])
-    if mode == REACTIVE_NOISY or mode == RANDOM:
-        omega = omega + random_turn
-    return clip_one(omega, -omega_max, omega_max)
+def _dispatch(laws: tuple[Callable, ...], first: int = 0) -> Callable:
+    """``law(mode, bodies, n, k_omega)`` that calls ``laws[mode - first]``: a chain of
+    comparisons, since compiled code cannot index a tuple of different functions."""
+    law = laws[0]
+    if len(laws) == 1:
+
+        @njit
+        def last(mode, bodies, n, k_omega):
+            return law(bodies, n, k_omega)
+
+        return last
+    rest = _dispatch(laws[1:], first + 1)
+
+    @njit
+    def dispatch(mode, bodies, n, k_omega):
+        if mode == first:
+            return law(bodies, n, k_omega)
+        return rest(mode, bodies, n, k_omega)
+
+    return dispatch
+
+
+# The scalar forms for the built-in behaviours, which the cached compiled step calls.
+prey_turn_rate_one, random_turn_one = compile_prey_laws(BUILT_IN)

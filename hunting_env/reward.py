@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from hunting_env.compiled import njit
+from hunting_env.compiled import field_positions, njit, pack
 from hunting_env.config import HuntingConfig
 from hunting_env.sim import Measurement
 
@@ -54,19 +54,42 @@ def reward(
     return rewards
 
 
+# --- scalar form, for the compiled step (kernels.py) --------------------------------------------
+
+REWARD_PARAMS = (
+    "r0",
+    "capture_tol_r",
+    "capture_tol_beta",
+    "reward_error_weight",
+    "reward_precision_weight",
+    "reward_control_weight",
+    "capture_bonus",
+)
+"""The ``HuntingConfig`` fields :func:`reward_one` reads, in the order :func:`reward_params`
+packs them: a new term's weight is added here and in the two forms, nowhere else."""
+
+W = field_positions("RewardParam", REWARD_PARAMS)
+"""Where each of :data:`REWARD_PARAMS` sits in :func:`reward_params`."""
+
+
+def reward_params(cfg: HuntingConfig) -> np.ndarray:
+    """The configuration's :data:`REWARD_PARAMS`, packed for :func:`reward_one`."""
+    return pack(cfg, REWARD_PARAMS)
+
+
 @njit
-def reward_one(err_r, err_beta, u0, u1, completed, weights):
+def reward_one(err_r, err_beta, u0, u1, completed, w):
     """:func:`reward` of one pursuer, before any team sharing, and its shaping error
     (:func:`formation_error`). ``u0``, ``u1`` are the clipped normalised action; ``completed``
-    whether the capture hold time is completed at this step; ``weights`` is ``(r0, tol_r,
-    tol_beta, w_err, w_prec, w_ctrl, capture_bonus)``."""
-    r0, tol_r, tol_beta, w_err, w_prec, w_ctrl, bonus = weights
-    shaping = min(abs(err_r) / r0, ERROR_CLIP) + abs(err_beta) / math.pi
-    precision = math.exp(-0.5 * (err_r / tol_r) ** 2 - 0.5 * (err_beta / tol_beta) ** 2)
+    whether the capture hold time is completed at this step; ``w`` is :func:`reward_params`."""
+    shaping = min(abs(err_r) / w[W.r0], ERROR_CLIP) + abs(err_beta) / math.pi
+    precision = math.exp(
+        -0.5 * (err_r / w[W.capture_tol_r]) ** 2 - 0.5 * (err_beta / w[W.capture_tol_beta]) ** 2
+    )
     value = (
-        -w_err * shaping
-        + w_prec * precision
-        - w_ctrl * (u0 * u0 + u1 * u1)
-        + (bonus if completed else 0.0)
+        -w[W.reward_error_weight] * shaping
+        + w[W.reward_precision_weight] * precision
+        - w[W.reward_control_weight] * (u0 * u0 + u1 * u1)
+        + (w[W.capture_bonus] if completed else 0.0)
     )
     return value, shaping

@@ -16,7 +16,7 @@ import numpy as np
 
 from hunting_env import prey as prey_law
 from hunting_env.compiled import njit
-from hunting_env.config import BASE_PREY_MODES, HuntingConfig
+from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import STATE_DIM, THETA, V, X, Y, integrate_unicycle
 from hunting_env.formation import assign_slots
 from hunting_env.noise import counter_uniform
@@ -33,7 +33,7 @@ class HuntingState(NamedTuple):
     slots: np.ndarray
     """``(B, n)`` float64: each pursuer's slot bearing ``phi_i``."""
     prey_mode: np.ndarray
-    """``(B,)`` int64: the episode's prey behaviour, an index into ``BASE_PREY_MODES``."""
+    """``(B,)`` int64: the episode's prey behaviour, its code in ``prey.prey_behaviours()``."""
     prey_random_turn: np.ndarray
     """``(B,)`` float64: the current value of the random-turn process."""
     noise_key: np.ndarray
@@ -66,7 +66,12 @@ class Measurement(NamedTuple):
 
 
 def draws_per_episode(cfg: HuntingConfig) -> int:
-    """How many uniforms :func:`initial_state` takes per episode."""
+    """How many uniforms :func:`initial_state` takes per episode from the episode's generator.
+
+    This is version 0's layout, and it stays fixed: a random quantity added to the start since
+    draws from its own stream of the episode's key (``noise.start_uniforms(keys, name,
+    count)``), so that adding one leaves every other seeded start as it was.
+    """
     return 3 * cfg.n_pursuers + 3
 
 
@@ -104,11 +109,12 @@ def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) ->
         bodies[:, :n, THETA] = np.pi * (2.0 * u_heading - 1.0)
         bodies[:, :n, V] = np.clip(0.0, cfg.v_min, cfg.v_max)
 
+    names = prey_law.prey_behaviour_names()
     if cfg.prey_mode == "mixed":
-        count = len(BASE_PREY_MODES)  # one of the base behaviours, uniformly
+        count = len(names)  # one of the registered behaviours, uniformly
         prey_mode = np.minimum((u_mode * count).astype(np.int64), count - 1)
     else:
-        prey_mode = np.full(batch, BASE_PREY_MODES.index(cfg.prey_mode), dtype=np.int64)
+        prey_mode = np.full(batch, names.index(cfg.prey_mode), dtype=np.int64)
 
     rel = relative_kinematics(bodies[:, :n], bodies[:, n])
     slots = assign_slots(rel.beta, n, cfg.slot_offset, cfg.slot_assignment)
@@ -184,7 +190,8 @@ def transition(
     # ``prey_mode`` reaches an episode at its next reset, on both backends.
     modes = prey_law.modes_in(state.prey_mode)
     random_turn = state.prey_random_turn
-    if modes & prey_law.RANDOM_TURN_MODES:
+    turning_codes = [code for code in prey_law.random_turn_codes() if code in modes]
+    if turning_codes:
         redrawn = prey_law.update_random_turn(
             random_turn,
             counter_uniform(state.noise_key, state.step, 0),
@@ -192,7 +199,7 @@ def transition(
             cfg.prey_turn_switch_probability,
             cfg.prey_turn_rate,
         )
-        turning = np.isin(state.prey_mode, tuple(prey_law.RANDOM_TURN_MODES))
+        turning = np.isin(state.prey_mode, turning_codes)
         random_turn = np.where(turning, redrawn, random_turn)
 
     v_min, v_max = cfg.body_speed_limits

@@ -77,7 +77,7 @@ def test_the_random_turn_is_redrawn_alike(mode):
     redrawn = prey.update_random_turn(
         turn, noise.counter_uniform(keys, steps, 0), noise.counter_uniform(keys, steps, 1), 0.3, 0.5
     )
-    expected = redrawn if mode in prey.RANDOM_TURN_MODES else turn
+    expected = redrawn if mode in prey.random_turn_codes() else turn
     one = [prey.random_turn_one(t, mode, k, s, 0.3, 0.5) for t, k, s in zip(turn, keys, steps)]
     assert np.array_equal(expected, one)
 
@@ -161,3 +161,21 @@ def test_rewards_alike(completed):
             )
             assert math.isclose(value, batch[b, i], abs_tol=1e-9)
             assert math.isclose(error, shaping[b, i], abs_tol=1e-12)
+
+
+def test_start_uniforms_are_the_keys_and_the_names_own():
+    keys = RNG.integers(0, 2**63, 20_000, dtype=np.uint64)
+    jitter = noise.start_uniforms(keys, "prey_speed_jitter", 3)
+    assert jitter.shape == (20_000, 3) and (jitter >= 0).all() and (jitter < 1).all()
+    # a function of the key alone: the same episode in another batch gets the same values
+    assert np.array_equal(noise.start_uniforms(keys[[7]], "prey_speed_jitter", 3), jitter[[7]])
+    # other names, other counters and the in-episode streams 0 and 1 are uncorrelated with it
+    others = [
+        noise.start_uniforms(keys, "obstacle_x", 1)[:, 0],
+        jitter[:, 1],
+        noise.counter_uniform(keys, np.zeros(len(keys), dtype=np.int64), 0),
+        noise.counter_uniform(keys, np.zeros(len(keys), dtype=np.int64), 1),
+    ]
+    for other in others:
+        assert abs(np.corrcoef(jitter[:, 0], other)[0, 1]) < 0.03
+    assert abs(jitter.mean() - 0.5) < 0.01

@@ -179,7 +179,7 @@ def test_a_new_prey_mode_reaches_each_episode_at_its_next_reset_on_both_backends
     assert np.allclose(numpy_bodies, numba_bodies, atol=1e-9)
     assert np.allclose(numpy_turns, numba_turns, atol=1e-12)
     # before the reset at step 60 the episodes still steer as `old`; after it, as `new`
-    codes = hunting_env.config.BASE_PREY_MODES
+    codes = hunting_env.prey.prey_behaviour_names()
     assert (numpy_state.prey_mode == codes.index(new)).all()
     before, after = numpy_turns[:39], numpy_turns[41:]
     assert (np.abs(before).max() > 0) == (old != "straight")

@@ -34,6 +34,7 @@ ROWS: dict[str, dict[str, Any]] = {
     "norm_obs": {"normalize": {"norm_obs": True}},
     "wide_net": {"policy_kwargs": {"net_arch": [128, 128]}},
     "no_curriculum": {"tolerance_curriculum": None},
+    "curriculum_5x": {"tolerance_curriculum": {"start_factor": 5.0, "until": 10_000_000}},
 }
 """Row name to the change it makes to the recipe (mappings are merged one level deep)."""
 
