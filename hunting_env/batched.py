@@ -13,7 +13,7 @@ batch of any size.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -27,6 +27,8 @@ from hunting_env.sim import (
     HuntingState,
     Measurement,
     draws_per_episode,
+    episode_end,
+    episode_time,
     initial_state,
     is_captured,
     is_newly_captured,
@@ -41,6 +43,8 @@ extra); ``auto``: numba when it is installed."""
 
 INFO_KEYS = ("distance_error", "bearing_error", "formation_error", "captured", "is_success", "time")
 """Keys of the per-step information, the same at reset and at every step."""
+EPISODE_INFO_KEYS = ("formation_error", "captured", "is_success", "time")
+"""The keys of :data:`INFO_KEYS` that hold one value per episode (the others, one per pursuer)."""
 
 
 class BatchStep(NamedTuple):
@@ -117,9 +121,12 @@ class BatchedHunting:
         self._generators: list[np.random.Generator] = []
         self.seed(seed)
         self.state: HuntingState | None = None
-        self._meas: Measurement | None = None
+        self._meas: Measurement | None = None  # built lazily from _rel and _err
+        self._rel: np.ndarray | None = None  # (6, B, n), relative.Relative's fields
+        self._err: np.ndarray | None = None  # (2, B, n): distance and bearing errors
         self._obs: np.ndarray | None = None
-        self._formation_error: np.ndarray | None = None  # (B, n), reward.formation_error
+        # (formation error, captured, success, time), each (B,): the infos of every episode
+        self._episode_infos: tuple[np.ndarray, ...] = ()
         # Step of each episode's first capture, -1 before it: what ``is_success`` reports when
         # capture does not end the episode.
         self._first_capture = np.full(self.num_envs, -1, dtype=np.int64)
@@ -183,20 +190,40 @@ class BatchedHunting:
                     *(_replace_rows(old, new, indices) for old, new in zip(self.state, fresh))
                 )
                 self._first_capture[indices] = -1
-        self._meas = measure(self.state, self.cfg)
-        self._formation_error = formation_error(self._meas, self.cfg)
+        self._set_measurement(measure(self.state, self.cfg))
+        fresh_infos = self._episode_infos_of(self._meas, is_captured(self.state, self.cfg))
+        if self._episode_infos and len(indices) < self.num_envs:
+            # the other episodes keep the infos their own step wrote, on either backend
+            fresh_infos = tuple(
+                _replace_rows(old, new[indices], indices)
+                for old, new in zip(self._episode_infos, fresh_infos)
+            )
+        self._episode_infos = fresh_infos
         obs = observe(
             self._meas, self.state.pursuers[..., V], self.cfg, (self.obs_low, self.obs_high)
         )
         self._obs = self._extend(obs)
         return self._obs
 
+    def _episode_infos_of(self, meas: Measurement, captured: np.ndarray) -> tuple:
+        """The per-episode infos (formation error, captured, success, time), as the compiled
+        step writes them."""
+        team_error = np.add.reduce(formation_error(meas, self.cfg), axis=-1) / self.cfg.n_pursuers
+        success = self._first_capture >= 0
+        return team_error, captured, success, episode_time(self.state.step, self.cfg.dt)
+
+    def _set_measurement(self, meas: Measurement) -> None:
+        self._meas = meas
+        self._err = np.stack([meas.err_r, meas.err_beta])
+
     def _extend(self, obs: np.ndarray) -> np.ndarray:
         """The configured observation version from the version-0 fields of the current state."""
+        if self.cfg.obs_version == 0:
+            return obs
         state = self.state
         return extend(
             obs,
-            self._meas,
+            self.measurement,
             state.pursuers[..., V],
             state.prey[:, THETA],
             state.controls[:, -1, 1],
@@ -214,8 +241,11 @@ class BatchedHunting:
         return initial_state(self.cfg, uniforms, keys)
 
     # --- stepping ------------------------------------------------------------------------------
-    def step(self, actions: np.ndarray) -> BatchStep:
+    def step(self, actions: np.ndarray, with_infos: bool = True) -> BatchStep:
         """Advance every slot by one step with normalised actions ``(B, n, 2)``.
+
+        ``with_infos=False`` leaves ``BatchStep.infos`` ``None`` (without auto-reset), for a
+        caller that reads :meth:`info_values` instead.
 
         The capture bonus is paid on the step the hold time is first completed; with
         ``terminate_on_capture=False`` the episode goes on and the bonus is not paid again
@@ -233,25 +263,19 @@ class BatchedHunting:
         if actions.shape != expected:
             raise ValueError(f"actions have shape {actions.shape}; allowed: {expected}")
         if self.backend == "numba":
-            obs, rewards, captured = self._step_compiled(actions)
+            obs, rewards, terminated, truncated = self._step_compiled(actions)
         else:
-            self.state, self._meas = transition(self.state, actions, cfg)
+            self.state, meas = transition(self.state, actions, cfg)
+            self._set_measurement(meas)
             captured = is_captured(self.state, cfg)
-            rewards = reward(self._meas, actions, is_newly_captured(self.state, cfg), cfg)
-            obs = observe(
-                self._meas, self.state.pursuers[..., V], cfg, (self.obs_low, self.obs_high)
-            )
-            self._formation_error = formation_error(self._meas, cfg)
+            rewards = reward(meas, actions, is_newly_captured(self.state, cfg), cfg)
+            obs = observe(meas, self.state.pursuers[..., V], cfg, (self.obs_low, self.obs_high))
+            newly = captured & (self._first_capture < 0)
+            self._first_capture[newly] = self.state.step[newly]
+            self._episode_infos = self._episode_infos_of(meas, captured)
+            terminated, truncated = episode_end(captured, self.state.step, cfg)
         obs = self._obs = self._extend(obs)
-        newly = captured & (self._first_capture < 0)
-        self._first_capture[newly] = self.state.step[newly]
-        if cfg.terminate_on_capture:
-            terminated = captured
-            truncated = (self.state.step >= cfg.max_cycles) & ~captured
-        else:
-            terminated = np.zeros_like(captured)
-            truncated = self.state.step >= cfg.max_cycles
-        infos = self.infos()
+        infos = self.infos() if with_infos or self.autoreset else None
         final_obs = final_infos = None
         if self.autoreset:
             done = np.flatnonzero(terminated | truncated)
@@ -261,50 +285,66 @@ class BatchedHunting:
                 infos = self.infos()
         return BatchStep(obs, rewards, terminated, truncated, infos, final_obs, final_infos)
 
-    def _step_compiled(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _step_compiled(self, actions: np.ndarray) -> tuple[np.ndarray, ...]:
         s = self.state
-        bodies, controls, turn, steps, hold, rel, err, obs, rewards, captured, error = (
-            kernels.step_kernel_for_registry()(
-                s.bodies,
-                s.slots,
-                s.prey_mode,
-                s.prey_random_turn,
-                s.noise_key,
-                s.step,
-                s.hold_steps,
-                np.ascontiguousarray(actions, dtype=np.float64),
-                self._params,
-                self._obs_low_v0,
-                self._obs_high_v0,
-            )
+        out = kernels.StepOutputs.allocate(self.num_envs, self.cfg.n_pursuers)
+        kernels.step_kernel_for_registry()(
+            s.bodies,
+            s.slots,
+            s.prey_mode,
+            s.prey_random_turn,
+            s.noise_key,
+            s.step,
+            s.hold_steps,
+            self._first_capture,
+            np.ascontiguousarray(actions, dtype=np.float64),
+            self._params,
+            self._obs_low_v0,
+            self._obs_high_v0,
+            tuple(out),
         )
-        self.state = s._replace(
-            bodies=bodies, controls=controls, prey_random_turn=turn, step=steps, hold_steps=hold
+        self.state = HuntingState(
+            out.bodies,
+            out.controls,
+            s.slots,
+            s.prey_mode,
+            out.random_turn,
+            s.noise_key,
+            out.step,
+            out.hold_steps,
         )
-        self._meas = Measurement(Relative(*rel), err[0], err[1])
-        self._formation_error = error
-        return obs, rewards, captured
+        self._meas = None  # built from these when read (most steps never read it)
+        self._rel, self._err = out.rel, out.err
+        self._episode_infos = (out.formation_error, out.captured, out.success, out.time)
+        return out.obs, out.rewards, out.terminated, out.truncated
 
     # --- reading the state ---------------------------------------------------------------------
     @property
     def measurement(self) -> Measurement:
         """Relative kinematics and formation errors of the current state."""
-        if self._meas is None:
+        if self.state is None:
             raise RuntimeError("no measurement before reset()")
+        if self._meas is None:
+            self._meas = Measurement(Relative(*self._rel), self._err[0], self._err[1])
         return self._meas
 
     def infos(self) -> dict[str, np.ndarray]:
         """Information about the current state of every slot (keys :data:`INFO_KEYS`)."""
-        captured = is_captured(self.state, self.cfg)
-        return {
-            "distance_error": self._meas.err_r.copy(),
-            "bearing_error": self._meas.err_beta.copy(),
-            "formation_error": self._formation_error.sum(axis=-1) / self.cfg.n_pursuers,
-            "captured": captured,
-            "is_success": self._first_capture >= 0,
-            # rounded to 1e-9 s, so that 254 steps of 0.1 s read 25.4, not 25.400000000000002
-            "time": np.round(self.state.step * self.cfg.dt, 9),
+        distance_error, bearing_error = self._err.copy()
+        infos = {"distance_error": distance_error, "bearing_error": bearing_error}
+        for key, values in zip(EPISODE_INFO_KEYS, self._episode_infos):
+            infos[key] = values.copy()
+        return {key: infos[key] for key in INFO_KEYS}
+
+    def info_values(self, index: int) -> tuple[list[float], list[float], dict[str, Any]]:
+        """The :meth:`infos` of episode ``index`` as Python values: the distance and the bearing
+        error of each pursuer, and the episode's own values (the other keys)."""
+        distances, bearings = self._err[:, index].tolist()
+        shared = {
+            key: values[index : index + 1].tolist()[0]
+            for key, values in zip(EPISODE_INFO_KEYS, self._episode_infos)
         }
+        return distances, bearings, shared
 
     def observations(self) -> np.ndarray:
         """The current observations ``(B, n, OBS_DIM)``."""

@@ -14,6 +14,7 @@ Needs the ``fast`` extra (numba); without it, ``BatchedHunting`` uses the numpy 
 from __future__ import annotations
 
 import types
+from typing import NamedTuple
 
 import numpy as np
 
@@ -25,7 +26,7 @@ from hunting_env.observation import OBS_DIM, observation_params, observe_one
 from hunting_env.prey import prey_turn_rate_one, random_turn_one
 from hunting_env.relative import formation_errors_one, relative_kinematics_one
 from hunting_env.reward import REWARD_PARAMS, reward_one, reward_params
-from hunting_env.sim import in_tolerance_one
+from hunting_env.sim import episode_end_one, episode_time_one, in_tolerance_one
 
 PARAMS = (
     "dt",
@@ -44,6 +45,8 @@ PARAMS = (
     "capture_tol_beta",
     "team_reward",
     "capture_hold_steps",
+    "max_cycles",
+    "terminate_on_capture",
 )
 """The ``HuntingConfig`` fields and properties the loop itself reads, by name, in the order
 :func:`kernel_params` packs them (``team_reward`` is ``reward_sharing == "team"``). The
@@ -77,33 +80,103 @@ def kernel_params(cfg: HuntingConfig) -> np.ndarray:
     )
 
 
+class StepOutputs(NamedTuple):
+    """The arrays one compiled step writes (fresh ones every step, allocated by the caller:
+    numba's boxing of returned arrays costs more than the step itself at small batches)."""
+
+    bodies: np.ndarray
+    """``(B, n + 1, 4)``: the new state of every body."""
+    controls: np.ndarray
+    """``(B, n + 1, 2)``: the effective ``(a, omega)`` of the step, per body."""
+    random_turn: np.ndarray
+    """``(B,)``: the random-turn process after the step."""
+    step: np.ndarray
+    """``(B,)`` int64: steps taken."""
+    hold_steps: np.ndarray
+    """``(B,)`` int64: consecutive steps at which the capture condition held."""
+    rel: np.ndarray
+    """``(6, B, n)``: ``r, beta, r_dot, tangential, beta_dot, alpha`` (``relative.Relative``)."""
+    err: np.ndarray
+    """``(2, B, n)``: distance and bearing errors."""
+    obs: np.ndarray
+    """``(B, n, OBS_DIM)`` float32: the version-0 observation."""
+    rewards: np.ndarray
+    """``(B, n)``."""
+    captured: np.ndarray
+    """``(B,)`` bool: the capture hold time is reached."""
+    terminated: np.ndarray
+    """``(B,)`` bool: the episode ended (``sim.episode_end``)."""
+    truncated: np.ndarray
+    """``(B,)`` bool: the episode ran out of time."""
+    formation_error: np.ndarray
+    """``(B,)``: the team's mean ``reward.formation_error``."""
+    success: np.ndarray
+    """``(B,)`` bool: the episode has been captured at some step."""
+    time: np.ndarray
+    """``(B,)``: simulated seconds (``sim.episode_time``)."""
+
+    @classmethod
+    def allocate(cls, batch: int, n: int) -> StepOutputs:
+        return cls(
+            np.empty((batch, n + 1, 4)),
+            np.empty((batch, n + 1, 2)),
+            np.empty(batch),
+            np.empty(batch, dtype=np.int64),
+            np.empty(batch, dtype=np.int64),
+            np.empty((6, batch, n)),
+            np.empty((2, batch, n)),
+            np.empty((batch, n, OBS_DIM), dtype=np.float32),
+            np.empty((batch, n)),
+            np.empty(batch, dtype=np.bool_),
+            np.empty(batch, dtype=np.bool_),
+            np.empty(batch, dtype=np.bool_),
+            np.empty(batch),
+            np.empty(batch, dtype=np.bool_),
+            np.empty(batch),
+        )
+
+
 @njit
 def step_kernel(
-    bodies, slots, prey_mode, random_turn, noise_key, steps, hold_steps, actions, p, low, high
+    bodies,
+    slots,
+    prey_mode,
+    random_turn,
+    noise_key,
+    steps,
+    hold_steps,
+    first_capture,
+    actions,
+    p,
+    low,
+    high,
+    outputs,
 ):
-    """One control period of every episode: returns new bodies, controls, random turn, steps and
-    hold steps; relative kinematics ``(6, B, n)`` and errors ``(2, B, n)``; observations,
-    rewards, captures and each pursuer's formation error (``reward.formation_error``).
-    ``p`` is :func:`kernel_params`; ``low``, ``high`` the version-0 observation bounds."""
+    """One control period of every episode, written into ``outputs``, the arrays of a
+    :class:`StepOutputs` as a plain tuple (numba reads a plain tuple faster);
+    ``first_capture (B,)``, the step of each episode's first capture (-1 before it), is updated
+    in place. ``p`` is :func:`kernel_params`; ``low``, ``high`` the version-0 observation
+    bounds."""
+    out = StepOutputs(*outputs)
     batch, bodies_n = bodies.shape[0], bodies.shape[1]
     n = bodies_n - 1
     substeps = int(p[P.substeps])
     h = p[P.dt] / substeps
-    new_bodies = bodies.copy()
-    controls = np.zeros((batch, bodies_n, 2))
-    new_turn = np.empty(batch)
-    new_steps = steps + 1
-    new_hold = np.empty_like(hold_steps)
-    rel = np.empty((6, batch, n))  # r, beta, r_dot, tangential, beta_dot, alpha
-    err = np.empty((2, batch, n))
-    obs = np.empty((batch, n, OBS_DIM), dtype=np.float32)
-    rewards = np.empty((batch, n))
-    shaping_error = np.empty((batch, n))
-    captured = np.empty(batch, dtype=np.bool_)
+    new_bodies, controls, new_turn, new_hold = (
+        out.bodies,
+        out.controls,
+        out.random_turn,
+        out.hold_steps,
+    )
+    rel, err, obs, rewards = out.rel, out.err, out.obs, out.rewards
+    captured = out.captured
+    new_bodies[:] = bodies
+    controls[:] = 0.0
     trig = np.empty((4, n))  # cos, sin of theta_i - beta_i; cos, sin of theta_i
     weights = p[REWARD_AT:OBSERVATION_AT]
     scales = p[OBSERVATION_AT:]
     for b in range(batch):
+        out.step[b] = steps[b] + 1
         mode = prey_mode[b]
         turn = random_turn_one(
             random_turn[b],
@@ -167,34 +240,30 @@ def step_kernel(
                 inside = False
         new_hold[b] = hold_steps[b] + 1 if inside else 0
         captured[b] = new_hold[b] >= p[P.capture_hold_steps]
+        if captured[b] and first_capture[b] < 0:
+            first_capture[b] = out.step[b]
+        out.success[b] = first_capture[b] >= 0
+        out.time[b] = episode_time_one(out.step[b], p[P.dt])
+        out.terminated[b], out.truncated[b] = episode_end_one(
+            captured[b], out.step[b], p[P.max_cycles], p[P.terminate_on_capture] > 0.5
+        )
 
         observe_one(obs[b], rel[:, b], trig, err[1, b], body[:n, V], n, scales, low, high)
 
         completed = new_hold[b] == p[P.capture_hold_steps]
         mean = 0.0
+        shaping_sum = 0.0
         for i in range(n):
             u0 = clip_one(actions[b, i, 0], -1.0, 1.0)
             u1 = clip_one(actions[b, i, 1], -1.0, 1.0)
             value, shaping = reward_one(err[0, b, i], err[1, b, i], u0, u1, completed, weights)
             rewards[b, i] = value
-            shaping_error[b, i] = shaping
+            shaping_sum += shaping
             mean += value
+        out.formation_error[b] = shaping_sum / n
         if p[P.team_reward] > 0.5:
             for i in range(n):
                 rewards[b, i] = mean / n
-    return (
-        new_bodies,
-        controls,
-        new_turn,
-        new_steps,
-        new_hold,
-        rel,
-        err,
-        obs,
-        rewards,
-        captured,
-        shaping_error,
-    )
 
 
 _built: dict[int, object] = {}

@@ -10,7 +10,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from hunting_env.batched import INFO_KEYS, BatchedHunting
+from hunting_env.batched import BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.render import EpisodeView
 from hunting_env.validation import actions_by_agent, check_render_mode
@@ -160,21 +160,21 @@ class HuntingParallelEnv(ParallelEnv):
         obs = self.sim.reset()[0]
         self.agents = self.possible_agents[:]
         self._view.record(self.sim, restart=True)
-        return self._per_agent(obs), self._infos(self.sim.infos())
+        return self._per_agent(obs), self._infos()
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         """Step every live pursuer with its action; all agents end together."""
         if self.sim.state is None:
             raise RuntimeError("step() called before reset(): call reset() first")
         batch = actions_by_agent(actions, self.agents, self.possible_agents)
-        out = self.sim.step(batch[None])
+        out = self.sim.step(batch[None], with_infos=False)
         terminated, truncated = bool(out.terminated[0]), bool(out.truncated[0])
         agents = self.agents
         observations = self._per_agent(out.obs[0])
         rewards = dict(zip(agents, out.rewards[0].tolist()))
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)
-        infos = self._infos(out.infos)
+        infos = self._infos()
         if terminated or truncated:
             self.agents = []
         self._view.record(self.sim)
@@ -204,13 +204,10 @@ class HuntingParallelEnv(ParallelEnv):
     def _per_agent(self, obs: np.ndarray) -> dict[str, np.ndarray]:
         # One copy for the team: the caller owns the arrays, and state() keeps reading the
         # core's own buffer whatever is done to them.
-        obs = obs.copy()
-        return {agent: obs[i] for i, agent in enumerate(self.possible_agents)}
+        return dict(zip(self.possible_agents, obs.copy()))
 
-    def _infos(self, info: dict[str, np.ndarray]) -> dict[str, dict[str, Any]]:
-        shared = {key: info[key][0].item() for key in INFO_KEYS if info[key].ndim == 1}
-        distances = info["distance_error"][0].tolist()
-        bearings = info["bearing_error"][0].tolist()
+    def _infos(self) -> dict[str, dict[str, Any]]:
+        distances, bearings, shared = self.sim.info_values(0)
         return {
             agent: {"distance_error": d, "bearing_error": b, **shared}
             for agent, d, b in zip(self.possible_agents, distances, bearings)

@@ -164,6 +164,37 @@ def is_newly_captured(state: HuntingState, cfg: HuntingConfig) -> np.ndarray:
     return state.hold_steps == cfg.capture_hold_steps
 
 
+def episode_end(
+    captured: np.ndarray, step: np.ndarray, cfg: HuntingConfig
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(terminated, truncated)``, each ``(B,)``: capture ends an episode when
+    ``terminate_on_capture``, and ``max_cycles`` steps truncate one that has not ended."""
+    out_of_time = step >= cfg.max_cycles
+    if cfg.terminate_on_capture:
+        return captured.copy(), out_of_time & ~captured
+    return np.zeros_like(captured), out_of_time
+
+
+@njit
+def episode_end_one(captured, step, max_cycles, terminate_on_capture):
+    """:func:`episode_end` for one episode."""
+    if terminate_on_capture:
+        return captured, step >= max_cycles and not captured
+    return False, step >= max_cycles
+
+
+def episode_time(step: np.ndarray, dt: float) -> np.ndarray:
+    """Simulated seconds ``step * dt``, rounded to 1e-9 s so that 254 steps of 0.1 s read
+    25.4, not 25.400000000000002 (``np.round(t, 9)``, written as the ``rint`` it is)."""
+    return np.rint(step * dt * 1e9) / 1e9
+
+
+@njit
+def episode_time_one(step, dt):
+    """:func:`episode_time` for one episode."""
+    return np.rint(step * dt * 1e9) / 1e9
+
+
 def transition(
     state: HuntingState, actions: np.ndarray, cfg: HuntingConfig
 ) -> tuple[HuntingState, Measurement]:
@@ -234,6 +265,8 @@ __all__ = [
     "Measurement",
     "capture_condition",
     "draws_per_episode",
+    "episode_end",
+    "episode_time",
     "initial_state",
     "is_captured",
     "is_newly_captured",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -61,6 +62,9 @@ def actions_by_agent(
     actions: Any, live_agents: Sequence[str], possible_agents: Sequence[str]
 ) -> np.ndarray:
     """A dict of actions, one per live agent, as float64 ``(len(possible_agents), 2)``."""
+    batch = _every_agent_acts_with_an_array(actions, live_agents, possible_agents)
+    if batch is not None:
+        return batch
     if not isinstance(actions, Mapping):
         raise ValueError(
             f"actions must be a dict from agent name to action, got {type(actions).__name__}"
@@ -76,20 +80,31 @@ def actions_by_agent(
     missing = [agent for agent in live_agents if agent not in actions]
     if missing:
         raise ValueError(f"no action for agent(s) {missing}; every live agent must act")
-    values = [actions[a] for a in possible_agents if a in actions]
-    if len(values) == len(possible_agents) and all(
-        type(v) is np.ndarray and v.dtype.kind in "fiu" and v.shape == ACTION_SHAPE for v in values
-    ):
-        # Fast path for what learners pass: numeric arrays of the right shape, one check for the
-        # team. A non-finite value falls through to the per-agent checks, which name the agent.
-        batch = np.array(values, dtype=np.float64)
-        if np.isfinite(batch).all():
-            return batch
     out = np.zeros((len(possible_agents), 2))
     for index, agent in enumerate(possible_agents):
         if agent in actions:
             out[index] = action_array(actions[agent], repr(agent))
     return out
+
+
+def _every_agent_acts_with_an_array(
+    actions: Any, live_agents: Sequence[str], possible_agents: Sequence[str]
+) -> np.ndarray | None:
+    """What learners pass, checked at once for the team: a dict with a numeric ``(2,)`` array
+    for every agent, all live, all finite. ``None`` for anything else, which the per-agent
+    checks then accept or refuse by name."""
+    count = len(possible_agents)
+    if type(actions) is not dict or len(actions) != count or len(live_agents) != count:
+        return None
+    values = [actions.get(agent) for agent in possible_agents]
+    if not all(
+        type(v) is np.ndarray and v.dtype.kind in "fiu" and v.shape == ACTION_SHAPE for v in values
+    ):
+        return None  # a missing agent (None) also lands here
+    batch = np.array(values, dtype=np.float64)
+    if not all(map(math.isfinite, batch.ravel().tolist())):
+        return None
+    return batch
 
 
 def batch_actions(actions: Any, shape: tuple[int, ...], who: str = "actions") -> np.ndarray:

@@ -76,3 +76,35 @@ def test_every_entry_point_takes_the_backend():
     assert HuntingVecEnv(num_episodes=2, backend="numba").sim.backend == "numba"
     with pytest.raises(ValueError, match="backend='gpu'"):
         hunting_env.parallel_env(backend="gpu")
+
+
+@pytest.mark.parametrize("terminate_on_capture", [True, False])
+def test_both_paths_end_episodes_and_report_them_alike(terminate_on_capture):
+    cfg = HuntingConfig(
+        n_pursuers=3,
+        max_cycles=25,
+        capture_tol_r=40.0,
+        capture_tol_beta=3.0,
+        capture_hold_time=0.5,
+        terminate_on_capture=terminate_on_capture,
+    )
+    runs = [
+        BatchedHunting(cfg, num_envs=16, seed=4, backend=backend, autoreset=True)
+        for backend in ("numba", "numpy")
+    ]
+    for sim in runs:
+        sim.reset()
+    rng = np.random.default_rng(5)
+    ended = captured = 0
+    for _ in range(80):
+        actions = rng.uniform(-1, 1, (16, 3, 2))
+        a, b = (sim.step(actions) for sim in runs)
+        assert np.array_equal(a.terminated, b.terminated)
+        assert np.array_equal(a.truncated, b.truncated)
+        for infos, other in ((a.infos, b.infos), (a.final_infos, b.final_infos)):
+            assert (infos is None) == (other is None)
+            for key in infos or ():
+                assert np.allclose(infos[key], other[key], rtol=1e-9, atol=1e-9), key
+        ended += int((a.terminated | a.truncated).sum())
+        captured += int(a.infos["captured"].sum() + a.terminated.sum())
+    assert ended > 16 and captured > 0  # both ways of ending and capture were exercised

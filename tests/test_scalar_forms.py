@@ -179,3 +179,26 @@ def test_start_uniforms_are_the_keys_and_the_names_own():
     for other in others:
         assert abs(np.corrcoef(jitter[:, 0], other)[0, 1]) < 0.03
     assert abs(jitter.mean() - 0.5) < 0.01
+
+
+@pytest.mark.parametrize("dt", [0.1, 0.01, 0.05, 1 / 3, 0.2])
+def test_episode_time_is_rounded_as_np_round_and_alike(dt):
+    steps = np.arange(0, 20_000)
+    time = sim.episode_time(steps, dt)
+    assert np.array_equal(time, np.round(steps * dt, 9))
+    assert np.array_equal(time[::97], [sim.episode_time_one(int(k), dt) for k in steps[::97]])
+
+
+@pytest.mark.parametrize("terminate_on_capture", [True, False])
+def test_episode_end_alike(terminate_on_capture):
+    cfg = HuntingConfig(max_cycles=50, terminate_on_capture=terminate_on_capture)
+    captured = RNG.uniform(size=400) < 0.3
+    step = RNG.integers(0, 100, 400)
+    terminated, truncated = sim.episode_end(captured, step, cfg)
+    one = [
+        sim.episode_end_one(c, s, float(cfg.max_cycles), terminate_on_capture)
+        for c, s in zip(captured, step)
+    ]
+    assert np.array_equal(terminated, [t for t, _ in one])
+    assert np.array_equal(truncated, [t for _, t in one])
+    assert not (terminated & truncated).any() and (truncated == ((step >= 50) & ~terminated)).all()
