@@ -105,9 +105,6 @@ _REGISTRY: list[PreyBehaviour] = [
 BUILT_IN = tuple(_REGISTRY)
 """The behaviours the package ships, in the order of their integer codes."""
 
-STRAIGHT, REACTIVE, REACTIVE_NOISY, RANDOM = range(len(BUILT_IN))
-"""Integer codes of the built-in behaviours, as stored per episode in the simulator state."""
-
 RESERVED_NAMES = frozenset({"mixed"})
 """Names that select something other than one behaviour (``mixed`` draws one per episode)."""
 

@@ -85,9 +85,10 @@ def train_row(row: str, seeds: list[int], timesteps: int, out: Path, jobs: int) 
 def row_scores(runs: list[str], budget: int) -> dict[str, Any]:
     """Validation results of a row's runs at the last evaluation within ``budget``.
 
-    Only the overall rate is read: SB3's evaluation logs episodes in the order they end, not
-    grouped by validation scenario, so ``evaluations.npz`` cannot be split by scenario (the
-    test suite, ``hunting_env.training.evaluate``, gives the per-scenario figures)."""
+    Only the overall rate is read: the runs of the earlier rows predate the per-scenario log
+    (``scenario_successes``), and SB3's own log keeps episodes in the order they end, so it
+    cannot be split by scenario (the test suite, ``hunting_env.training.evaluate``, gives the
+    per-scenario figures)."""
     per_run, best = [], []
     for run in runs:
         data = np.load(Path(run) / "eval" / "evaluations.npz")

@@ -14,7 +14,8 @@ listed config values at once (team sizes, prey behaviours, prey speeds), and its
 ``<out>/<scenario>/<algo>_s<seed>/``: ``model.zip``,
 ``vecnormalize.pkl`` (observation and reward statistics), ``run.json`` (everything needed to
 rebuild and reload the run: task, hyperparameters, seed, versions, time and steps), periodic
-``checkpoints/``, ``eval/evaluations.npz`` with success rates and wall-clock, ``best/`` and
+``checkpoints/``, ``eval/evaluations.npz`` with success rates (overall and per validation
+scenario) and wall-clock, ``best/`` and
 TensorBoard logs in ``tb/``. The same seed gives the same run. Periodic evaluation plays the
 validation seeds (from 2,000,000), disjoint from the training seeds (below 1,000,000) and from
 the evaluation suite's (from 1,000,000), so that choosing a run never looks at test episodes.
@@ -200,9 +201,14 @@ def train(args: Args) -> Path:
     previous = (
         json.loads(record_path.read_text()) if resumed is not None and record_path.is_file() else {}
     )
+    scenario_names = run["validation"] or [args.scenario]
     callbacks = [
         TimedEvalCallback(
             eval_env,
+            # each slot's scenario, so that the log keeps a success rate per scenario
+            slot_scenarios=[
+                scenario_names[validation.index(c)] for c in eval_env.get_attr("config")
+            ],
             clock_offset=float(previous.get("train_seconds", 0.0)),
             n_eval_episodes=eval_env.num_envs,
             eval_freq=max(eval_freq // per_call, rollout_calls),
