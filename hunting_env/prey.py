@@ -226,14 +226,14 @@ def compile_prey_laws(behaviours: tuple[PreyBehaviour, ...]) -> tuple[Callable, 
     own_turn_rate = _dispatch(tuple(behaviour.turn_rate_one for behaviour in behaviours))
     turning = tuple(behaviour.random_turns for behaviour in behaviours)
 
-    @njit
+    @uncached
     def random_turn_one(turn, mode, key, step, switch_probability, turn_rate):
         if turning[mode]:
             if counter_uniform_one(key, step, 0) < switch_probability:
                 return turn_rate * (2.0 * counter_uniform_one(key, step, 1) - 1.0)
         return turn
 
-    @njit
+    @uncached
     def prey_turn_rate_one(bodies, n, mode, random_turn, k_omega, omega_max):
         omega = own_turn_rate(mode, bodies, n, k_omega)
         if turning[mode]:
@@ -243,20 +243,26 @@ def compile_prey_laws(behaviours: tuple[PreyBehaviour, ...]) -> tuple[Callable, 
     return prey_turn_rate_one, random_turn_one
 
 
+def uncached(function: Callable) -> Callable:
+    """:func:`~hunting_env.compiled.njit` without the disk cache, for the functions built here
+    at run time."""
+    return njit(function, cache=False)
+
+
 def _dispatch(laws: tuple[Callable, ...], first: int = 0) -> Callable:
     """``law(mode, bodies, n, k_omega)`` that calls ``laws[mode - first]``: a chain of
     comparisons, since compiled code cannot index a tuple of different functions."""
     law = laws[0]
     if len(laws) == 1:
 
-        @njit
+        @uncached
         def last(mode, bodies, n, k_omega):
             return law(bodies, n, k_omega)
 
         return last
     rest = _dispatch(laws[1:], first + 1)
 
-    @njit
+    @uncached
     def dispatch(mode, bodies, n, k_omega):
         if mode == first:
             return law(bodies, n, k_omega)

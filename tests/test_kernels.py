@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig, kernels
 from hunting_env.batched import BACKENDS
 
@@ -108,3 +109,19 @@ def test_both_paths_end_episodes_and_report_them_alike(terminate_on_capture):
         ended += int((a.terminated | a.truncated).sum())
         captured += int(a.infos["captured"].sum() + a.terminated.sum())
     assert ended > 16 and captured > 0  # both ways of ending and capture were exercised
+
+
+def test_the_cache_follows_every_module_of_the_package(tmp_path, monkeypatch):
+    from hunting_env import compiled
+
+    # the compiled step and the scalar forms it calls are cached in the package's folder ...
+    for function in (kernels.step_kernel, hunting_env.reward.reward_one):
+        assert function._cache._cache_path.startswith(str(compiled.cache_dir()))
+    # ... whose name changes with any module's source, not only with the kernel's own file
+    for source in compiled.PACKAGE_DIR.glob("*.py"):
+        (tmp_path / source.name).write_bytes(source.read_bytes())
+    monkeypatch.setattr(compiled, "PACKAGE_DIR", tmp_path)
+    before = compiled.package_fingerprint()
+    reward_py = tmp_path / "reward.py"
+    reward_py.write_text(reward_py.read_text() + "\n# a new reward term\n")
+    assert compiled.package_fingerprint() != before
