@@ -152,7 +152,8 @@ def test_rewards_alike(completed):
     flags = np.full(64, completed)
     batch = reward.reward(meas, actions, flags, cfg)
     shaping = reward.formation_error(meas, cfg)
-    weights = (cfg.r0, cfg.capture_tol_r, cfg.capture_tol_beta, 1.0, 1.0, 0.3, 50.0)
+    weights = reward.reward_params(cfg)
+    assert weights[reward.W.capture_bonus] == 50.0 and weights[reward.W.r0] == cfg.r0
     for b in range(64):
         for i in range(3):
             u0, u1 = np.clip(actions[b, i], -1.0, 1.0)
