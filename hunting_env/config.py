@@ -11,37 +11,13 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from hunting_env.prey import prey_behaviour_names
+from hunting_env.prey import PREY_MODES
 from hunting_env.scenarios import PAPER_SETUP, PAPER_UNBOUNDED, SCENARIOS
-
-
-class _PreyModes(Sequence):
-    """The values ``prey_mode`` allows, read from the prey registry each time."""
-
-    def _names(self) -> tuple[str, ...]:
-        return (*prey_behaviour_names(), "mixed")
-
-    def __getitem__(self, index):
-        return self._names()[index]
-
-    def __len__(self) -> int:
-        return len(self._names())
-
-    def __repr__(self) -> str:
-        return repr(self._names())
-
-
-PREY_MODES: Sequence[str] = _PreyModes()
-"""Prey behaviours: those registered in ``hunting_env.prey`` (built in: ``straight``,
-``reactive`` as in eq. 26, ``reactive_noisy`` with random turn disturbances, ``random`` turns;
-more with ``prey.register_prey_behaviour``) and ``mixed`` (one of them drawn uniformly per
-episode). A live view: it lists what is registered when it is read."""
 
 # Limits beyond which the simulation overflows or cannot count its steps: the shortest control
 # period (s), the largest speed (m/s), rate bound or gain, distance (m or multiples of r0) and

@@ -15,7 +15,7 @@ The model: docs/model.md, "The prey".
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -169,6 +169,29 @@ def _changed() -> None:
 def registry_version() -> int:
     """A number that changes whenever the registry does (what compiled steps are keyed on)."""
     return _version[0]
+
+
+class _PreyModes(Sequence):
+    """The values ``prey_mode`` allows, read from the prey registry each time."""
+
+    def _names(self) -> tuple[str, ...]:
+        return (*prey_behaviour_names(), *sorted(RESERVED_NAMES))
+
+    def __getitem__(self, index):
+        return self._names()[index]
+
+    def __len__(self) -> int:
+        return len(self._names())
+
+    def __repr__(self) -> str:
+        return repr(self._names())
+
+
+PREY_MODES: Sequence[str] = _PreyModes()
+"""Prey behaviours: those registered here (built in: ``straight``,
+``reactive`` as in eq. 26, ``reactive_noisy`` with random turn disturbances, ``random`` turns;
+more with ``prey.register_prey_behaviour``) and ``mixed`` (one of them drawn uniformly per
+episode). A live view: it lists what is registered when it is read."""
 
 
 def random_turn_codes(behaviours: tuple[PreyBehaviour, ...] | None = None) -> tuple[int, ...]:
