@@ -341,8 +341,7 @@ class BatchedHunting:
         error of each pursuer, and the episode's own values (the other keys)."""
         distances, bearings = self._err[:, index].tolist()
         shared = {
-            key: values[index : index + 1].tolist()[0]
-            for key, values in zip(EPISODE_INFO_KEYS, self._episode_infos)
+            key: values.item(index) for key, values in zip(EPISODE_INFO_KEYS, self._episode_infos)
         }
         return distances, bearings, shared
 

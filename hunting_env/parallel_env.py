@@ -168,7 +168,7 @@ class HuntingParallelEnv(ParallelEnv):
             raise RuntimeError("step() called before reset(): call reset() first")
         batch = actions_by_agent(actions, self.agents, self.possible_agents)
         out = self.sim.step(batch[None], with_infos=False)
-        terminated, truncated = bool(out.terminated[0]), bool(out.truncated[0])
+        terminated, truncated = out.terminated.item(0), out.truncated.item(0)
         agents = self.agents
         observations = self._per_agent(out.obs[0])
         rewards = dict(zip(agents, out.rewards[0].tolist()))

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import hunting_env
-from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env import INFO_KEYS, BatchedHunting, HuntingConfig
 
 
 @pytest.mark.parametrize("backend", ["numpy", "numba"])
@@ -103,3 +103,30 @@ def test_capture_terminates_after_the_hold_time():
     assert steps == cfg.capture_hold_steps
     assert all(terms.values()) and infos["pursuer_0"]["captured"] is True
     assert rewards["pursuer_0"] > cfg.capture_bonus
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_parallel_env_infos_are_the_cores_infos_as_python_values(backend):
+    env = hunting_env.parallel_env(
+        n_pursuers=4, backend=backend, capture_tol_r=40.0, capture_hold_time=0.3, max_cycles=40
+    )
+    _, infos = env.reset(seed=1)
+    rng = np.random.default_rng(0)
+    taken = 0
+    for _ in range(41):
+        core = env.sim.infos()
+        for i, agent in enumerate(env.possible_agents):
+            expected = {
+                key: (values[0, i] if values.ndim == 2 else values[0]).item()
+                for key, values in core.items()
+            }
+            assert list(infos[agent]) == list(INFO_KEYS)
+            assert infos[agent] == expected
+            assert all(type(infos[agent][k]) is type(expected[k]) for k in INFO_KEYS)
+        if not env.agents:
+            break
+        actions = {a: rng.uniform(-1, 1, 2).astype(np.float32) for a in env.agents}
+        _, _, _, _, infos = env.step(actions)
+        taken += 1
+    # the episode ran and ended (by capture or at max_cycles), its last infos compared too
+    assert taken > 0 and not env.agents and infos["pursuer_0"]["time"] > 0
