@@ -44,5 +44,10 @@ def test_every_citation_names_an_existing_document_and_section(source, doc, sect
 
 
 def test_nothing_cites_a_document_outside_the_repository():
+    # Paths that leave the repository, and top-level documents (README.md, CHANGELOG.md, ...)
+    # that the repository does not have.
+    pattern = re.compile(r"\.\./[\w./-]+|\b[A-Z][A-Z_]*\.md\b")
     for path in SOURCES:
-        assert "SPEC.md" not in path.read_text(), path
+        for cited in pattern.findall(path.read_text()):
+            assert not cited.startswith("../"), (path, cited)
+            assert (ROOT / cited).is_file() or (path.parent / cited).is_file(), (path, cited)
