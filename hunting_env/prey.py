@@ -183,6 +183,13 @@ class _PreyModes(Sequence):
     def __len__(self) -> int:
         return len(self._names())
 
+    # Sequence's own would rebuild the names once per item
+    def __iter__(self):
+        return iter(self._names())
+
+    def __contains__(self, name) -> bool:
+        return name in self._names()
+
     def __repr__(self) -> str:
         return repr(self._names())
 
