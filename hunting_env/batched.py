@@ -13,16 +13,19 @@ batch of any size.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
 from hunting_env import kernels
+from hunting_env.batch_step import EPISODE_INFO_KEYS, INFO_KEYS, BatchStep
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA, V
 from hunting_env.observation import OBS_DIM, extend, observation_bounds, observe
+from hunting_env.prey import AGENT
+from hunting_env.prey_observation import observe_prey, prey_observation_bounds
 from hunting_env.relative import Relative
-from hunting_env.reward import formation_error, reward
+from hunting_env.reward import formation_error, prey_reward, reward
 from hunting_env.sim import (
     HuntingState,
     Measurement,
@@ -35,37 +38,11 @@ from hunting_env.sim import (
     measure,
     transition,
 )
-from hunting_env.validation import check_seed
+from hunting_env.validation import prey_action_batch, slot_seeds
 
 BACKENDS = ("auto", "numpy", "numba")
 """``numpy``: the reference path; ``numba``: the compiled kernel (``kernels.py``, the ``fast``
 extra); ``auto``: numba when it is installed."""
-
-INFO_KEYS = ("distance_error", "bearing_error", "formation_error", "captured", "is_success", "time")
-"""Keys of the per-step information, the same at reset and at every step."""
-EPISODE_INFO_KEYS = ("formation_error", "captured", "is_success", "time")
-"""The keys of :data:`INFO_KEYS` that hold one value per episode (the others, one per pursuer)."""
-
-
-class BatchStep(NamedTuple):
-    """What one batched step returns; every array has the batch axis first."""
-
-    obs: np.ndarray
-    """``(B, n, obs_dim(cfg))`` float32; for auto-reset slots, the new episode's first
-    observation."""
-    rewards: np.ndarray
-    """``(B, n)`` float64."""
-    terminated: np.ndarray
-    """``(B,)`` bool: the prey was captured (never, with ``terminate_on_capture=False``)."""
-    truncated: np.ndarray
-    """``(B,)`` bool: ``max_cycles`` steps passed (without capture, where capture ends it)."""
-    infos: dict[str, np.ndarray]
-    """:data:`INFO_KEYS` to ``(B, n)`` or ``(B,)`` arrays (of the new episode where auto-reset)."""
-    final_obs: np.ndarray | None
-    """With auto-reset, ``(B, n, obs_dim(cfg))`` last observations of the episodes that ended."""
-    final_infos: dict[str, np.ndarray] | None
-    """With auto-reset, the infos of the episodes that ended, at their last step."""
-
 
 MAX_NUM_ENVS = 2**18
 """The largest batch: every episode owns a random generator (about 50 µs to make), so a larger
@@ -115,6 +92,10 @@ class BatchedHunting:
         self.num_envs = int(num_envs)
         self.autoreset = autoreset
         self.obs_low, self.obs_high = observation_bounds(cfg)
+        self.prey_is_agent = cfg.prey_mode == AGENT
+        """Whether the prey is an agent: :meth:`step` then needs ``prey_actions``."""
+        self._prey_obs: np.ndarray | None = None
+        self._no_prey_actions = np.zeros(num_envs if isinstance(num_envs, int) else 1)
         # the compiled step writes the version-0 fields; observation.extend adds the rest
         self._obs_low_v0 = np.ascontiguousarray(self.obs_low[:OBS_DIM])
         self._obs_high_v0 = np.ascontiguousarray(self.obs_high[:OBS_DIM])
@@ -135,18 +116,7 @@ class BatchedHunting:
     def seed(self, seed: int | Sequence[int | None] | None = None) -> None:
         """Seed every slot: an int ``s`` gives slot ``k`` the seed ``s + k``; a sequence gives one
         seed (or ``None`` for fresh entropy) per slot; ``None`` seeds all from fresh entropy."""
-        if seed is None or isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
-            first = check_seed(seed)
-            seeds: list[int | None] = [
-                None if first is None else first + k for k in range(self.num_envs)
-            ]
-        elif isinstance(seed, Sequence) and not isinstance(seed, str):
-            seeds = [check_seed(value) for value in seed]
-            if len(seeds) != self.num_envs:
-                raise ValueError(f"got {len(seeds)} seeds for {self.num_envs} episodes")
-        else:
-            check_seed(seed)  # raises, naming the value
-            seeds = []
+        seeds = slot_seeds(seed, self.num_envs)
         self._generators = [np.random.default_rng(value) for value in seeds]
 
     def reconfigure(self, cfg: HuntingConfig) -> None:
@@ -155,9 +125,11 @@ class BatchedHunting:
             cfg.n_pursuers != self.cfg.n_pursuers
             or cfg.obs_distance_clip != self.cfg.obs_distance_clip
             or cfg.obs_version != self.cfg.obs_version
+            or (cfg.prey_mode == AGENT) != self.prey_is_agent
         ):
             raise ValueError(
-                "reconfigure() cannot change n_pursuers, obs_distance_clip or obs_version"
+                "reconfigure() cannot change n_pursuers, obs_distance_clip, obs_version or "
+                "whether the prey is an agent (prey_mode='agent')"
             )
         self.cfg = cfg
         self._params = kernels.kernel_params(cfg)
@@ -203,6 +175,7 @@ class BatchedHunting:
             self._meas, self.state.pursuers[..., V], self.cfg, (self.obs_low, self.obs_high)
         )
         self._obs = self._extend(obs)
+        self._observe_prey()
         return self._obs
 
     def _episode_infos_of(self, meas: Measurement, captured: np.ndarray) -> tuple:
@@ -230,6 +203,12 @@ class BatchedHunting:
             self.cfg,
         )
 
+    def _observe_prey(self) -> None:
+        if self.prey_is_agent:
+            controls = self.state.controls[:, -1, 1]
+            rel = self.measurement.rel
+            self._prey_obs = observe_prey(self.state.bodies, controls, rel, self.cfg)
+
     def _draw_initial_state(self, indices: np.ndarray) -> HuntingState:
         count = draws_per_episode(self.cfg)
         uniforms = np.empty((len(indices), count))
@@ -241,8 +220,17 @@ class BatchedHunting:
         return initial_state(self.cfg, uniforms, keys)
 
     # --- stepping ------------------------------------------------------------------------------
-    def step(self, actions: np.ndarray, with_infos: bool = True) -> BatchStep:
+    def step(
+        self,
+        actions: np.ndarray,
+        with_infos: bool = True,
+        prey_actions: np.ndarray | None = None,
+    ) -> BatchStep:
         """Advance every slot by one step with normalised actions ``(B, n, 2)``.
+
+        ``prey_actions`` are the prey's normalised turn rates, ``B`` finite numbers (``(B,)``
+        or ``(B, 1)``), needed when the prey is an agent (``prey_mode="agent"``) and refused
+        otherwise; each is clipped to ``[-1, 1]`` and scaled by ``prey_omega_max``.
 
         ``with_infos=False`` leaves ``BatchStep.infos`` ``None`` (without auto-reset), for a
         caller that reads :meth:`info_values` instead.
@@ -262,10 +250,11 @@ class BatchedHunting:
         expected = (self.num_envs, cfg.n_pursuers, 2)
         if actions.shape != expected:
             raise ValueError(f"actions have shape {actions.shape}; allowed: {expected}")
+        prey_actions = prey_action_batch(prey_actions, self.num_envs, self.cfg.prey_mode)
         if self.backend == "numba":
-            obs, rewards, terminated, truncated = self._step_compiled(actions)
+            obs, rewards, terminated, truncated = self._step_compiled(actions, prey_actions)
         else:
-            self.state, meas = transition(self.state, actions, cfg)
+            self.state, meas = transition(self.state, actions, cfg, prey_actions)
             self._set_measurement(meas)
             captured = is_captured(self.state, cfg)
             rewards = reward(meas, actions, is_newly_captured(self.state, cfg), cfg)
@@ -275,17 +264,27 @@ class BatchedHunting:
             self._episode_infos = self._episode_infos_of(meas, captured)
             terminated, truncated = episode_end(captured, self.state.step, cfg)
         obs = self._obs = self._extend(obs)
+        self._observe_prey()
+        prey_obs = self._prey_obs
         infos = self.infos() if with_infos or self.autoreset else None
-        final_obs = final_infos = None
+        final_obs = final_infos = final_prey_obs = None
         if self.autoreset:
             done = np.flatnonzero(terminated | truncated)
             if done.size:
                 final_obs, final_infos = obs.copy(), infos
+                final_prey_obs = None if prey_obs is None else prey_obs.copy()
                 obs = self.reset(done)
+                prey_obs = self._prey_obs
                 infos = self.infos()
-        return BatchStep(obs, rewards, terminated, truncated, infos, final_obs, final_infos)
+        prey_rewards = prey_reward(rewards) if self.prey_is_agent else None
+        return BatchStep(
+            obs, rewards, terminated, truncated, infos, final_obs, final_infos,
+            prey_obs, prey_rewards, final_prey_obs,
+        )  # fmt: skip
 
-    def _step_compiled(self, actions: np.ndarray) -> tuple[np.ndarray, ...]:
+    def _step_compiled(
+        self, actions: np.ndarray, prey_actions: np.ndarray | None
+    ) -> tuple[np.ndarray, ...]:
         s = self.state
         out = kernels.StepOutputs.allocate(self.num_envs, self.cfg.n_pursuers)
         kernels.step_kernel_for_registry()(
@@ -298,6 +297,7 @@ class BatchedHunting:
             s.hold_steps,
             self._first_capture,
             np.ascontiguousarray(actions, dtype=np.float64),
+            self._no_prey_actions if prey_actions is None else prey_actions,
             self._params,
             self._obs_low_v0,
             self._obs_high_v0,
@@ -348,6 +348,21 @@ class BatchedHunting:
     def observations(self) -> np.ndarray:
         """The current observations ``(B, n, OBS_DIM)``."""
         return self._obs
+
+    def prey_observations(self) -> np.ndarray:
+        """The prey's current observations ``(B, prey_obs_dim(n))`` (``prey_mode="agent"``)."""
+        if not self.prey_is_agent:
+            raise RuntimeError(
+                f"the prey is scripted (prey_mode={self.cfg.prey_mode!r}); it observes only "
+                "with prey_mode='agent'"
+            )
+        if self._prey_obs is None:
+            raise RuntimeError("no prey observation before reset()")
+        return self._prey_obs
+
+    def prey_observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of :meth:`prey_observations`, ``(prey_obs_dim(n),)`` each."""
+        return prey_observation_bounds(self.cfg)
 
     def global_state(self) -> np.ndarray:
         """``(B, n * OBS_DIM + 1)`` float32 for centralised critics: every pursuer's observation

@@ -23,7 +23,7 @@ from hunting_env.batched import INFO_KEYS, BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.observation import OBS_DIM
 from hunting_env.render import EpisodeView
-from hunting_env.validation import batch_actions, check_render_mode
+from hunting_env.validation import batch_actions, check_render_mode, refuse_agent_prey
 
 TeammatePolicy = Callable[[np.ndarray], np.ndarray]
 """Maps observations ``(k, OBS_DIM)`` float32 to normalised actions ``(k, 2)``."""
@@ -42,6 +42,7 @@ class _HuntingGymBase(gym.Env):
     ) -> None:
         check_render_mode(render_mode, self.metadata["render_modes"])
         self.config = make_config(config, scenario, overrides)
+        refuse_agent_prey(self.config.prey_mode, type(self).__name__)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
         self.sim = BatchedHunting(self.config, num_envs=1, backend=backend)

@@ -147,6 +147,7 @@ def step_kernel(
     hold_steps,
     first_capture,
     actions,
+    prey_actions,
     p,
     low,
     high,
@@ -155,8 +156,9 @@ def step_kernel(
     """One control period of every episode, written into ``outputs``, the arrays of a
     :class:`StepOutputs` as a plain tuple (numba reads a plain tuple faster);
     ``first_capture (B,)``, the step of each episode's first capture (-1 before it), is updated
-    in place. ``p`` is :func:`kernel_params`; ``low``, ``high`` the version-0 observation
-    bounds."""
+    in place. ``prey_actions (B,)`` are the normalised turn rates of agent preys (read only
+    where ``prey_mode`` is ``prey.AGENT_CODE``). ``p`` is :func:`kernel_params`; ``low``,
+    ``high`` the version-0 observation bounds."""
     out = StepOutputs(*outputs)
     batch, bodies_n = bodies.shape[0], bodies.shape[1]
     n = bodies_n - 1
@@ -187,12 +189,13 @@ def step_kernel(
             p[P.prey_turn_rate],
         )
         new_turn[b] = turn
+        agent_turn = clip_one(prey_actions[b], -1.0, 1.0) * p[P.prey_omega_max]
         body = new_bodies[b]
         cos_p, sin_p = 0.0, 0.0
         for _ in range(substeps):
             # the prey steers at the start of each substep, from the positions there
             omega_p = prey_turn_rate_one(
-                body, n, mode, turn, p[P.prey_k_omega], p[P.prey_omega_max]
+                body, n, mode, turn, agent_turn, p[P.prey_k_omega], p[P.prey_omega_max]
             )
             for i in range(bodies_n):
                 if i < n:

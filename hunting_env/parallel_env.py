@@ -12,8 +12,12 @@ from pettingzoo import ParallelEnv
 
 from hunting_env.batched import BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
+from hunting_env.prey import AGENT
 from hunting_env.render import EpisodeView
 from hunting_env.validation import actions_by_agent, check_render_mode
+
+PREY_AGENT = "prey_0"
+"""The prey's agent name, when it is an agent (``prey_mode="agent"``)."""
 
 RESET_OPTIONS: tuple[str, ...] = ()
 """Reset options the environment understands (none yet); others are ignored with a warning."""
@@ -24,10 +28,12 @@ class HuntingParallelEnv(ParallelEnv):
 
     ====================  ==========================================================
     Import                ``from hunting_env import hunting_v1; env = hunting_v1.parallel_env()``
-    Agents                ``pursuer_0 ... pursuer_{n-1}`` (``n = 3`` by default)
-    Action shape          ``(2,)`` per pursuer
-    Action values         ``Box(-1, 1, (2,), float32)``
-    Observation shape     ``(d,)`` per pursuer: ``d = 12`` (v0), ``19`` (v1)
+    Agents                ``pursuer_0 ... pursuer_{n-1}`` (``n = 3`` by default), then
+                          ``prey_0`` with ``prey_mode="agent"``
+    Action shape          ``(2,)`` per pursuer; ``(1,)`` for ``prey_0``
+    Action values         ``Box(-1, 1, (2,), float32)``; ``Box(-1, 1, (1,), float32)``
+    Observation shape     ``(d,)`` per pursuer: ``d = 12`` (v0), ``19`` (v1);
+                          ``(2 + 7 n,)`` for ``prey_0``
     Observation values    ``Box``, bounded; layout in ``hunting_env.observation``
     State shape           ``(d n + 1,)``
     ====================  ==========================================================
@@ -47,6 +53,12 @@ class HuntingParallelEnv(ParallelEnv):
     outside ``[-1, 1]`` are clipped; NaN or infinite values, wrong shapes, non-numeric dtypes,
     missing or unknown agents raise ``ValueError``. Speed is kept in ``[v_min, v_max]``.
 
+    With ``prey_mode="agent"`` the prey is the agent ``prey_0``, with the action
+    ``Box(-1, 1, (1,), float32)``: its turn rate over ``prey_omega_max``, at the scenario's
+    constant prey speed. The paper's prey (eq. 26) steers and never changes speed, so the
+    learned prey plays the same game as the scripted ones and the two can be compared; a prey
+    that could also speed up would outrun the pursuers rather than outmanoeuvre them.
+
     ## Observation Space
 
     Per pursuer, float32 values, egocentric and normalised (see ``hunting_env.observation``
@@ -58,12 +70,17 @@ class HuntingParallelEnv(ParallelEnv):
     steering prey), fine-scale errors and the pursuer's velocity across and along the line of
     sight.
 
+    ``prey_0`` sees its own last turn rate, ``1/n``, and every pursuer, nearest first, in its
+    own frame: distance ``r / (r + r0)``, bearing (sine, cosine), range rate, heading (sine,
+    cosine) and speed relative to its own (``hunting_env.prey_observation`` has the table).
+
     ## Rewards
 
     Per pursuer: ``-(min(|e_r|/r0, 10) + |e_beta|/pi)`` shaping, plus a Gaussian precision bonus
     around zero error, minus ``0.01 |action|^2``, plus ``capture_bonus`` (100) for every pursuer
     at capture. Weights are config fields; ``reward_sharing='team'`` pays each the team mean.
-    See ``hunting_env.reward``.
+    See ``hunting_env.reward``. ``prey_0`` receives the negative of the pursuers' team mean,
+    capture bonus included: a zero-sum game with the team.
 
     ## Starting State
 
@@ -119,12 +136,19 @@ class HuntingParallelEnv(ParallelEnv):
             "name": f"hunting_v{self.config.obs_version}",
             "render_fps": max(1, round(1.0 / self.config.dt)),
         }
-        self.possible_agents = [f"pursuer_{i}" for i in range(self.config.n_pursuers)]
+        self.pursuers = [f"pursuer_{i}" for i in range(self.config.n_pursuers)]
+        self.prey_agent = PREY_AGENT if self.config.prey_mode == AGENT else None
+        """``prey_0`` when the prey is an agent, else ``None``."""
+        self.possible_agents = self.pursuers + ([PREY_AGENT] if self.prey_agent else [])
         self.agents: list[str] = []
         self.sim = BatchedHunting(self.config, num_envs=1, backend=backend)
         low, high = self.sim.obs_low, self.sim.obs_high
         self._observation_space = spaces.Box(low, high, dtype=np.float32)
         self._action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+        if self.prey_agent:
+            prey_low, prey_high = self.sim.prey_observation_bounds()
+            self._prey_observation_space = spaces.Box(prey_low, prey_high, dtype=np.float32)
+            self._prey_action_space = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
         state_low, state_high = self.sim.global_state_bounds()
         self.state_space = spaces.Box(state_low, state_high, dtype=np.float32)
         self._view = EpisodeView(self.config, render_mode, render_size)
@@ -132,11 +156,15 @@ class HuntingParallelEnv(ParallelEnv):
     @functools.cache
     def observation_space(self, agent: str) -> spaces.Box:
         self._check_agent(agent)
+        if agent == self.prey_agent:
+            return self._prey_observation_space
         return self._observation_space
 
     @functools.cache
     def action_space(self, agent: str) -> spaces.Box:
         self._check_agent(agent)
+        if agent == self.prey_agent:
+            return self._prey_action_space
         return self._action_space
 
     def _check_agent(self, agent: str) -> None:
@@ -166,12 +194,16 @@ class HuntingParallelEnv(ParallelEnv):
         """Step every live pursuer with its action; all agents end together."""
         if self.sim.state is None:
             raise RuntimeError("step() called before reset(): call reset() first")
-        batch = actions_by_agent(actions, self.agents, self.possible_agents)
-        out = self.sim.step(batch[None], with_infos=False)
+        batch, prey_action = actions_by_agent(
+            actions, self.agents, self.possible_agents, self.prey_agent
+        )
+        out = self.sim.step(batch[None], with_infos=False, prey_actions=prey_action)
         terminated, truncated = out.terminated.item(0), out.truncated.item(0)
         agents = self.agents
         observations = self._per_agent(out.obs[0])
-        rewards = dict(zip(agents, out.rewards[0].tolist()))
+        rewards = dict(zip(self.pursuers, out.rewards[0].tolist()))
+        if self.prey_agent:
+            rewards[self.prey_agent] = out.prey_rewards.item(0)
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)
         infos = self._infos()
@@ -204,11 +236,17 @@ class HuntingParallelEnv(ParallelEnv):
     def _per_agent(self, obs: np.ndarray) -> dict[str, np.ndarray]:
         # One copy for the team: the caller owns the arrays, and state() keeps reading the
         # core's own buffer whatever is done to them.
-        return dict(zip(self.possible_agents, obs.copy()))
+        observations = dict(zip(self.pursuers, obs.copy()))
+        if self.prey_agent:
+            observations[self.prey_agent] = self.sim.prey_observations()[0].copy()
+        return observations
 
     def _infos(self) -> dict[str, dict[str, Any]]:
         distances, bearings, shared = self.sim.info_values(0)
-        return {
+        infos = {
             agent: {"distance_error": d, "bearing_error": b, **shared}
-            for agent, d, b in zip(self.possible_agents, distances, bearings)
+            for agent, d, b in zip(self.pursuers, distances, bearings)
         }
+        if self.prey_agent:
+            infos[self.prey_agent] = dict(shared)  # the episode's own values
+        return infos

@@ -105,8 +105,15 @@ _REGISTRY: list[PreyBehaviour] = [
 BUILT_IN = tuple(_REGISTRY)
 """The behaviours the package ships, in the order of their integer codes."""
 
-RESERVED_NAMES = frozenset({"mixed"})
-"""Names that select something other than one behaviour (``mixed`` draws one per episode)."""
+AGENT = "agent"
+"""The ``prey_mode`` that makes the prey an agent: it steers by the turn rate it is given
+(``prey_0`` in the PettingZoo environment, ``prey_actions`` in the batched core)."""
+AGENT_CODE = -1
+"""The behaviour code of an episode whose prey is an agent (no position in the registry)."""
+
+RESERVED_NAMES = frozenset({"mixed", AGENT})
+"""Names that select something other than one behaviour (``mixed`` draws one per episode;
+``agent`` hands the steering to a policy)."""
 
 
 def prey_behaviours() -> tuple[PreyBehaviour, ...]:
@@ -208,9 +215,12 @@ def random_turn_codes(behaviours: tuple[PreyBehaviour, ...] | None = None) -> tu
 
 
 def modes_in(mode: np.ndarray) -> frozenset[int]:
-    """The behaviour codes that occur in ``mode (B,)``."""
-    counts = np.bincount(np.asarray(mode, dtype=np.int64), minlength=len(_REGISTRY))
-    return frozenset(np.flatnonzero(counts).tolist())
+    """The behaviour codes that occur in ``mode (B,)``, :data:`AGENT_CODE` included."""
+    mode = np.asarray(mode, dtype=np.int64)
+    scripted = mode >= 0
+    counts = np.bincount(mode[scripted], minlength=len(_REGISTRY))
+    codes = np.flatnonzero(counts).tolist()
+    return frozenset(codes if scripted.all() else [*codes, AGENT_CODE])
 
 
 def prey_turn_rate(
@@ -221,21 +231,26 @@ def prey_turn_rate(
     k_omega: float,
     omega_max: float,
     uses: frozenset[int],
+    agent_turn: np.ndarray | None = None,
 ) -> np.ndarray:
     """The prey's turn rate ``(B,)`` for per-episode behaviour codes ``mode (B,)``.
 
     ``uses`` is the set of behaviour codes that can occur: each law is evaluated once, for the
     behaviours that use it, so that a batch of straight runners does not pay for eq. 26.
+    ``agent_turn (B,)`` is the turn rate of the episodes whose prey is an agent
+    (:data:`AGENT_CODE`), bounded like the others.
     """
     behaviours = prey_behaviours()
     omega = np.zeros(prey.shape[:-1])
+    if AGENT_CODE in uses:
+        omega = np.where(mode == AGENT_CODE, agent_turn, omega)
     laws: dict[Callable, list[int]] = {}
     for code in sorted(uses):
-        if behaviours[code].turn_rate is not no_turn:
+        if code != AGENT_CODE and behaviours[code].turn_rate is not no_turn:
             laws.setdefault(behaviours[code].turn_rate, []).append(code)
     for law, codes in laws.items():
         omega = np.where(np.isin(mode, codes), law(pursuers, prey, k_omega), omega)
-    turning = [code for code in uses if behaviours[code].random_turns]
+    turning = [code for code in uses if code != AGENT_CODE and behaviours[code].random_turns]
     if turning:
         omega = np.where(np.isin(mode, turning), omega + random_turn, omega)
     return np.clip(omega, -omega_max, omega_max)
@@ -248,7 +263,8 @@ def compile_prey_laws(behaviours: tuple[PreyBehaviour, ...]) -> tuple[Callable, 
     """The scalar forms of :func:`prey_turn_rate` and of the random-turn update for the
     behaviours ``behaviours``, coded by position:
 
-    - ``prey_turn_rate_one(bodies, n, mode, random_turn, k_omega, omega_max)``;
+    - ``prey_turn_rate_one(bodies, n, mode, random_turn, agent_turn, k_omega, omega_max)``,
+      where ``agent_turn`` is the turn rate an agent prey (:data:`AGENT_CODE`) is given;
     - ``random_turn_one(turn, mode, key, step, switch_probability, turn_rate)``, which takes
       its uniforms from the episode's noise key and step (streams 0 and 1, as
       ``sim.transition`` draws them).
@@ -258,13 +274,15 @@ def compile_prey_laws(behaviours: tuple[PreyBehaviour, ...]) -> tuple[Callable, 
 
     @uncached
     def random_turn_one(turn, mode, key, step, switch_probability, turn_rate):
-        if turning[mode]:
+        if mode >= 0 and turning[mode]:
             if counter_uniform_one(key, step, 0) < switch_probability:
                 return turn_rate * (2.0 * counter_uniform_one(key, step, 1) - 1.0)
         return turn
 
     @uncached
-    def prey_turn_rate_one(bodies, n, mode, random_turn, k_omega, omega_max):
+    def prey_turn_rate_one(bodies, n, mode, random_turn, agent_turn, k_omega, omega_max):
+        if mode == AGENT_CODE:
+            return clip_one(agent_turn, -omega_max, omega_max)
         omega = own_turn_rate(mode, bodies, n, k_omega)
         if turning[mode]:
             omega = omega + random_turn

@@ -10,7 +10,8 @@ Per pursuer ``i``, after the transition (nothing is cached or changed here)::
 with ``u_i`` the clipped normalised action. The shaping term alone tends to settle a learner at
 small offsets just outside a tight capture tolerance; the narrow Gaussian pays for precision
 close to the slot (docs/eval/README.md). With ``reward_sharing='team'``
-every pursuer receives the team mean.
+every pursuer receives the team mean. A prey that is an agent receives the negative of the
+team mean (:func:`prey_reward`).
 """
 
 from __future__ import annotations
@@ -52,6 +53,13 @@ def reward(
     if cfg.reward_sharing == "team":
         rewards = np.broadcast_to(rewards.mean(axis=-1, keepdims=True), rewards.shape).copy()
     return rewards
+
+
+def prey_reward(pursuer_rewards: np.ndarray) -> np.ndarray:
+    """The reward ``(B,)`` of a prey that is an agent (``prey_mode="agent"``), from the
+    pursuers' rewards ``(B, n)``: the negative of their team mean, capture bonus included, so
+    that the prey and the team play a zero-sum game."""
+    return -pursuer_rewards.mean(axis=-1)
 
 
 # --- scalar form, for the compiled step (kernels.py) --------------------------------------------

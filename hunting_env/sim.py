@@ -110,7 +110,9 @@ def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) ->
         bodies[:, :n, V] = np.clip(0.0, cfg.v_min, cfg.v_max)
 
     names = prey_law.prey_behaviour_names()
-    if cfg.prey_mode == "mixed":
+    if cfg.prey_mode == prey_law.AGENT:
+        prey_mode = np.full(batch, prey_law.AGENT_CODE, dtype=np.int64)
+    elif cfg.prey_mode == "mixed":
         count = len(names)  # one of the registered behaviours, uniformly
         prey_mode = np.minimum((u_mode * count).astype(np.int64), count - 1)
     else:
@@ -196,7 +198,10 @@ def episode_time_one(step, dt):
 
 
 def transition(
-    state: HuntingState, actions: np.ndarray, cfg: HuntingConfig
+    state: HuntingState,
+    actions: np.ndarray,
+    cfg: HuntingConfig,
+    prey_actions: np.ndarray | None = None,
 ) -> tuple[HuntingState, Measurement]:
     """Advance ``B`` episodes by one control period ``dt``.
 
@@ -205,6 +210,9 @@ def transition(
         actions: ``(B, n, 2)`` normalised pursuer actions; they are clipped to ``[-1, 1]`` and
             scaled to ``(a, omega) = (a_max u_0, omega_max u_1)``.
         cfg: the configuration.
+        prey_actions: ``(B,)`` normalised turn rates of the prey where it is an agent
+            (``prey_mode="agent"``), clipped to ``[-1, 1]`` and scaled by ``prey_omega_max``,
+            held over the control period like the pursuers' actions; ignored elsewhere.
 
     Returns:
         The new state and its measurement (used for observation, reward and capture).
@@ -220,6 +228,11 @@ def transition(
     # Each episode's behaviour code, drawn at reset, decides how its prey steers: a change of
     # ``prey_mode`` reaches an episode at its next reset, on both backends.
     modes = prey_law.modes_in(state.prey_mode)
+    agent_turn = None
+    if prey_law.AGENT_CODE in modes:
+        if prey_actions is None:
+            raise ValueError("the prey is an agent (prey_mode='agent'): prey_actions are needed")
+        agent_turn = np.clip(prey_actions, -1.0, 1.0) * cfg.prey_omega_max
     random_turn = state.prey_random_turn
     turning_codes = [code for code in prey_law.random_turn_codes() if code in modes]
     if turning_codes:
@@ -248,6 +261,7 @@ def transition(
             cfg.prey_k_omega,
             cfg.prey_omega_max,
             modes,
+            agent_turn,
         )
         bodies, accel_effective = integrate_unicycle(bodies, accel, omega, h, v_min, v_max)
         accel_sum += accel_effective

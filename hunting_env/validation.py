@@ -9,6 +9,13 @@ from typing import Any
 import numpy as np
 
 ACTION_SHAPE = (2,)
+"""A pursuer's action: normalised acceleration and turn rate."""
+PREY_ACTION_SHAPE = (1,)
+"""An agent prey's action: its normalised turn rate."""
+_MEANING = {
+    ACTION_SHAPE: "normalised acceleration and turn rate",
+    PREY_ACTION_SHAPE: "normalised turn rate",
+}
 
 
 def check_seed(value: Any, who: str = "seed") -> int | None:
@@ -21,6 +28,21 @@ def check_seed(value: Any, who: str = "seed") -> int | None:
     return int(value)
 
 
+def slot_seeds(seed: Any, num_envs: int) -> list[int | None]:
+    """One seed per slot of a batch: an int ``s`` gives slot ``k`` the seed ``s + k``; a
+    sequence gives one seed (or ``None``) per slot; ``None`` gives fresh entropy to all."""
+    if seed is None or isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+        first = check_seed(seed)
+        return [None if first is None else first + k for k in range(num_envs)]
+    if isinstance(seed, Sequence) and not isinstance(seed, str):
+        seeds = [check_seed(value) for value in seed]
+        if len(seeds) != num_envs:
+            raise ValueError(f"got {len(seeds)} seeds for {num_envs} episodes")
+        return seeds
+    check_seed(seed)  # raises, naming the value
+    return []
+
+
 def _refuse_masked(value: Any, who: str) -> None:
     if isinstance(value, np.ma.MaskedArray):
         raise ValueError(
@@ -28,11 +50,13 @@ def _refuse_masked(value: Any, who: str) -> None:
         )
 
 
-def action_array(value: Any, who: str) -> np.ndarray:
-    """One pursuer's action as float64 ``(2,)``; raises ``ValueError`` naming ``who``.
+def action_array(value: Any, who: str, shape: tuple[int, ...] = ACTION_SHAPE) -> np.ndarray:
+    """One agent's action as float64 of ``shape`` (a pursuer's :data:`ACTION_SHAPE`, or the
+    prey's :data:`PREY_ACTION_SHAPE`); raises ``ValueError`` naming ``who``.
 
-    Accepts anything numeric that numpy reads as two numbers (lists, tuples, int or float arrays
-    of any precision). Finite values out of ``[-1, 1]`` are allowed here and clipped later.
+    Accepts anything numeric that numpy reads as that many numbers (lists, tuples, int or float
+    arrays of any precision). Finite values out of ``[-1, 1]`` are allowed here and clipped
+    later.
     """
     _refuse_masked(value, f"action for {who}")
     try:
@@ -42,12 +66,11 @@ def action_array(value: Any, who: str) -> np.ndarray:
     if raw.dtype.kind not in "iuf":
         raise ValueError(
             f"action for {who} has dtype {raw.dtype}; allowed: integer or floating numbers "
-            f"of shape {ACTION_SHAPE}"
+            f"of shape {shape}"
         )
-    if raw.shape != ACTION_SHAPE:
+    if raw.shape != shape:
         raise ValueError(
-            f"action for {who} has shape {raw.shape}; allowed: {ACTION_SHAPE} "
-            "(normalised acceleration and turn rate)"
+            f"action for {who} has shape {raw.shape}; allowed: {shape} ({_MEANING[shape]})"
         )
     action = raw.astype(np.float64)
     if not np.isfinite(action).all():
@@ -59,12 +82,31 @@ def action_array(value: Any, who: str) -> np.ndarray:
 
 
 def actions_by_agent(
-    actions: Any, live_agents: Sequence[str], possible_agents: Sequence[str]
-) -> np.ndarray:
-    """A dict of actions, one per live agent, as float64 ``(len(possible_agents), 2)``."""
-    batch = _every_agent_acts_with_an_array(actions, live_agents, possible_agents)
-    if batch is not None:
-        return batch
+    actions: Any,
+    live_agents: Sequence[str],
+    possible_agents: Sequence[str],
+    prey_agent: str | None = None,
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """A dict of actions, one per live agent, as the pursuers' float64 ``(n, 2)`` and, when
+    ``prey_agent`` (the last of ``possible_agents``) names an agent prey, its float64 ``(1,)``
+    action (else ``None``)."""
+    if prey_agent is None:
+        batch = _every_agent_acts_with_an_array(actions, live_agents, possible_agents)
+        if batch is not None:
+            return batch, None
+    _check_names(actions, live_agents, possible_agents)
+    pursuers = [agent for agent in possible_agents if agent != prey_agent]
+    out = np.zeros((len(pursuers), 2))
+    for index, agent in enumerate(pursuers):
+        if agent in actions:
+            out[index] = action_array(actions[agent], repr(agent))
+    if prey_agent is None:
+        return out, None
+    return out, action_array(actions[prey_agent], repr(prey_agent), PREY_ACTION_SHAPE)
+
+
+def _check_names(actions: Any, live_agents: Sequence[str], possible_agents: Sequence[str]) -> None:
+    """``ValueError`` unless ``actions`` maps every live agent, and only live agents."""
     if not isinstance(actions, Mapping):
         raise ValueError(
             f"actions must be a dict from agent name to action, got {type(actions).__name__}"
@@ -80,11 +122,6 @@ def actions_by_agent(
     missing = [agent for agent in live_agents if agent not in actions]
     if missing:
         raise ValueError(f"no action for agent(s) {missing}; every live agent must act")
-    out = np.zeros((len(possible_agents), 2))
-    for index, agent in enumerate(possible_agents):
-        if agent in actions:
-            out[index] = action_array(actions[agent], repr(agent))
-    return out
 
 
 def _every_agent_acts_with_an_array(
@@ -125,6 +162,39 @@ def batch_actions(actions: Any, shape: tuple[int, ...], who: str = "actions") ->
             f"{who} contain a non-finite value at index {bad}; allowed: finite numbers"
         )
     return out
+
+
+def prey_action_batch(prey_actions: Any, num_envs: int, prey_mode: str) -> np.ndarray | None:
+    """A batch's prey actions as float64 ``(num_envs,)``, or ``None`` where the prey is
+    scripted; ``ValueError`` for prey actions given to a scripted prey, missing for an agent
+    prey, or of a wrong shape, dtype or value."""
+    if prey_mode != "agent":
+        if prey_actions is not None:
+            raise ValueError(
+                f"prey_actions given, but the prey is scripted (prey_mode={prey_mode!r}); "
+                "allowed: None, or prey_mode='agent'"
+            )
+        return None
+    allowed = f"({num_envs},) or ({num_envs}, 1), one normalised turn rate per episode"
+    if prey_actions is None:
+        raise ValueError(
+            f"the prey is an agent (prey_mode='agent'): prey_actions are needed, {allowed}"
+        )
+    shape = np.shape(prey_actions)
+    if shape not in ((num_envs,), (num_envs, 1)):
+        raise ValueError(f"prey_actions have shape {shape}; allowed: {allowed}")
+    return batch_actions(prey_actions, (num_envs,), "prey_actions")
+
+
+def refuse_agent_prey(prey_mode: str, who: str) -> None:
+    """``ValueError`` for an entry point ``who`` that drives the pursuers alone, when the prey
+    is an agent and so needs actions of its own."""
+    if prey_mode == "agent":
+        raise ValueError(
+            f"{who} steps the pursuers only, but prey_mode='agent' makes the prey an agent "
+            "that needs actions of its own: use hunting_env.parallel_env (agent 'prey_0') or "
+            "BatchedHunting.step(actions, prey_actions=...)"
+        )
 
 
 def check_render_mode(render_mode: str | None, allowed: list[str]) -> None:

@@ -28,7 +28,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 from hunting_env.batched import BatchedHunting
 from hunting_env.config import HuntingConfig, field_names, make_config
 from hunting_env.render import EpisodeView
-from hunting_env.validation import batch_actions, check_seed
+from hunting_env.validation import batch_actions, check_seed, refuse_agent_prey
 
 
 class HuntingVecEnv(VecEnv):
@@ -70,6 +70,8 @@ class HuntingVecEnv(VecEnv):
             configs = [make_config(c, scenario, overrides) for c in config]
         else:
             configs = [make_config(config, scenario, overrides)]
+        for c in configs:
+            refuse_agent_prey(c.prey_mode, "HuntingVecEnv")
         self.configs = configs
         self.render_mode = render_mode
         self.sims = [

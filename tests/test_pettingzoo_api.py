@@ -1,6 +1,7 @@
 """PettingZoo's own test suite over several team sizes and every prey behaviour."""
 
 import functools
+import types
 
 import numpy as np
 import pytest
@@ -50,7 +51,10 @@ def test_same_seed_same_multistep_rollout(n, mode):
     rng = np.random.default_rng(0)
     steps = 0
     while envs[0].agents:
-        actions = {a: rng.uniform(-1, 1, 2).astype(np.float32) for a in envs[0].agents}
+        actions = {
+            a: rng.uniform(-1, 1, envs[0].action_space(a).shape).astype(np.float32)
+            for a in envs[0].agents
+        }
         out = [env.step(actions) for env in envs]
         for agent in actions:
             assert np.array_equal(out[0][0][agent], out[1][0][agent])
@@ -64,17 +68,31 @@ def test_same_seed_same_multistep_rollout(n, mode):
     assert not np.array_equal(other["pursuer_0"], first[0][0]["pursuer_0"])
 
 
-def test_max_cycles():
-    max_cycles_test(hunting_v0)
+def _with_prey_agent(module):
+    """``module``'s two constructors with the prey as an agent (``prey_0``)."""
+    return types.SimpleNamespace(
+        parallel_env=functools.partial(module.parallel_env, prey_mode="agent"),
+        env=functools.partial(module.env, prey_mode="agent"),
+    )
 
 
-def test_render_headless():
-    render_test(functools.partial(hunting_env.env, max_cycles=50))
+@pytest.mark.parametrize("prey_agent", [False, True], ids=["scripted", "prey_agent"])
+def test_max_cycles(prey_agent):
+    max_cycles_test(_with_prey_agent(hunting_v0) if prey_agent else hunting_v0)
+
+
+@pytest.mark.parametrize("prey_mode", ["reactive", "agent"])
+def test_render_headless(prey_mode):
+    render_test(functools.partial(hunting_env.env, max_cycles=50, prey_mode=prey_mode))
 
 
 @pytest.mark.parametrize("n", [2, 3, 6])
-def test_state(n):
-    state_test(hunting_env.env(n_pursuers=n), hunting_env.parallel_env(n_pursuers=n))
+@pytest.mark.parametrize("prey_mode", ["reactive", "agent"])
+def test_state(n, prey_mode):
+    state_test(
+        hunting_env.env(n_pursuers=n, prey_mode=prey_mode),
+        hunting_env.parallel_env(n_pursuers=n, prey_mode=prey_mode),
+    )
 
 
 def test_module_shim_and_metadata():
@@ -85,3 +103,5 @@ def test_module_shim_and_metadata():
     assert env.metadata["render_fps"] == 10
     assert env.possible_agents == ["pursuer_0", "pursuer_1", "pursuer_2"]
     assert hunting_v0.env().possible_agents == env.possible_agents
+    with_prey = hunting_v0.parallel_env(prey_mode="agent")
+    assert with_prey.possible_agents == [*env.possible_agents, "prey_0"]

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 import hunting_env
 from hunting_env import INFO_KEYS, PREY_MODES, HuntingConfig
+from hunting_env.batch_step import EPISODE_INFO_KEYS
 from hunting_env.config import field_names
 
 configs = st.builds(
@@ -53,12 +54,15 @@ def check_episode(env, actions_of, seed):
         for agent in env.possible_agents:
             if agent in obs:
                 assert obs[agent] in env.observation_space(agent)
-                assert set(infos[agent]) == set(INFO_KEYS)
+                keys = EPISODE_INFO_KEYS if agent == env.prey_agent else INFO_KEYS
+                assert set(infos[agent]) == set(keys)
                 assert all(np.all(np.isfinite(v)) for v in infos[agent].values())
         if not env.agents:
             break
-        actions = actions_of(rng, len(env.agents))
-        obs, rewards, terms, truncs, infos = env.step(dict(zip(env.agents, actions)))
+        actions = dict(zip(env.agents, actions_of(rng, len(env.agents))))
+        if env.prey_agent:  # the prey turns only: its part of the same action
+            actions[env.prey_agent] = actions[env.prey_agent][1:]
+        obs, rewards, terms, truncs, infos = env.step(actions)
         assert all(np.isfinite(r) for r in rewards.values())
         assert set(rewards) == set(terms) == set(truncs) == set(obs) == set(infos)
         ended = {a for a in terms if terms[a] or truncs[a]}

@@ -56,20 +56,26 @@ def test_noise_is_the_same_hash():
         assert np.array_equal(batch, one)
 
 
-@pytest.mark.parametrize("mode", range(4))
+@pytest.mark.parametrize("mode", [*range(4), prey.AGENT_CODE])
 def test_prey_steers_alike(mode):
     n = 4
     bodies = _bodies(n)
     turn = RNG.uniform(-0.5, 0.5, len(bodies))
+    agent_turn = RNG.uniform(-2.0, 2.0, len(bodies))  # beyond the bound of 1: clipped
     codes = np.full(len(bodies), mode)
     batch = prey.prey_turn_rate(
-        bodies[:, :n], bodies[:, n], codes, turn, 1.0, 1.0, frozenset({mode})
+        bodies[:, :n], bodies[:, n], codes, turn, 1.0, 1.0, frozenset({mode}), agent_turn
     )
-    one = [prey.prey_turn_rate_one(b, n, mode, t, 1.0, 1.0) for b, t in zip(bodies, turn)]
+    one = [
+        prey.prey_turn_rate_one(b, n, mode, t, a, 1.0, 1.0)
+        for b, t, a in zip(bodies, turn, agent_turn)
+    ]
     assert np.allclose(batch, one, atol=1e-12)
+    if mode == prey.AGENT_CODE:
+        assert np.array_equal(batch, np.clip(agent_turn, -1.0, 1.0))
 
 
-@pytest.mark.parametrize("mode", range(4))
+@pytest.mark.parametrize("mode", [*range(4), prey.AGENT_CODE])
 def test_the_random_turn_is_redrawn_alike(mode):
     keys = RNG.integers(0, 2**63, 200, dtype=np.uint64)
     steps = RNG.integers(0, 1000, 200)

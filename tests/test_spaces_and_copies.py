@@ -8,6 +8,7 @@ import pytest
 
 import hunting_env
 from hunting_env import INFO_KEYS, PREY_MODES
+from hunting_env.batch_step import EPISODE_INFO_KEYS
 from hunting_env.observation import OBS_DIM, OBS_FIELDS
 
 SWEEP = [
@@ -29,16 +30,18 @@ def test_returned_data_lies_in_declared_spaces(kwargs):
         assert env.state() in env.state_space
         for agent, value in obs.items():
             space = env.observation_space(agent)
-            assert value.dtype == np.float32 and value.shape == (OBS_DIM,)
+            prey = agent == "prey_0"
+            dim = 2 + 7 * kwargs["n_pursuers"] if prey else OBS_DIM
+            assert value.dtype == np.float32 and value.shape == (dim,)
             assert value in space, (agent, value, space)
-            assert set(infos[agent]) == set(INFO_KEYS)
+            assert set(infos[agent]) == set(EPISODE_INFO_KEYS if prey else INFO_KEYS)
             assert all(np.isfinite(v) for v in infos[agent].values())
         if keys is None:
             keys = {a: set(i) for a, i in infos.items()}
         assert {a: set(i) for a, i in infos.items()} == keys
         if not env.agents:
             break
-        actions = {a: rng.uniform(-1.5, 1.5, 2) for a in env.agents}
+        actions = {a: rng.uniform(-1.5, 1.5, env.action_space(a).shape) for a in env.agents}
         obs, rewards, terms, truncs, infos = env.step(actions)
         assert all(np.isfinite(r) and isinstance(r, float) for r in rewards.values())
         assert set(terms) == set(truncs) == set(rewards) == set(obs)

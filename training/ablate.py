@@ -35,6 +35,8 @@ ROWS: dict[str, dict[str, Any]] = {
     "wide_net": {"policy_kwargs": {"net_arch": [128, 128]}},
     "no_curriculum": {"tolerance_curriculum": None},
     "curriculum_5x": {"tolerance_curriculum": {"start_factor": 5.0, "until": 10_000_000}},
+    "bonus_300": {"env_kwargs": {"capture_bonus": 300.0}},
+    "bonus_1000": {"env_kwargs": {"capture_bonus": 1000.0}},
 }
 """Row name to the change it makes to the recipe (mappings are merged one level deep)."""
 

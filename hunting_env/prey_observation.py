@@ -1,0 +1,139 @@
+"""The prey agent's observation: its named layout, its bounds and its computation.
+
+With ``prey_mode="agent"`` the prey (``prey_0``) sees every pursuer egocentrically, in its own
+frame, and the pursuers are listed nearest first, so that the layout does not depend on how the
+pursuers are numbered. Read fields by name, ``obs[..., TURN_RATE]`` for the prey's own and
+``pursuer_blocks(obs)[..., k, DISTANCE]`` for its ``k``-th nearest pursuer, never by number.
+
+====  ==================  ==================================================  ==========
+idx   name                meaning                                             range
+====  ==================  ==================================================  ==========
+0     ``TURN_RATE``       the prey's ``omega_p / omega_p,max`` of the last    [-1, 1]
+                          step
+1     ``INV_TEAM_SIZE``   ``1 / n``                                           [0, 1]
+====  ==================  ==================================================  ==========
+
+Then, for the ``k``-th nearest pursuer (``k = 0 .. n-1``), a block of seven at
+``2 + 7 k``:
+
+====  ==================  ==================================================  ==========
++     name                meaning                                             range
+====  ==================  ==================================================  ==========
+0     ``DISTANCE``        ``r_i / (r_i + r0)``                                [0, 1]
+1     ``BEARING_SIN``     ``sin(b_i - theta_p)``, ``b_i`` the direction from  [-1, 1]
+                          the prey to the pursuer (``beta_i + pi``)
+2     ``BEARING_COS``     ``cos(b_i - theta_p)``                              [-1, 1]
+3     ``RANGE_RATE``      ``r_i' / s``                                        [-1, 1]
+4     ``HEADING_SIN``     ``sin(theta_i - theta_p)``                          [-1, 1]
+5     ``HEADING_COS``     ``cos(theta_i - theta_p)``                          [-1, 1]
+6     ``SPEED``           ``(v_i - v_p) / s``                                 [-1, 1]
+====  ==================  ==================================================  ==========
+
+``s = max(|v_min|, v_max) + v_p`` bounds every relative speed, as in the pursuers'
+observation. The distance is ``r / (r + r0)`` rather than clipped: it is bounded, it keeps far
+pursuers apart, and it can be inverted (``r = r0 f / (1 - f)``), so that eq. 26, which weights
+each pursuer by ``1 / r_i``, can act through this observation (``baselines.prey_policies``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hunting_env.config import HuntingConfig
+from hunting_env.dynamics import THETA, V
+from hunting_env.relative import Relative
+
+PREY_OWN_FIELDS = ("TURN_RATE", "INV_TEAM_SIZE")
+"""The prey's own fields, first in its observation."""
+TURN_RATE, INV_TEAM_SIZE = range(len(PREY_OWN_FIELDS))
+PURSUER_FIELDS = (
+    "DISTANCE",
+    "BEARING_SIN",
+    "BEARING_COS",
+    "RANGE_RATE",
+    "HEADING_SIN",
+    "HEADING_COS",
+    "SPEED",
+)
+"""The fields of each pursuer's block, in block order."""
+(DISTANCE, BEARING_SIN, BEARING_COS, RANGE_RATE, HEADING_SIN, HEADING_COS, SPEED) = range(
+    len(PURSUER_FIELDS)
+)
+OWN_DIM = len(PREY_OWN_FIELDS)
+BLOCK_DIM = len(PURSUER_FIELDS)
+
+
+def prey_obs_dim(n_pursuers: int) -> int:
+    """The size of the prey's observation with ``n_pursuers`` pursuers."""
+    return OWN_DIM + BLOCK_DIM * n_pursuers
+
+
+def prey_obs_fields(n_pursuers: int) -> tuple[str, ...]:
+    """The names of the prey's observation, in order (``nearest_k.FIELD`` for the blocks)."""
+    blocks = (f"nearest_{k}.{name}" for k in range(n_pursuers) for name in PURSUER_FIELDS)
+    return (*PREY_OWN_FIELDS, *blocks)
+
+
+def pursuer_blocks(obs: np.ndarray) -> np.ndarray:
+    """The pursuers' blocks of prey observations ``(..., prey_obs_dim(n))`` as a view
+    ``(..., n, BLOCK_DIM)``, nearest first."""
+    return obs[..., OWN_DIM:].reshape(*obs.shape[:-1], -1, BLOCK_DIM)
+
+
+def prey_observation_bounds(cfg: HuntingConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper bounds ``(prey_obs_dim(n),)`` float32 of the prey's observation."""
+    low = -np.ones(prey_obs_dim(cfg.n_pursuers), dtype=np.float32)
+    high = np.ones_like(low)
+    low[INV_TEAM_SIZE] = 0.0
+    pursuer_blocks(low)[:, DISTANCE] = 0.0
+    return low, high
+
+
+def observe_prey(
+    bodies: np.ndarray, prey_turn_rate: np.ndarray, rel: Relative, cfg: HuntingConfig
+) -> np.ndarray:
+    """The prey's observations ``(B, prey_obs_dim(n))`` float32.
+
+    Args:
+        bodies: ``(B, n + 1, 4)``, the pursuers then the prey (``sim.HuntingState.bodies``).
+        prey_turn_rate: the prey's ``omega_p`` over the last step ``(B,)``.
+        rel: the relative kinematics of the same state (``sim.Measurement.rel``).
+        cfg: the configuration.
+    """
+    batch, n = rel.r.shape
+    theta_p = bodies[:, n, THETA, None]
+    order = np.argsort(rel.r, axis=-1, kind="stable")  # nearest first; ties by index
+
+    def nearest_first(values: np.ndarray) -> np.ndarray:
+        return np.take_along_axis(values, order, axis=-1)
+
+    r = nearest_first(rel.r)
+    bearing = nearest_first(rel.beta) + np.pi - theta_p
+    heading = nearest_first(bodies[:, :n, THETA]) - theta_p
+    scale = 1.0 / cfg.speed_scale
+    obs = np.empty((batch, prey_obs_dim(n)), dtype=np.float32)
+    turn = prey_turn_rate / cfg.prey_omega_max if cfg.prey_omega_max > 0 else 0.0 * prey_turn_rate
+    obs[:, TURN_RATE] = turn
+    obs[:, INV_TEAM_SIZE] = 1.0 / n
+    blocks = pursuer_blocks(obs)
+    blocks[..., DISTANCE] = r / (r + cfg.r0)
+    blocks[..., BEARING_SIN] = np.sin(bearing)
+    blocks[..., BEARING_COS] = np.cos(bearing)
+    blocks[..., RANGE_RATE] = nearest_first(rel.r_dot) * scale
+    blocks[..., HEADING_SIN] = np.sin(heading)
+    blocks[..., HEADING_COS] = np.cos(heading)
+    blocks[..., SPEED] = (nearest_first(bodies[:, :n, V]) - bodies[:, n, V, None]) * scale
+    # Rounding to float32 can step a value a hair past its bound: keep the space's promise.
+    low, high = prey_observation_bounds(cfg)
+    return np.clip(obs, low, high, out=obs)
+
+
+__all__ = [
+    "PREY_OWN_FIELDS",
+    "PURSUER_FIELDS",
+    "observe_prey",
+    "prey_obs_dim",
+    "prey_obs_fields",
+    "prey_observation_bounds",
+    "pursuer_blocks",
+]
