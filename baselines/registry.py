@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
 from hunting_env.baselines.policies import PurePursuitPolicy, RandomPolicy
@@ -56,3 +59,25 @@ def make_policy(spec: str, config: HuntingConfig) -> Callable[[Any], Any]:
             "obs (..., d) -> actions (..., 2)"
         )
     return policy
+
+
+TeamPolicy = Callable[[np.ndarray], np.ndarray]
+"""A pursuer team: observations ``(B, n, d)`` to normalised actions ``(B, n, 2)``."""
+
+
+def team_policy(pursuers: str | TeamPolicy, config: HuntingConfig) -> TeamPolicy:
+    """The pursuer team named by ``pursuers``, for those who train or test a prey against
+    it: a policy name as :func:`make_policy` takes, a trained run's folder (the ``train``
+    extra), or a batched callable itself."""
+    if callable(pursuers):
+        return pursuers
+    if not isinstance(pursuers, str):
+        raise ValueError(
+            f"pursuers={pursuers!r} is invalid; allowed: a policy name {sorted(POLICIES)}, "
+            "MODULE:CALLABLE, a run folder or a callable obs (B, n, d) -> actions (B, n, 2)"
+        )
+    if Path(pursuers).is_dir():
+        from hunting_env.training.policy import LearnedPolicy
+
+        return LearnedPolicy(pursuers)
+    return make_policy(pursuers, config)

@@ -16,9 +16,14 @@ from hunting_env.envs import (
     raw_env,
     register_pettingzoo,
 )
-from hunting_env.gym_views import CentralizedHuntingEnv, SinglePursuerHuntingEnv, register_envs
+from hunting_env.gym_views import (
+    CentralizedHuntingEnv,
+    PreyHuntingEnv,
+    SinglePursuerHuntingEnv,
+    register_envs,
+)
 from hunting_env.observation import OBS_DIM, OBS_DIM_V1, OBS_FIELDS, OBS_FIELDS_V1
-from hunting_env.parallel_env import HuntingParallelEnv
+from hunting_env.parallel_env import PREY_AGENT, HuntingParallelEnv
 
 __version__ = "0.3.0"
 
@@ -33,6 +38,7 @@ __all__ = [
     "OBS_DIM_V1",
     "OBS_FIELDS",
     "OBS_FIELDS_V1",
+    "PREY_AGENT",
     "PREY_MODES",
     "SCENARIOS",
     "BatchStep",
@@ -40,6 +46,7 @@ __all__ = [
     "CentralizedHuntingEnv",
     "HuntingConfig",
     "HuntingParallelEnv",
+    "PreyHuntingEnv",
     "SinglePursuerHuntingEnv",
     "env",
     "parallel_env",

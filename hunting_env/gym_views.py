@@ -31,6 +31,8 @@ TeammatePolicy = Callable[[np.ndarray], np.ndarray]
 
 class _HuntingGymBase(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    drives_the_prey = False
+    """Whether the view's learner is the prey (``prey_mode="agent"``); else the pursuers."""
 
     def __init__(
         self,
@@ -42,7 +44,8 @@ class _HuntingGymBase(gym.Env):
     ) -> None:
         check_render_mode(render_mode, self.metadata["render_modes"])
         self.config = make_config(config, scenario, overrides)
-        refuse_agent_prey(self.config.prey_mode, type(self).__name__)
+        if not self.drives_the_prey:
+            refuse_agent_prey(self.config.prey_mode, type(self).__name__)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
         self.sim = BatchedHunting(self.config, num_envs=1, backend=backend)
@@ -65,10 +68,10 @@ class _HuntingGymBase(gym.Env):
             for key in INFO_KEYS
         }
 
-    def _step_sim(self, actions: np.ndarray):
+    def _step_sim(self, actions: np.ndarray, prey_action: np.ndarray | None = None):
         if self.sim.state is None:
             raise RuntimeError("step() called before reset()")
-        out = self.sim.step(actions[None])
+        out = self.sim.step(actions[None], prey_actions=prey_action)
         self._view.record(self.sim)
         return out
 
@@ -203,11 +206,79 @@ class SinglePursuerHuntingEnv(_HuntingGymBase):
         )
 
 
+class PreyHuntingEnv(_HuntingGymBase):
+    """One learning prey against a pursuer team (``prey_mode="agent"``, whatever the
+    configuration says).
+
+    ## Action Space
+    ``Box(-1, 1, (1,), float32)``: the prey's turn rate over ``prey_omega_max``, at its
+    constant speed.
+
+    ## Observation Space
+    ``Box((2 + 7 n,), float32)``: the prey's own PettingZoo observation (``prey_0``; the
+    layout is in ``hunting_env.prey_observation``).
+
+    ## Rewards
+    The prey's zero-sum reward: the negative of the pursuers' team mean, capture bonus included.
+
+    ## Episode End
+    As ``HuntingParallelEnv``. ``info["is_success"]`` is the prey's success: ``True`` while the
+    pursuers have not captured it (``info["captured"]`` is the team's capture test).
+
+    ## Arguments
+    * ``pursuers``: the team, a policy name (``hunting_env.baselines.POLICIES``, default
+      ``"cooperative"``, the paper's law), a trained run's folder, or a batched callable
+      ``obs (1, n, d) -> actions (1, n, 2)``.
+    """
+
+    drives_the_prey = True
+
+    def __init__(
+        self, config: HuntingConfig | None = None, pursuers: Any = "cooperative", **kwargs: Any
+    ) -> None:
+        from hunting_env.baselines.registry import team_policy
+
+        super().__init__(config, **{**kwargs, "prey_mode": "agent"})
+        self.pursuers = team_policy(pursuers, self.config)
+        low, high = self.sim.prey_observation_bounds()
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
+
+    def _prey_info(self, info: dict[str, np.ndarray] | None = None) -> dict[str, Any]:
+        out = self._info(info)
+        out["is_success"] = not out["is_success"]
+        return out
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode; returns the prey's observation."""
+        self._reset_sim(seed, options)
+        return self.sim.prey_observations()[0].copy(), self._prey_info()
+
+    def step(self, action: Any):
+        """Step the prey with ``action`` and the pursuers with their policy."""
+        if self.sim.state is None:
+            raise RuntimeError("step() called before reset()")
+        prey_action = batch_actions(action, (1,), who="action")
+        n = self.config.n_pursuers
+        team = batch_actions(
+            self.pursuers(self.sim.observations()), (1, n, 2), who="the pursuers' actions"
+        )
+        out = self._step_sim(team[0], prey_action)
+        return (
+            out.prey_obs[0].copy(),
+            float(out.prey_rewards[0]),
+            bool(out.terminated[0]),
+            bool(out.truncated[0]),
+            self._prey_info(out.infos),
+        )
+
+
 def register_envs() -> None:
     """Register the views with Gymnasium (idempotent)."""
     for name, entry in (
         ("HuntingCentralized", "CentralizedHuntingEnv"),
         ("HuntingSinglePursuer", "SinglePursuerHuntingEnv"),
+        ("HuntingPrey", "PreyHuntingEnv"),
     ):
         for version in (0, 1):
             env_id = f"hunting_env/{name}-v{version}"

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env.baselines.decode import check_observations
+from hunting_env.validation import batch_actions
 
 INFERENCE_ONLY = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
 """What ``LearnedPolicy`` substitutes for a run's training schedules when it loads the model."""
@@ -19,7 +20,9 @@ class CheckpointError(ValueError):
 
 
 class LearnedPolicy:
-    """Observations ``(..., d)`` to normalised actions ``(..., 2)`` with a trained model.
+    """Observations ``(..., d)`` to normalised actions ``(..., 2)`` with a trained model; for
+    a prey's run (``train --side prey``, :attr:`side` ``"prey"``), the prey's observations
+    ``(..., 2 + 7 n)`` to its turn rates ``(..., 1)``.
 
     ``d`` is the size of the observation version the run was trained on (:attr:`obs_version`,
     from its ``run.json``); evaluation builds its tasks with that version.
@@ -54,6 +57,7 @@ class LearnedPolicy:
         except Exception as exc:  # a truncated or foreign zip fails in many ways inside SB3
             raise CheckpointError(f"{model_path} cannot be loaded: {exc}") from None
         self.obs_size = int(np.prod(self.model.observation_space.shape))
+        self.action_size = int(np.prod(self.model.action_space.shape))
         self.normalizer = self._load_normalizer()
         self.deterministic = deterministic
         args = self.record["args"]
@@ -61,6 +65,8 @@ class LearnedPolicy:
         if not isinstance(scenario, str):
             raise CheckpointError(f"{record_path} names scenario {scenario!r}; expected a name")
         self.name = scenario + "/" + self.run.name
+        self.side = args.get("side", "pursuers")
+        """Who the run trained: ``pursuers`` or ``prey``."""
         config = self.record.get("config") or {}
         self.obs_version = int(config.get("obs_version", 0)) if isinstance(config, dict) else 0
 
@@ -94,7 +100,15 @@ class LearnedPolicy:
         return normalizer
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        obs = check_observations(obs).astype(np.float32)
+        if self.side == "prey":
+            obs = batch_actions(obs, np.shape(obs), "prey observations").astype(np.float32)
+        else:
+            obs = check_observations(obs).astype(np.float32)
+        if obs.shape[-1] != self.obs_size and self.side == "prey":
+            raise ValueError(
+                f"{self.run} is a prey trained against {(self.obs_size - 2) // 7} pursuers "
+                f"(observations of size {self.obs_size}); got {obs.shape[-1]}"
+            )
         if obs.shape[-1] != self.obs_size:
             raise ValueError(
                 f"{self.run} was trained on observations of size {self.obs_size} (observation "
@@ -105,4 +119,5 @@ class LearnedPolicy:
         if self.normalizer.norm_obs:
             flat = self.normalizer.normalize_obs(flat)
         actions, _ = self.model.predict(flat, deterministic=self.deterministic)
-        return np.clip(actions, -1.0, 1.0).astype(np.float32).reshape(obs.shape[:-1] + (2,))
+        actions = np.clip(actions, -1.0, 1.0).astype(np.float32)
+        return actions.reshape(obs.shape[:-1] + (self.action_size,))

@@ -3,6 +3,7 @@
     hunting-env train --algo ppo --seed 0         # the recipe of hyperparams/ppo.yml
     hunting-env train --algo ppo --seeds 0 1      # two seeds side by side
     hunting-env train --algo sac --scenario straight --timesteps 200000
+    hunting-env train --side prey --pursuers cooperative   # a prey against the paper's law
 
 (``python -m hunting_env.training.train`` is the same command.)
 
@@ -19,6 +20,12 @@ scenario) and wall-clock, ``best/`` and
 TensorBoard logs in ``tb/``. The same seed gives the same run. Periodic evaluation plays the
 validation seeds (from 2,000,000), disjoint from the training seeds (below 1,000,000) and from
 the evaluation suite's (from 1,000,000), so that choosing a run never looks at test episodes.
+
+With ``--side prey`` the learner is the prey (``prey_mode="agent"``) and the pursuers are the
+team ``--pursuers`` names (a policy name such as ``cooperative``, or a trained pursuers' run
+folder), through ``hunting_env.prey_vec_env.PreyVecEnv``; the hyperparameters come from
+``hyperparams/<algo>_prey.yml`` and the run is written to ``<out>/<scenario>/<algo>_prey_s<seed>``.
+Its success rate is the prey's: the fraction of episodes that end without a capture.
 """
 
 from __future__ import annotations
@@ -48,6 +55,7 @@ from hunting_env.training.curriculum import (
     ToleranceCurriculumCallback,
 )
 from hunting_env.training.hyperparams import (
+    HYPERPARAMS_DIR,
     HyperparamError,
     algo_kwargs_for_sb3,
     load_hyperparams,
@@ -60,6 +68,8 @@ from hunting_env.vec_env import HuntingVecEnv
 EVAL_SEED = 1_000_000
 """The evaluation suite's episodes are seeded from here on: disjoint from training seeds."""
 BACKENDS = ("sb3", "rllib")
+SIDES = ("pursuers", "prey")
+"""Who learns: the pursuer team (one shared policy), or the prey against a given team."""
 VALIDATION_SEED = 2_000_000
 """Periodic evaluation during training plays episodes seeded from here on."""
 
@@ -96,6 +106,10 @@ class Args:
     """Continue the run in the output folder from its last checkpoint, up to --timesteps."""
     backend: str = "sb3"
     """sb3 (this module) or rllib (training/rllib_train.py, in its own virtual environment)."""
+    side: str = "pursuers"
+    """Who learns: pursuers (one shared policy) or prey (against --pursuers)."""
+    pursuers: str = "cooperative"
+    """With --side prey: the pursuer team, a policy name or a trained run's folder."""
 
 
 class FixedSeedReset(VecEnvWrapper):
@@ -129,9 +143,21 @@ def last_checkpoint(run: Path) -> tuple[Path, Path | None] | None:
     return models[-1], stats if stats.is_file() else None
 
 
-def make_vec_env(config, episodes: int, normalize: dict[str, Any], eval_seed: int | None = None):
-    """``HuntingVecEnv`` of one config or a list of them, in ``VecMonitor`` and ``VecNormalize``."""
-    venv = VecMonitor(HuntingVecEnv(config, num_episodes=episodes))
+def make_vec_env(
+    config,
+    episodes: int,
+    normalize: dict[str, Any],
+    eval_seed: int | None = None,
+    prey_against: str | None = None,
+):
+    """``HuntingVecEnv`` of one config or a list of them (or, with ``prey_against`` naming a
+    pursuer team, ``PreyVecEnv``), in ``VecMonitor`` and ``VecNormalize``."""
+    if prey_against is None:
+        venv = VecMonitor(HuntingVecEnv(config, num_episodes=episodes))
+    else:
+        from hunting_env.prey_vec_env import PreyVecEnv
+
+        venv = VecMonitor(PreyVecEnv(config, num_episodes=episodes, pursuers=prey_against))
     if eval_seed is not None:
         venv = FixedSeedReset(venv, eval_seed)
         return VecNormalize(
@@ -148,26 +174,35 @@ def stage_ends(stages: list[int], total: int) -> list[int]:
 
 def run_dir(args: Args) -> Path:
     """``<out>/<scenario>/<algo>_s<seed>``: where a run writes."""
-    return Path(args.out) / args.scenario / f"{args.algo}_s{args.seed}"
+    learner = "_prey" if args.side == "prey" else ""
+    return Path(args.out) / args.scenario / f"{args.algo}{learner}_s{args.seed}"
 
 
 def train(args: Args) -> Path:
     """Train (or resume) one run and write its folder; returns the folder."""
-    params = load_hyperparams(args.algo, args.scenario, args.hyperparams or None)
+    prey = args.side == "prey"
+    default_file = HYPERPARAMS_DIR / f"{args.algo}_prey.yml" if prey else None
+    params = load_hyperparams(args.algo, args.scenario, args.hyperparams or default_file)
     run, algo_kwargs = split(params)
-    config = HuntingConfig.from_scenario(args.scenario, **run["env_kwargs"])
+    env_kwargs = {**run["env_kwargs"], **({"prey_mode": "agent"} if prey else {})}
+    config = HuntingConfig.from_scenario(args.scenario, **env_kwargs)
     train_configs = mixture_configs(config, run["mixture"])
     validation = [
-        HuntingConfig.from_scenario(name, **run["env_kwargs"]) for name in run["validation"]
+        HuntingConfig.from_scenario(name, **env_kwargs) for name in run["validation"]
     ] or [config]
+    against = args.pursuers if prey else None
     total = args.timesteps or run["n_timesteps"]
     torch.set_num_threads(args.threads)
 
     out = run_dir(args)
     out.mkdir(parents=True, exist_ok=True)
-    env = make_vec_env(train_configs, run["n_envs"], run["normalize"])
+    env = make_vec_env(train_configs, run["n_envs"], run["normalize"], prey_against=against)
     eval_env = make_vec_env(
-        validation, args.eval_episodes, run["normalize"], eval_seed=VALIDATION_SEED
+        validation,
+        args.eval_episodes,
+        run["normalize"],
+        eval_seed=VALIDATION_SEED,
+        prey_against=against,
     )
     algo_class = {"ppo": sb3.PPO, "sac": sb3.SAC}[args.algo]
     resumed = last_checkpoint(out) if args.resume else None
@@ -274,6 +309,8 @@ def parse_args(argv: list[str] | None = None) -> Args:
         parser.error(f"--backend {args.backend!r}; allowed: {', '.join(BACKENDS)}")
     if args.algo not in ("ppo", "sac"):
         parser.error(f"--algo {args.algo!r}: allowed ppo, sac")
+    if args.side not in SIDES:
+        parser.error(f"--side {args.side!r}; allowed: {', '.join(SIDES)}")
     for seed in [args.seed, *args.seeds]:
         if not 0 <= seed < EVAL_SEED:
             parser.error(f"--seed {seed}: allowed 0 <= seed < {EVAL_SEED}")

@@ -1,0 +1,72 @@
+"""Training the prey through the command line, against the law and against a trained team."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from hunting_env import PreyHuntingEnv
+from hunting_env.training.policy import LearnedPolicy
+
+
+def run(*args, check=True):
+    return subprocess.run(
+        [sys.executable, "-m", "hunting_env.training.train", *args],
+        capture_output=True,
+        text=True,
+        check=check,
+    )
+
+
+TINY = ("--timesteps", "4000", "--eval-episodes", "2", "--no-progress-bar", "--seed", "5")
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = tmp_path_factory.mktemp("runs")
+    pursuers = run("--scenario", "reactive", *TINY, "--out", str(out / "team"))
+    assert "trained" in pursuers.stdout
+    team = out / "team" / "reactive" / "ppo_s5"
+    prey = run("--side", "prey", "--scenario", "reactive", *TINY, "--out", str(out / "prey"))
+    assert "trained" in prey.stdout
+    against_team = run(
+        "--side", "prey", "--pursuers", str(team), "--scenario", "reactive", *TINY,
+        "--out", str(out / "prey_vs_team"),
+    )  # fmt: skip
+    assert "trained" in against_team.stdout, against_team.stderr
+    return {
+        "prey": out / "prey" / "reactive" / "ppo_prey_s5",
+        "prey_vs_team": out / "prey_vs_team" / "reactive" / "ppo_prey_s5",
+    }
+
+
+@pytest.mark.parametrize("name", ["prey", "prey_vs_team"])
+def test_a_prey_run_is_complete_and_acts_like_its_model(runs, name):
+    folder = runs[name]
+    record = json.loads((folder / "run.json").read_text())
+    assert record["args"]["side"] == "prey" and record["config"]["prey_mode"] == "agent"
+    assert record["timesteps"] >= 4000
+    evaluations = np.load(folder / "eval" / "evaluations.npz")
+    assert evaluations["successes"].shape[0] >= 1  # the prey's escapes were validated
+    policy = LearnedPolicy(folder)
+    assert policy.side == "prey"
+    env = PreyHuntingEnv(
+        pursuers=record["args"]["pursuers"], obs_version=record["config"]["obs_version"]
+    )
+    obs, _ = env.reset(seed=0)
+    for _ in range(20):
+        action = policy(obs[None])
+        expected, _ = policy.model.predict(obs[None], deterministic=True)
+        assert action.shape == (1, 1) and np.allclose(action, np.clip(expected, -1, 1))
+        obs, *_ = env.step(action[0])
+    with pytest.raises(ValueError, match="a prey trained against 3 pursuers"):
+        policy(np.zeros((1, 19)))
+
+
+def test_the_side_and_the_team_are_checked():
+    result = run("--side", "cat", check=False)
+    assert result.returncode == 2 and "--side 'cat'; allowed: pursuers, prey" in result.stderr
+    result = run("--side", "prey", "--pursuers", "nobody", *TINY, check=False)
+    assert result.returncode == 2 and "unknown policy 'nobody'" in result.stderr
