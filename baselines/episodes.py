@@ -152,8 +152,11 @@ def play(
     episodes: int,
     seed: int = 0,
     hold_seconds: float = HOLD_SECONDS,
+    prey_policy: Policy | None = None,
 ) -> EpisodeScores:
-    """Play ``episodes`` seeded episodes of ``cfg`` at once with a batched ``policy``.
+    """Play ``episodes`` seeded episodes of ``cfg`` at once with a batched ``policy``; with
+    ``prey_policy`` (prey observations ``(B, d)`` to turn rates ``(B, 1)``), the prey is an
+    agent (``prey_mode="agent"``) that it steers.
 
     Success is capture within ``cfg.max_cycles`` steps, as in the environment. The episodes
     do not end there: each runs on for ``hold_seconds`` after its capture (with
@@ -162,6 +165,8 @@ def play(
     """
     window = max(1, round(hold_seconds / cfg.dt))
     limit = cfg.max_cycles
+    if prey_policy is not None:
+        cfg = cfg.replace(prey_mode="agent")
     sim = BatchedHunting(
         cfg.replace(terminate_on_capture=False, max_cycles=limit + window),
         num_envs=episodes,
@@ -179,7 +184,8 @@ def play(
     final_err_beta = np.zeros(episodes)
     for step in range(1, limit + window + 1):
         actions = np.asarray(policy(obs), dtype=np.float64)
-        out = sim.step(actions)
+        prey = None if prey_policy is None else prey_policy(sim.prey_observations())
+        out = sim.step(actions, prey_actions=prey)
         obs = out.obs
         steps += live
         error_sum += live * out.infos["formation_error"]

@@ -70,3 +70,37 @@ def test_the_side_and_the_team_are_checked():
     assert result.returncode == 2 and "--side 'cat'; allowed: pursuers, prey" in result.stderr
     result = run("--side", "prey", "--pursuers", "nobody", *TINY, check=False)
     assert result.returncode == 2 and "unknown policy 'nobody'" in result.stderr
+
+
+def test_crossplay_plays_every_team_against_every_prey(runs, tmp_path):
+    from hunting_env import HuntingConfig
+    from hunting_env.baselines import make_policy
+    from hunting_env.baselines.episodes import play
+
+    out = tmp_path / "crossplay"
+    result = subprocess.run(
+        [sys.executable, "-m", "hunting_env.cli", "evaluate", "--crossplay",
+         "--policy", "cooperative", "--policy", "individual", "--prey", "straight",
+         "--learned-prey", f"learned={runs['prey']}", "--episodes", "6", "--out", str(out)],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    rows = json.loads((out / "crossplay.json").read_text())["rows"]
+    assert [(r["policy"], r["prey"]) for r in rows] == [
+        ("cooperative", "straight"),
+        ("cooperative", "learned"),
+        ("individual", "straight"),
+        ("individual", "learned"),
+    ]
+    assert (out / "crossplay.png").stat().st_size > 0 and "| cooperative |" in result.stdout
+    cfg = HuntingConfig.from_scenario("reactive")
+    law = make_policy("cooperative", cfg)
+    straight = play(cfg.replace(prey_mode="straight"), law, 6, seed=1_000_000)
+    learned = play(cfg, law, 6, seed=1_000_000, prey_policy=LearnedPolicy(runs["prey"]))
+    assert rows[0]["success"] == straight.success.mean()
+    assert rows[1]["success"] == learned.success.mean()
+    refused = subprocess.run(
+        [sys.executable, "-m", "hunting_env.cli", "evaluate", "--crossplay", "--prey", "cat",
+         "--out", str(tmp_path / "x")],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert refused.returncode == 2 and "--prey 'cat'; allowed:" in refused.stderr

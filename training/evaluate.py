@@ -240,8 +240,20 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: evaluate and write the tables and plots; 2 on a user mistake."""
+    """Command line: evaluate and write the tables and plots; 2 on a user mistake.
+    ``--crossplay`` hands the other options to ``hunting_env.training.crossplay``."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if "--crossplay" in argv:
+        from hunting_env.training.crossplay import main as crossplay_main
+
+        return crossplay_main([a for a in argv if a != "--crossplay"])
     parser = CommandParser("hunting-env evaluate", description=__doc__.split("\n")[0])
+    parser.add_argument(
+        "--crossplay",
+        action="store_true",
+        help="play every pursuer policy against every prey instead (--prey NAME, "
+        "--learned-prey NAME=GLOB; see python -m hunting_env.training.crossplay --help)",
+    )
     parser.add_argument(
         "--policy",
         action="append",
