@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -145,8 +146,33 @@ PREY_POLICIES: dict[str, Callable[..., Callable[[np.ndarray], np.ndarray]]] = {
 ``HuntingConfig`` (and a seed, for those with random turns: 0 unless given)."""
 
 
+PreyPolicy = Callable[[np.ndarray], np.ndarray]
+"""Prey observations ``(B, 2 + 7 n)`` to normalised turn rates ``(B, 1)``."""
+
+
+def prey_policy(prey: str | PreyPolicy, config: HuntingConfig) -> PreyPolicy:
+    """The prey named by ``prey``: a key of :data:`PREY_POLICIES`, a ``train --side prey``
+    run's folder (the ``train`` extra), or a batched callable itself."""
+    if callable(prey):
+        return prey
+    if isinstance(prey, str) and prey in PREY_POLICIES:
+        return PREY_POLICIES[prey](config)
+    if isinstance(prey, str) and Path(prey).is_dir():
+        from hunting_env.training.policy import LearnedPolicy
+
+        learned = LearnedPolicy(prey)
+        if learned.side != "prey":
+            raise ValueError(f"prey {prey!r} is a run of pursuers, not of a prey")
+        return learned
+    raise ValueError(
+        f"prey={prey!r} is invalid; allowed: {sorted(PREY_POLICIES)}, a prey's run folder or "
+        "a callable prey_obs (B, d) -> turn rates (B, 1)"
+    )
+
+
 __all__ = [
     "PREY_POLICIES",
+    "prey_policy",
     "RandomTurnPrey",
     "RandomTurns",
     "ReactivePrey",

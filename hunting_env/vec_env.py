@@ -48,6 +48,10 @@ class HuntingVecEnv(VecEnv):
         scenario: a name from ``HuntingConfig.from_scenario`` instead of ``config``.
         render_mode: ``"rgb_array"`` for :meth:`get_images`, or ``None``.
         backend: the simulator path (``BatchedHunting``'s ``backend``).
+        prey: ``None`` for the configurations' scripted prey; or a prey that is an agent
+            (``prey_mode="agent"`` is then set), steered by a policy: a name of
+            ``baselines.prey_policies.PREY_POLICIES``, a ``train --side prey`` run's folder,
+            or a callable ``prey_obs (B, d) -> (B, 1)``, called once per step per configuration.
         **overrides: ``HuntingConfig`` fields, applied to every configuration.
     """
 
@@ -58,8 +62,11 @@ class HuntingVecEnv(VecEnv):
         scenario: str | None = None,
         render_mode: str | None = None,
         backend: str = "auto",
+        prey: Any = None,
         **overrides: Any,
     ) -> None:
+        if prey is not None:
+            overrides = {**overrides, "prey_mode": "agent"}
         if render_mode not in (None, "rgb_array"):
             raise ValueError(
                 f"render_mode={render_mode!r} is invalid; allowed: 'rgb_array' or None"
@@ -70,8 +77,15 @@ class HuntingVecEnv(VecEnv):
             configs = [make_config(c, scenario, overrides) for c in config]
         else:
             configs = [make_config(config, scenario, overrides)]
-        for c in configs:
-            refuse_agent_prey(c.prey_mode, "HuntingVecEnv")
+        if prey is None:
+            for c in configs:
+                refuse_agent_prey(c.prey_mode, "HuntingVecEnv without a prey policy")
+            self.preys = None
+        else:
+            from hunting_env.baselines.prey_policies import prey_policy
+
+            self.preys = [prey_policy(prey, c) for c in configs]
+            """The prey's policy in each configuration (``None``: the scripted prey)."""
         self.configs = configs
         self.render_mode = render_mode
         self.sims = [
@@ -176,7 +190,8 @@ class HuntingVecEnv(VecEnv):
         actions, self._actions = self._actions, None
         obs_parts, reward_parts, done_parts, infos, step_infos = [], [], [], [], []
         for g, ((sim, cfg), group_actions) in enumerate(zip(self._pairs(), actions)):
-            out = sim.step(group_actions)
+            prey = None if self.preys is None else self.preys[g](sim.prey_observations())
+            out = sim.step(group_actions, prey_actions=prey)
             n = cfg.n_pursuers
             ended = out.terminated | out.truncated
             group_infos: list[dict[str, Any]] = [{} for _ in range(sim.num_envs * n)]

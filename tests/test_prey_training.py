@@ -70,6 +70,10 @@ def test_the_side_and_the_team_are_checked():
     assert result.returncode == 2 and "--side 'cat'; allowed: pursuers, prey" in result.stderr
     result = run("--side", "prey", "--pursuers", "nobody", *TINY, check=False)
     assert result.returncode == 2 and "unknown policy 'nobody'" in result.stderr
+    result = run("--side", "prey", "--prey", "reactive", check=False)
+    assert result.returncode == 2 and "use it with --side pursuers" in result.stderr
+    result = run("--prey", "cat", *TINY, check=False)
+    assert result.returncode == 2 and "prey='cat' is invalid" in result.stderr
 
 
 def test_crossplay_plays_every_team_against_every_prey(runs, tmp_path):

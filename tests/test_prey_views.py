@@ -94,3 +94,25 @@ def test_the_prey_vec_env_takes_any_pursuer_team_and_refuses_bad_input():
         venv.set_attr("n_pursuers", 4)
     venv.set_attr("capture_tol_r", 2.0)
     assert venv.get_attr("capture_tol_r") == [2.0] * 4
+
+
+def test_pursuers_train_against_a_prey_policy_as_against_the_built_in_prey():
+    from hunting_env.vec_env import HuntingVecEnv
+
+    scripted = HuntingVecEnv(HuntingConfig(prey_mode="reactive"), num_episodes=3)
+    against = HuntingVecEnv(HuntingConfig(), num_episodes=3, prey="reactive")
+    assert against.config.prey_mode == "agent"
+    for venv in (scripted, against):
+        venv.seed(4)
+    first = scripted.reset(), against.reset()
+    assert np.array_equal(*first)
+    rng = np.random.default_rng(0)
+    for _ in range(80):
+        actions = rng.uniform(-1, 1, (9, 2))
+        (a, ra, da, _), (b, rb, db, _) = scripted.step(actions), against.step(actions)
+        assert np.allclose(a, b, atol=1e-4) and np.allclose(ra, rb, atol=1e-3)
+        assert np.array_equal(da, db)
+    turning = against.sims[0].state.controls[:, -1, 1]
+    assert np.abs(turning).max() > 0  # the policy did steer the prey
+    with pytest.raises(ValueError, match="prey='cat' is invalid"):
+        HuntingVecEnv(num_episodes=1, prey="cat")

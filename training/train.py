@@ -110,6 +110,9 @@ class Args:
     """Who learns: pursuers (one shared policy) or prey (against --pursuers)."""
     pursuers: str = "cooperative"
     """With --side prey: the pursuer team, a policy name or a trained run's folder."""
+    prey: str = ""
+    """With --side pursuers: train against this prey as the agent prey_0 (straight, reactive,
+    reactive_noisy, random, or a prey's run folder); empty for the scenario's own prey."""
 
 
 class FixedSeedReset(VecEnvWrapper):
@@ -149,11 +152,13 @@ def make_vec_env(
     normalize: dict[str, Any],
     eval_seed: int | None = None,
     prey_against: str | None = None,
+    prey: str | None = None,
 ):
-    """``HuntingVecEnv`` of one config or a list of them (or, with ``prey_against`` naming a
-    pursuer team, ``PreyVecEnv``), in ``VecMonitor`` and ``VecNormalize``."""
+    """``HuntingVecEnv`` of one config or a list of them (against ``prey``, a prey policy, if
+    given; or, with ``prey_against`` naming a pursuer team, ``PreyVecEnv``), in ``VecMonitor``
+    and ``VecNormalize``."""
     if prey_against is None:
-        venv = VecMonitor(HuntingVecEnv(config, num_episodes=episodes))
+        venv = VecMonitor(HuntingVecEnv(config, num_episodes=episodes, prey=prey))
     else:
         from hunting_env.prey_vec_env import PreyVecEnv
 
@@ -196,7 +201,9 @@ def train(args: Args) -> Path:
 
     out = run_dir(args)
     out.mkdir(parents=True, exist_ok=True)
-    env = make_vec_env(train_configs, run["n_envs"], run["normalize"], prey_against=against)
+    env = make_vec_env(
+        train_configs, run["n_envs"], run["normalize"], prey_against=against, prey=args.prey or None
+    )
     eval_env = make_vec_env(
         validation,
         args.eval_episodes,
@@ -311,6 +318,8 @@ def parse_args(argv: list[str] | None = None) -> Args:
         parser.error(f"--algo {args.algo!r}: allowed ppo, sac")
     if args.side not in SIDES:
         parser.error(f"--side {args.side!r}; allowed: {', '.join(SIDES)}")
+    if args.prey and args.side == "prey":
+        parser.error("--prey names the pursuers' opponent: use it with --side pursuers")
     for seed in [args.seed, *args.seeds]:
         if not 0 <= seed < EVAL_SEED:
             parser.error(f"--seed {seed}: allowed 0 <= seed < {EVAL_SEED}")
