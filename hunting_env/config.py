@@ -160,7 +160,7 @@ class HuntingConfig:
         _require_float(self, "slot_offset")
         _require_float(self, "start_distance_max", low=self.start_distance_min)
         _require_float(self, "capture_hold_time", low=0.0)
-        _require_float(self, "capture_tol_beta", high=math.pi)
+        _require_float(self, "capture_tol_beta", low=0.0, high=math.pi, strict=True)
         for name in (
             "reward_error_weight",
             "reward_precision_weight",

@@ -98,3 +98,8 @@ def test_unknown_scenario():
 def test_hold_steps_count_the_first_step_plus_the_hold_time():
     assert HuntingConfig(dt=0.1, capture_hold_time=1.0).capture_hold_steps == 11
     assert HuntingConfig(dt=0.1, capture_hold_time=0.0).capture_hold_steps == 1
+
+
+def test_a_bounded_field_names_both_of_its_bounds():
+    with pytest.raises(ValueError, match=r"capture_tol_beta=3\.2 is invalid; .* \(0\.0, 3\.14159"):
+        HuntingConfig(capture_tol_beta=3.2)

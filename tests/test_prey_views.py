@@ -5,6 +5,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import hunting_env
 from hunting_env import HuntingConfig, PreyHuntingEnv
@@ -16,6 +17,7 @@ from hunting_env.prey_vec_env import PreyVecEnv
 def test_the_prey_view_passes_gymnasiums_checker(version):
     env = gym.make(f"hunting_env/HuntingPrey-v{version}", max_cycles=40)
     check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(env.unwrapped, warn=True)
     assert env.unwrapped.config.prey_mode == "agent"
     assert env.observation_space.shape == (23,) and env.action_space.shape == (1,)
 

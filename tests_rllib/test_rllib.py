@@ -42,10 +42,19 @@ def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     summary = json.loads((tmp_path / "rllib_summary.json").read_text())
     assert summary["history"][0]["env_steps"] >= 600
+    assert summary["history"][0]["modules_trained"] == ["shared"]
     learned, scripted = summary["learned_eval_return"], summary["lyapunov_eval_return"]
     assert np.isfinite(learned) and np.isfinite(scripted)
     # an untrained policy barely moves; the Lyapunov law closes in on its slot
     assert scripted > learned
+
+
+def test_one_iteration_trains_the_pursuers_and_the_prey_module(tmp_path):
+    result = run("hunting_env.training.rllib_train", *tiny(600, 60, 1, tmp_path), "--prey-agent")
+    assert result.returncode == 0, result.stderr[-3000:]
+    summary = json.loads((tmp_path / "rllib_summary.json").read_text())
+    assert summary["history"][0]["modules_trained"] == ["prey", "shared"]
+    assert np.isfinite(summary["learned_eval_return"])
 
 
 def test_user_mistake_is_one_line():

@@ -4,7 +4,9 @@
     python -m hunting_env.training.rllib_train --address auto --num-env-runners 8 --num-learners 2
 
 The PettingZoo environment enters RLlib through ``ParallelPettingZooEnv``; every pursuer maps to
-the module ``shared`` (parameter sharing). The paper's cooperative Lyapunov law runs inside
+the module ``shared`` (parameter sharing). With ``--prey-agent`` the prey is the agent ``prey_0``
+(``prey_mode="agent"``) and maps to a module of its own, ``prey``: one iteration trains both
+sides of the zero-sum game. The paper's cooperative Lyapunov law runs inside
 RLlib as the non-trainable module ``lyapunov`` (:class:`LyapunovRLModule`), and
 ``--compare`` evaluates it on the same evaluation settings as the learned module.
 
@@ -81,21 +83,31 @@ def build_config(args: argparse.Namespace, module: str = "shared"):
     from ray.rllib.core.rl_module.multi_rl_module import MultiRLModuleSpec
     from ray.rllib.core.rl_module.rl_module import RLModuleSpec
 
-    env_config = {"scenario": args.scenario, "overrides": {"max_cycles": args.max_cycles}}
+    overrides = {"max_cycles": args.max_cycles}
+    if getattr(args, "prey_agent", False):
+        overrides["prey_mode"] = "agent"
+    env_config = {"scenario": args.scenario, "overrides": overrides}
+    modules = {"shared": RLModuleSpec(), "prey": RLModuleSpec()}
+    if not getattr(args, "prey_agent", False):
+        del modules["prey"]
+
+    def module_of(agent_id, episode, **kwargs):
+        return "prey" if agent_id == "prey_0" else module
+
     return (
         PPOConfig()
         .environment(ENV_NAME, env_config=env_config)
         .env_runners(num_env_runners=args.num_env_runners, rollout_fragment_length="auto")
         .learners(num_learners=args.num_learners)
         .multi_agent(
-            policies={"shared", "lyapunov"},
-            policy_mapping_fn=(lambda agent_id, episode, **kw: module),
-            policies_to_train=["shared"],
+            policies={*modules, "lyapunov"},
+            policy_mapping_fn=module_of,
+            policies_to_train=list(modules),
         )
         .rl_module(
             rl_module_spec=MultiRLModuleSpec(
                 rl_module_specs={
-                    "shared": RLModuleSpec(),
+                    **modules,
                     "lyapunov": RLModuleSpec(
                         module_class=LyapunovRLModule, model_config=env_config
                     ),
@@ -149,6 +161,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-episodes", type=int, default=5, help="episodes per evaluation")
     parser.add_argument("--seed", type=int, default=0, help="seed")
     parser.add_argument("--compare", action="store_true", help="also evaluate the Lyapunov module")
+    parser.add_argument(
+        "--prey-agent",
+        action="store_true",
+        help="the prey is the agent prey_0 with a module of its own, trained with the pursuers",
+    )
     parser.add_argument("--out", default="runs/rllib", help="output folder")
     args = parser.parse_args(argv)
     if min(args.iterations, args.batch_size, args.epochs, args.max_cycles, args.eval_episodes) < 1:
@@ -188,6 +205,10 @@ def main(argv: list[str] | None = None) -> int:
         history.append(
             {
                 "iteration": iteration + 1,
+                # the modules this iteration updated (RLlib reports each learner module's stats)
+                "modules_trained": sorted(
+                    k for k in results.get("learners", {}) if not k.startswith("__")
+                ),
                 "env_steps": int(steps),
                 "episode_return_mean": episode_return(results),
                 # the first iteration also pays for compiling and warming up the learner
