@@ -87,9 +87,22 @@ def build_config(args: argparse.Namespace, module: str = "shared"):
     if getattr(args, "prey_agent", False):
         overrides["prey_mode"] = "agent"
     env_config = {"scenario": args.scenario, "overrides": overrides}
-    modules = {"shared": RLModuleSpec(), "prey": RLModuleSpec()}
-    if not getattr(args, "prey_agent", False):
-        del modules["prey"]
+    import hunting_env
+
+    # Each module's spaces, given: with the prey an agent, the agents' spaces differ, and
+    # RLlib cannot derive those of a module no agent is mapped to (``lyapunov`` while learning).
+    env = hunting_env.parallel_env(scenario=args.scenario, **overrides)
+    spaces = {
+        side: {
+            "observation_space": env.observation_space(agent),
+            "action_space": env.action_space(agent),
+        }
+        for side, agent in (("pursuer", "pursuer_0"), ("prey", env.prey_agent))
+        if agent is not None
+    }
+    modules = {"shared": RLModuleSpec(**spaces["pursuer"])}
+    if "prey" in spaces:
+        modules["prey"] = RLModuleSpec(**spaces["prey"])
 
     def module_of(agent_id, episode, **kwargs):
         return "prey" if agent_id == "prey_0" else module
@@ -109,7 +122,7 @@ def build_config(args: argparse.Namespace, module: str = "shared"):
                 rl_module_specs={
                     **modules,
                     "lyapunov": RLModuleSpec(
-                        module_class=LyapunovRLModule, model_config=env_config
+                        module_class=LyapunovRLModule, model_config=env_config, **spaces["pursuer"]
                     ),
                 }
             )
@@ -207,7 +220,9 @@ def main(argv: list[str] | None = None) -> int:
                 "iteration": iteration + 1,
                 # the modules this iteration updated (RLlib reports each learner module's stats)
                 "modules_trained": sorted(
-                    k for k in results.get("learners", {}) if not k.startswith("__")
+                    module
+                    for module, stats in results.get("learners", {}).items()
+                    if not module.startswith("__") and stats.get("num_module_steps_trained", 0) > 0
                 ),
                 "env_steps": int(steps),
                 "episode_return_mean": episode_return(results),
