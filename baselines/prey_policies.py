@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hunting_env.baselines.registry import Pool
 from hunting_env.config import HuntingConfig
 from hunting_env.noise import counter_uniform
 from hunting_env.prey import update_random_turn
@@ -152,9 +153,12 @@ PreyPolicy = Callable[[np.ndarray], np.ndarray]
 
 def prey_policy(prey: str | PreyPolicy, config: HuntingConfig) -> PreyPolicy:
     """The prey named by ``prey``: a key of :data:`PREY_POLICIES`, a ``train --side prey``
-    run's folder (the ``train`` extra), or a batched callable itself."""
+    run's folder (the ``train`` extra), or a batched callable itself; several,
+    comma-separated, make a ``baselines.registry.Pool``."""
     if callable(prey):
         return prey
+    if isinstance(prey, str) and "," in prey:
+        return Pool([prey_policy(spec, config) for spec in prey.split(",")])
     if isinstance(prey, str) and prey in PREY_POLICIES:
         return PREY_POLICIES[prey](config)
     if isinstance(prey, str) and Path(prey).is_dir():

@@ -68,9 +68,11 @@ TeamPolicy = Callable[[np.ndarray], np.ndarray]
 def team_policy(pursuers: str | TeamPolicy, config: HuntingConfig) -> TeamPolicy:
     """The pursuer team named by ``pursuers``, for those who train or test a prey against
     it: a policy name as :func:`make_policy` takes, a trained run's folder (the ``train``
-    extra), or a batched callable itself."""
+    extra), or a batched callable itself; several, comma-separated, make a :class:`Pool`."""
     if callable(pursuers):
         return pursuers
+    if isinstance(pursuers, str) and "," in pursuers:
+        return Pool([team_policy(spec, config) for spec in pursuers.split(",")])
     if not isinstance(pursuers, str):
         raise ValueError(
             f"pursuers={pursuers!r} is invalid; allowed: a policy name {sorted(POLICIES)}, "
@@ -81,3 +83,26 @@ def team_policy(pursuers: str | TeamPolicy, config: HuntingConfig) -> TeamPolicy
 
         return LearnedPolicy(pursuers)
     return make_policy(pursuers, config)
+
+
+class Pool:
+    """Several batched policies as one: row ``b`` of a batch is played by member
+    ``b % len(members)``, so that each episode of a vector env meets one member for good
+    (self-play's pool of past opponents)."""
+
+    def __init__(self, members: list[Callable[[np.ndarray], np.ndarray]]) -> None:
+        if not members:
+            raise ValueError("a pool needs at least one policy")
+        self.members = list(members)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        obs = np.asarray(obs)
+        parts = [
+            (rows, np.asarray(member(obs[rows])))
+            for k, member in enumerate(self.members)
+            if (rows := np.arange(k, len(obs), len(self.members))).size
+        ]
+        out = np.empty((len(obs), *parts[0][1].shape[1:]), dtype=parts[0][1].dtype)
+        for rows, actions in parts:
+            out[rows] = actions
+        return out

@@ -66,7 +66,7 @@ from hunting_env.vec_env import HuntingVecEnv
 EVAL_SEED = 1_000_000
 """The evaluation suite's episodes are seeded from here on: disjoint from training seeds."""
 BACKENDS = ("sb3", "rllib")
-SIDES = ("pursuers", "prey")
+SIDES = ("pursuers", "prey", "both")
 """Who learns: the pursuer team (one shared policy), or the prey against a given team."""
 VALIDATION_SEED = 2_000_000
 """Periodic evaluation during training plays episodes seeded from here on."""
@@ -105,7 +105,12 @@ class Args:
     backend: str = "sb3"
     """sb3 (this module) or rllib (training/rllib_train.py, in its own virtual environment)."""
     side: str = "pursuers"
-    """Who learns: pursuers (one shared policy) or prey (against --pursuers)."""
+    """Who learns: pursuers (one shared policy), prey (against --pursuers), or both (self-play
+    in rounds, each side against a pool of the other's past rounds)."""
+    rounds: int = 4
+    """With --side both: self-play rounds."""
+    round_timesteps: int = 1_000_000
+    """With --side both: agent-steps each side trains per round."""
     pursuers: str = "cooperative"
     """With --side prey: the pursuer team, a policy name or a trained run's folder."""
     prey: str = ""
@@ -176,8 +181,9 @@ def stage_ends(stages: list[int], total: int) -> list[int]:
 
 
 def run_dir(args: Args) -> Path:
-    """``<out>/<scenario>/<algo>_s<seed>``: where a run writes."""
-    learner = "_prey" if args.side == "prey" else ""
+    """``<out>/<scenario>/<algo>_s<seed>`` (``_prey_s``, ``_selfplay_s`` for the other sides):
+    where a run writes."""
+    learner = {"prey": "_prey", "both": "_selfplay"}.get(args.side, "")
     return Path(args.out) / args.scenario / f"{args.algo}{learner}_s{args.seed}"
 
 
@@ -286,6 +292,10 @@ def train(args: Args) -> Path:
 
     save_with(model.save, out / "model.zip")
     save_with(env.save, out / "vecnormalize.pkl")
+    # a checkpoint at the end too, so that --resume (and self-play's next round) goes on from it
+    steps = model.num_timesteps
+    save_with(model.save, out / "checkpoints" / f"rl_model_{steps}_steps.zip")
+    save_with(env.save, out / "checkpoints" / f"rl_model_vecnormalize_{steps}_steps.pkl")
     record = {
         "args": dataclasses.asdict(args),
         "config": dataclasses.asdict(config),
@@ -316,7 +326,9 @@ def parse_args(argv: list[str] | None = None) -> Args:
         parser.error(f"--algo {args.algo!r}: allowed ppo, sac")
     if args.side not in SIDES:
         parser.error(f"--side {args.side!r}; allowed: {', '.join(SIDES)}")
-    if args.prey and args.side == "prey":
+    if args.rounds < 1 or args.round_timesteps < 1:
+        parser.error("--rounds and --round-timesteps must be >= 1")
+    if args.prey and args.side != "pursuers":
         parser.error("--prey names the pursuers' opponent: use it with --side pursuers")
     for seed in [args.seed, *args.seeds]:
         if not 0 <= seed < EVAL_SEED:
@@ -346,6 +358,14 @@ def main(argv: list[str] | None = None) -> int:
         from hunting_env.training.side_by_side import train_seeds
 
         return train_seeds(args, argv)
+    if args.side == "both":
+        from hunting_env.training.selfplay import self_play
+
+        try:
+            self_play(args)
+        except ValueError as exc:
+            return fail("hunting-env train", exc)
+        return 0
     try:
         train(args)
     except ValueError as exc:  # HyperparamError, an unknown scenario, an invalid config field

@@ -1,0 +1,126 @@
+"""Self-play: the pursuer team and the prey trained in turn, each against a pool of the other's
+past rounds (``hunting-env train --side both``).
+
+    hunting-env train --side both --scenario reactive --rounds 4 --round-timesteps 1000000
+
+Round ``k`` trains the pursuers for ``--round-timesteps`` agent-steps (at least; PPO counts
+in whole rollouts) against a pool of the
+prey's snapshots of rounds ``1 .. k-1`` and the scripted reactive prey (eq. 26), then the prey
+for as many against a pool of the team's snapshots of rounds ``1 .. k`` and the cooperative
+law, so that neither side fits only the other's latest policy (``baselines.registry.Pool``:
+each episode meets one member). Each side is one ordinary run that goes on from round to round
+(``--resume``); after each round both are copied, whole, to ``rounds/<k>/``, and
+``selfplay.json`` records the finished rounds, so ``--resume`` continues after the last one.
+
+The team size is the scenario's (three pursuers by default): the prey observes every pursuer,
+so a prey policy is tied to one team size, and the pursuers' recipe is used with its mixture
+of team sizes cut to that one (and without its prey behaviours, since the prey is the agent),
+its tolerance curriculum ending by a third of the rounds' budget.
+Writes ``<out>/<scenario>/<algo>_selfplay_s<seed>/``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import shutil
+import time
+from pathlib import Path
+
+import yaml
+
+from hunting_env import HuntingConfig
+from hunting_env.training.atomic import write_text
+from hunting_env.training.hyperparams import HYPERPARAMS_DIR
+from hunting_env.training.train import Args, run_dir, train
+
+SCRIPTED_OPPONENTS = {"pursuers": "cooperative", "prey": "reactive"}
+"""The scripted member of each side's pool of opponents."""
+SNAPSHOT_FILES = ("model.zip", "vecnormalize.pkl", "run.json")
+
+
+def pursuers_recipe(algo: str, n_pursuers: int, budget: int, folder: Path) -> Path:
+    """The pursuers' recipe (``hyperparams/<algo>.yml``, ``default``) for self-play: its mixture
+    at one team size and without prey behaviours, and its tolerance curriculum (if any) ending
+    by a third of the pursuers' ``budget``; written to ``folder``."""
+    recipe = yaml.safe_load((HYPERPARAMS_DIR / f"{algo}.yml").read_text())["default"]
+    mixture = {k: v for k, v in recipe.get("mixture", {}).items() if k != "prey_mode"}
+    mixture["n_pursuers"] = [n_pursuers]
+    recipe.update(mixture=mixture, stages=[])
+    curriculum = recipe.get("tolerance_curriculum")
+    if curriculum:
+        curriculum["until"] = max(1, min(curriculum["until"], budget // 3))
+    path = folder / f"{algo}_pursuers.yml"
+    write_text(path, yaml.safe_dump({"default": recipe}, sort_keys=False))
+    return path
+
+
+def snapshot(run: Path, target: Path) -> None:
+    """Copy a run's model, statistics and record to ``target``, whole or not at all."""
+    partial = target.with_name(f".{target.name}.partial")
+    shutil.rmtree(partial, ignore_errors=True)
+    partial.mkdir(parents=True)
+    for name in SNAPSHOT_FILES:
+        shutil.copy2(run / name, partial / name)
+    shutil.rmtree(target, ignore_errors=True)
+    partial.rename(target)
+
+
+def self_play(args: Args) -> Path:
+    """Run (or resume) the rounds of ``args``; returns the self-play folder."""
+    folder = run_dir(args)
+    state_path = folder / "selfplay.json"
+    if args.resume and not state_path.is_file():
+        raise ValueError(f"--resume: no self-play record {state_path}")
+    state = json.loads(state_path.read_text()) if args.resume else {"rounds": []}
+    folder.mkdir(parents=True, exist_ok=True)
+    n = HuntingConfig.from_scenario(args.scenario).n_pursuers
+    sides = {
+        "pursuers": dataclasses.replace(
+            args,
+            side="pursuers",
+            out=str(folder / "pursuers"),
+            hyperparams=str(
+                pursuers_recipe(args.algo, n, args.rounds * args.round_timesteps, folder)
+            ),
+            seeds=[],
+        ),
+        "prey": dataclasses.replace(
+            args, side="prey", out=str(folder / "prey"), hyperparams="", seeds=[]
+        ),
+    }
+    for k in range(len(state["rounds"]) + 1, args.rounds + 1):
+        began = time.perf_counter()
+        last = state["rounds"][-1] if state["rounds"] else {"pursuers_steps": 0, "prey_steps": 0}
+        rounds = folder / "rounds"
+        past_prey = [str(rounds / str(j) / "prey") for j in range(1, k)]
+        pursuers = dataclasses.replace(
+            sides["pursuers"],
+            prey=",".join([SCRIPTED_OPPONENTS["prey"], *past_prey]),
+            timesteps=last["pursuers_steps"] + args.round_timesteps,
+            resume=k > 1,
+        )
+        team_run = train(pursuers)
+        snapshot(team_run, rounds / str(k) / "pursuers")
+        past_teams = [str(rounds / str(j) / "pursuers") for j in range(1, k + 1)]
+        prey = dataclasses.replace(
+            sides["prey"],
+            pursuers=",".join([SCRIPTED_OPPONENTS["pursuers"], *past_teams]),
+            timesteps=last["prey_steps"] + args.round_timesteps,
+            resume=k > 1,
+        )
+        prey_run = train(prey)
+        snapshot(prey_run, rounds / str(k) / "prey")
+        state["rounds"].append(
+            {
+                "round": k,
+                "pursuers_opponents": pursuers.prey.split(","),
+                "prey_opponents": prey.pursuers.split(","),
+                "pursuers_steps": json.loads((team_run / "run.json").read_text())["timesteps"],
+                "prey_steps": json.loads((prey_run / "run.json").read_text())["timesteps"],
+                "seconds": time.perf_counter() - began,
+            }
+        )
+        write_text(state_path, json.dumps(state, indent=2))
+        print(f"self-play round {k} of {args.rounds} done; wrote {folder / 'rounds' / str(k)}")
+    return folder
