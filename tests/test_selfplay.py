@@ -68,3 +68,22 @@ def test_pools_by_name_mix_scripted_members():
     assert isinstance(pool, Pool) and len(pool.members) == 2
     team = team_policy("cooperative,individual", cfg)
     assert isinstance(team, Pool) and team(np.zeros((4, 3, 12))).shape == (4, 3, 2)
+
+
+def test_the_self_play_recipe_keeps_the_recipes_slots_at_one_team_size(tmp_path):
+    import yaml
+
+    from hunting_env.training.hyperparams import HYPERPARAMS_DIR, mixture_configs
+    from hunting_env.training.selfplay import pursuers_recipe
+
+    recipe = yaml.safe_load((HYPERPARAMS_DIR / "ppo.yml").read_text())["default"]
+    derived = yaml.safe_load(pursuers_recipe("ppo", 3, 9_000_000, tmp_path).read_text())["default"]
+    base = HuntingConfig()
+
+    def slots(section):
+        configs = mixture_configs(base, section["mixture"])
+        return section["n_envs"] * sum(c.n_pursuers for c in configs)
+
+    assert slots(derived) == slots(recipe)
+    assert derived["mixture"]["n_pursuers"] == [3] and "prey_mode" not in derived["mixture"]
+    assert derived["tolerance_curriculum"]["until"] == 3_000_000

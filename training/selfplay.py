@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import shutil
 import time
 from pathlib import Path
@@ -41,11 +42,18 @@ SNAPSHOT_FILES = ("model.zip", "vecnormalize.pkl", "run.json")
 
 def pursuers_recipe(algo: str, n_pursuers: int, budget: int, folder: Path) -> Path:
     """The pursuers' recipe (``hyperparams/<algo>.yml``, ``default``) for self-play: its mixture
-    at one team size and without prey behaviours, and its tolerance curriculum (if any) ending
-    by a third of the pursuers' ``budget``; written to ``folder``."""
+    at one team size and without prey behaviours, with as many episodes per configuration as
+    keep the recipe's number of pursuer slots, and its tolerance curriculum (if any) ending by a
+    third of the pursuers' ``budget``; written to ``folder``."""
     recipe = yaml.safe_load((HYPERPARAMS_DIR / f"{algo}.yml").read_text())["default"]
-    mixture = {k: v for k, v in recipe.get("mixture", {}).items() if k != "prey_mode"}
+    before = recipe.get("mixture", {})
+    mixture = {k: v for k, v in before.items() if k != "prey_mode"}
     mixture["n_pursuers"] = [n_pursuers]
+    # as many pursuer slots per rollout as the recipe's, so that its batch shapes still fit
+    slots = recipe["n_envs"] * math.prod(len(v) for k, v in before.items() if k != "n_pursuers")
+    slots *= sum(before.get("n_pursuers", [n_pursuers]))
+    combos = math.prod(len(v) for k, v in mixture.items() if k != "n_pursuers")
+    recipe["n_envs"] = max(1, round(slots / (combos * n_pursuers)))
     recipe.update(mixture=mixture, stages=[])
     curriculum = recipe.get("tolerance_curriculum")
     if curriculum:

@@ -5,7 +5,9 @@
 The folder gets the run's ``model.zip``, ``vecnormalize.pkl`` and ``run.json``, and
 ``recorded_actions.npz``: the observations of a seeded episode of the run's observation version
 (``reactive`` prey, three pursuers, every 25th step of the first 200) and the actions the policy
-took on them, which the tests replay.
+took on them, which the tests replay. For a prey's run (``train --side prey``) the episode is
+the same with the prey as the agent ``prey_0`` and the cooperative law for the pursuers, and
+the observations ``(8, 2 + 7 n)`` are the prey's.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.baselines import CooperativeLyapunovPolicy
 from hunting_env.command_line import CommandParser
 from hunting_env.training.policy import LearnedPolicy
 
@@ -25,15 +28,21 @@ RECORD_STEPS = range(0, 200, 25)
 
 
 def record_actions(policy: LearnedPolicy) -> dict[str, np.ndarray]:
-    """Observations ``(8, 3, d)`` of a seeded episode and the policy's actions on them."""
-    cfg = HuntingConfig.from_scenario("reactive", obs_version=policy.obs_version)
+    """Observations ``(8, 3, d)`` of a seeded episode and the policy's actions on them (the
+    prey's ``(8, d)``, for a prey's run)."""
+    prey = policy.side == "prey"
+    cfg = HuntingConfig.from_scenario(
+        "reactive", obs_version=policy.obs_version, prey_mode="agent" if prey else "reactive"
+    )
     sim = BatchedHunting(cfg, num_envs=1, seed=RECORD_SEED, backend="numpy")
     obs = sim.reset()
+    team = CooperativeLyapunovPolicy(cfg) if prey else policy
     observations = []
     for step in range(max(RECORD_STEPS) + 1):
+        seen = sim.prey_observations() if prey else obs
         if step in RECORD_STEPS:
-            observations.append(obs[0].copy())
-        obs = sim.step(policy(obs)).obs
+            observations.append(seen[0].copy())
+        obs = sim.step(team(obs), prey_actions=policy(seen) if prey else None).obs
     observations = np.stack(observations)
     return {"observations": observations, "actions": policy(observations)}
 
