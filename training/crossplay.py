@@ -117,7 +117,7 @@ def heat_map(rows: list[dict], path) -> bool:
     grid = np.array([[next(r["success"] for r in rows if (r["policy"], r["prey"]) == (t, p))
                       for p in preys] for t in teams])  # fmt: skip
     fig, ax = plt.subplots(figsize=(1.4 * len(preys) + 2, 0.6 * len(teams) + 1.5))
-    image = ax.imshow(grid, vmin=0, vmax=1, cmap="viridis")
+    image = ax.imshow(grid, vmin=0, vmax=1, cmap="viridis", aspect="auto")
     for (i, j), value in np.ndenumerate(grid):
         ax.text(j, i, f"{value:.0%}", ha="center", va="center", color="w" if value < 0.6 else "k")
     ax.set_xticks(range(len(preys)), preys, rotation=25, fontsize=8)
