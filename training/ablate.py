@@ -37,6 +37,7 @@ ROWS: dict[str, dict[str, Any]] = {
     "curriculum_5x": {"tolerance_curriculum": {"start_factor": 5.0, "until": 10_000_000}},
     "bonus_300": {"env_kwargs": {"capture_bonus": 300.0}},
     "bonus_1000": {"env_kwargs": {"capture_bonus": 1000.0}},
+    "entropy_0.005": {"ent_coef": 0.005},
 }
 """Row name to the change it makes to the recipe (mappings are merged one level deep)."""
 
