@@ -95,7 +95,7 @@ class BatchedHunting:
         self.prey_is_agent = cfg.prey_mode == AGENT
         """Whether the prey is an agent: :meth:`step` then needs ``prey_actions``."""
         self._prey_obs: np.ndarray | None = None
-        self._no_prey_actions = np.zeros(num_envs if isinstance(num_envs, int) else 1)
+        self._no_prey_actions = np.zeros(self.num_envs)  # what the compiled step reads
         # the compiled step writes the version-0 fields; observation.extend adds the rest
         self._obs_low_v0 = np.ascontiguousarray(self.obs_low[:OBS_DIM])
         self._obs_high_v0 = np.ascontiguousarray(self.obs_high[:OBS_DIM])

@@ -137,6 +137,7 @@ class HuntingParallelEnv(ParallelEnv):
             "render_fps": max(1, round(1.0 / self.config.dt)),
         }
         self.pursuers = [f"pursuer_{i}" for i in range(self.config.n_pursuers)]
+        """The pursuers' agent names, in order."""
         self.prey_agent = PREY_AGENT if self.config.prey_mode == AGENT else None
         """``prey_0`` when the prey is an agent, else ``None``."""
         self.possible_agents = self.pursuers + ([PREY_AGENT] if self.prey_agent else [])
