@@ -28,9 +28,10 @@ from hunting_env.batched import BatchedHunting
 from hunting_env.config import HuntingConfig, field_names, make_config
 from hunting_env.prey import AGENT
 from hunting_env.validation import batch_actions, check_seed
+from hunting_env.vec_env import SlotMethods
 
 
-class PreyVecEnv(VecEnv):
+class PreyVecEnv(SlotMethods, VecEnv):
     """Episodes of one or several configurations with the prey as the learner, as SB3 slots.
 
     Args:
@@ -160,26 +161,3 @@ class PreyVecEnv(VecEnv):
         for sim, new in zip(self.sims, changed):
             sim.reconfigure(new)
         self.configs = changed
-
-    def env_method(self, method_name: str, *args, indices: VecEnvIndices = None, **kwargs):
-        """Call a public method of this env once; its result for every slot asked for."""
-        method = getattr(self, method_name, None)
-        if method_name.startswith("_") or not callable(method):
-            raise AttributeError(f"PreyVecEnv has no public method {method_name!r}")
-        result = method(*args, **kwargs)
-        return [result for _ in self._indices(indices)]
-
-    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        """No slot is wrapped in a Gymnasium wrapper."""
-        return [False for _ in self._indices(indices)]
-
-    def _indices(self, indices: VecEnvIndices) -> list[int]:
-        if indices is None:
-            return list(range(self.num_envs))
-        chosen = [int(indices)] if isinstance(indices, (int, np.integer)) else list(indices)
-        bad = [k for k in chosen if not 0 <= k < self.num_envs]
-        if bad:
-            raise IndexError(
-                f"slot indices {bad} are out of range; allowed: 0..{self.num_envs - 1}"
-            )
-        return chosen
