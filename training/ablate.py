@@ -38,6 +38,7 @@ ROWS: dict[str, dict[str, Any]] = {
     "bonus_300": {"env_kwargs": {"capture_bonus": 300.0}},
     "bonus_1000": {"env_kwargs": {"capture_bonus": 1000.0}},
     "entropy_0.005": {"ent_coef": 0.005},
+    "no_entropy": {"ent_coef": 0.0},
 }
 """Row name to the change it makes to the recipe (mappings are merged one level deep)."""
 

@@ -4,8 +4,8 @@
 # slots (one shared policy acts for every pursuer). env_kwargs are HuntingConfig fields;
 # `mixture` trains over every combination of the listed field values at once; `validation`
 # names the scenarios of the periodic evaluation (validation seeds, never the test seeds).
-# Version 4: the Hunting-v1 recipe of version 3 with a curriculum on the capture tolerances
-# (docs/eval/README.md has its study and results).
+# Version 5: version 4 (the Hunting-v1 recipe of version 3 with a curriculum on the capture
+# tolerances) with an entropy bonus (docs/eval/README.md has the study and the results).
 default: &default
   n_timesteps: 30000000
   stages: []
@@ -31,7 +31,11 @@ default: &default
   gae_lambda: 0.95
   learning_rate: {schedule: linear, initial: 3.0e-4, final: 1.5e-5}
   clip_range: 0.2
-  ent_coef: 0.0
+  # An entropy bonus keeps the action noise up (std 0.23 at 25 M agent-steps against 0.12)
+  # until the team has found the capture: seed 1, which versions 4 and the larger-bonus rows
+  # left at 66-97% validation and 0-8% with six pursuers, reached 100% by 16.5 M and captures
+  # every scenario of the test suite (docs/eval/README.md).
+  ent_coef: 0.005
   max_grad_norm: 0.5
   policy_kwargs: {net_arch: [64, 64], activation_fn: tanh, log_std_init: -0.5}
 
