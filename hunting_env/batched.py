@@ -95,6 +95,7 @@ class BatchedHunting:
         self.prey_is_agent = cfg.prey_mode == AGENT
         """Whether the prey is an agent: :meth:`step` then needs ``prey_actions``."""
         self._prey_obs: np.ndarray | None = None
+        self._prey_bounds = prey_observation_bounds(cfg)
         self._no_prey_actions = np.zeros(self.num_envs)  # what the compiled step reads
         # the compiled step writes the version-0 fields; observation.extend adds the rest
         self._obs_low_v0 = np.ascontiguousarray(self.obs_low[:OBS_DIM])
@@ -207,7 +208,8 @@ class BatchedHunting:
         if self.prey_is_agent:
             controls = self.state.controls[:, -1, 1]
             rel = self.measurement.rel
-            self._prey_obs = observe_prey(self.state.bodies, controls, rel, self.cfg)
+            bounds = self._prey_bounds
+            self._prey_obs = observe_prey(self.state.bodies, controls, rel, self.cfg, bounds)
 
     def _draw_initial_state(self, indices: np.ndarray) -> HuntingState:
         count = draws_per_episode(self.cfg)
@@ -362,7 +364,8 @@ class BatchedHunting:
 
     def prey_observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of :meth:`prey_observations`, ``(prey_obs_dim(n),)`` each."""
-        return prey_observation_bounds(self.cfg)
+        low, high = self._prey_bounds
+        return low.copy(), high.copy()
 
     def global_state(self) -> np.ndarray:
         """``(B, n * OBS_DIM + 1)`` float32 for centralised critics: every pursuer's observation

@@ -90,7 +90,11 @@ def prey_observation_bounds(cfg: HuntingConfig) -> tuple[np.ndarray, np.ndarray]
 
 
 def observe_prey(
-    bodies: np.ndarray, prey_turn_rate: np.ndarray, rel: Relative, cfg: HuntingConfig
+    bodies: np.ndarray,
+    prey_turn_rate: np.ndarray,
+    rel: Relative,
+    cfg: HuntingConfig,
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """The prey's observations ``(B, prey_obs_dim(n))`` float32.
 
@@ -99,6 +103,7 @@ def observe_prey(
         prey_turn_rate: the prey's ``omega_p`` over the last step ``(B,)``.
         rel: the relative kinematics of the same state (``sim.Measurement.rel``).
         cfg: the configuration.
+        bounds: :func:`prey_observation_bounds` of ``cfg``, passed by callers that keep them.
     """
     batch, n = rel.r.shape
     theta_p = bodies[:, n, THETA, None]
@@ -124,7 +129,7 @@ def observe_prey(
     blocks[..., HEADING_COS] = np.cos(heading)
     blocks[..., SPEED] = (nearest_first(bodies[:, :n, V]) - bodies[:, n, V, None]) * scale
     # Rounding to float32 can step a value a hair past its bound: keep the space's promise.
-    low, high = prey_observation_bounds(cfg)
+    low, high = prey_observation_bounds(cfg) if bounds is None else bounds
     return np.clip(obs, low, high, out=obs)
 
 

@@ -8,6 +8,8 @@ from typing import Any
 
 import numpy as np
 
+from hunting_env.prey import AGENT
+
 ACTION_SHAPE = (2,)
 """A pursuer's action: normalised acceleration and turn rate."""
 PREY_ACTION_SHAPE = (1,)
@@ -168,7 +170,7 @@ def prey_action_batch(prey_actions: Any, num_envs: int, prey_mode: str) -> np.nd
     """A batch's prey actions as float64 ``(num_envs,)``, or ``None`` where the prey is
     scripted; ``ValueError`` for prey actions given to a scripted prey, missing for an agent
     prey, or of a wrong shape, dtype or value."""
-    if prey_mode != "agent":
+    if prey_mode != AGENT:
         if prey_actions is not None:
             raise ValueError(
                 f"prey_actions given, but the prey is scripted (prey_mode={prey_mode!r}); "
@@ -189,7 +191,7 @@ def prey_action_batch(prey_actions: Any, num_envs: int, prey_mode: str) -> np.nd
 def refuse_agent_prey(prey_mode: str, who: str) -> None:
     """``ValueError`` for an entry point ``who`` that drives the pursuers alone, when the prey
     is an agent and so needs actions of its own."""
-    if prey_mode == "agent":
+    if prey_mode == AGENT:
         raise ValueError(
             f"{who} steps the pursuers only, but prey_mode='agent' makes the prey an agent "
             "that needs actions of its own: use hunting_env.parallel_env (agent 'prey_0') or "

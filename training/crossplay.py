@@ -114,8 +114,8 @@ def heat_map(rows: list[dict], path) -> bool:
         return False
     preys = list(dict.fromkeys(r["prey"] for r in rows))
     teams = list(dict.fromkeys(r["policy"] for r in rows))
-    grid = np.array([[next(r["success"] for r in rows if (r["policy"], r["prey"]) == (t, p))
-                      for p in preys] for t in teams])  # fmt: skip
+    success = {(r["policy"], r["prey"]): r["success"] for r in rows}
+    grid = np.array([[success[(team, prey)] for prey in preys] for team in teams])
     fig, ax = plt.subplots(figsize=(1.4 * len(preys) + 2, 0.6 * len(teams) + 1.5))
     image = ax.imshow(grid, vmin=0, vmax=1, cmap="viridis", aspect="auto")
     for (i, j), value in np.ndenumerate(grid):
