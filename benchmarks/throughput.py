@@ -11,7 +11,9 @@ Measures, with warm-up and repeated rounds (medians reported):
   * the batched core at B = 1, 16, 256, 4096, 65536 for n = 4: env-steps/s, agent-steps/s and
     peak memory of a step (tracemalloc, which sees numpy's buffers);
   * the batched cooperative Lyapunov policy (actions/s).
-Threads are pinned to 1 (BLAS, OpenMP) and the process to one CPU where the OS allows.
+Threads are pinned to 1 (BLAS, OpenMP) and the process to one CPU where the OS allows, except
+for PPO, which runs as training does: one run with one torch thread or two, and two runs side by
+side (``train --seeds``), on every CPU the process was given.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ import numpy as np  # noqa: E402
 import hunting_env  # noqa: E402
 from hunting_env import BatchedHunting, HuntingConfig  # noqa: E402
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy  # noqa: E402
+from hunting_env.benchmarks.ppo_speed import ppo_env_share, ppo_side_by_side  # noqa: E402
 from hunting_env.command_line import CommandParser, output_folder  # noqa: E402
 
 
@@ -44,6 +47,12 @@ def pin_to_one_core() -> str:
         return f"pinned to CPU {core}"
     except (AttributeError, OSError):
         return "not pinned (no sched_setaffinity)"
+
+
+def unpin(cpus: set[int] | None) -> None:
+    """Give the process back the CPUs ``cpus`` it had before ``pin_to_one_core``."""
+    if cpus is not None:
+        os.sched_setaffinity(0, cpus)
 
 
 def rate(step: Callable[[], None], calls: int, rounds: int, warmup: int) -> float:
@@ -67,10 +76,25 @@ def parallel_env_rate(n: int, mode: str, calls: int, rounds: int) -> float:
     return rate(lambda: env.step(actions), calls, rounds, warmup=max(10, calls // 10))
 
 
-def mpe_rate(calls: int, rounds: int) -> float | None:
+def mpe_anchor() -> tuple[object | None, str]:
+    """MPE's ``simple_tag_v3`` module, the anchor, and what to print where it is missing:
+    ``mpe2`` not installed, or a release of it without ``simple_tag_v3`` (1.2 renamed it to
+    ``simple_tag_v4``; the ``bench`` extra pins ``mpe2<1.2`` so that the anchor stays the same)."""
+    try:
+        import mpe2
+    except ImportError:
+        return None, "mpe2 not installed (pip install -e '.[bench]')"
     try:
         from mpe2 import simple_tag_v3
     except ImportError:
+        version = getattr(mpe2, "__version__", "?")
+        return None, f"mpe2 {version} has no simple_tag_v3 (pip install 'mpe2<1.2')"
+    return simple_tag_v3, "simple_tag_v3"
+
+
+def mpe_rate(calls: int, rounds: int) -> float | None:
+    simple_tag_v3, _ = mpe_anchor()
+    if simple_tag_v3 is None:
         return None
     env = simple_tag_v3.parallel_env(continuous_actions=True, max_cycles=10**7)
     env.reset(seed=0)
@@ -120,78 +144,6 @@ def vec_env_rate(episodes: int, budget: int, rounds: int) -> dict:
     }
 
 
-def ppo_env_share(timesteps: int, threads: int = 1) -> dict:
-    """PPO with the recipe of ``training/hyperparams/ppo.yml`` (its mixture of team sizes and
-    tasks, its normalisation and settings) for ``timesteps`` agent-steps with ``threads`` torch
-    threads: agent-steps/s end to end, and the fraction of the time spent in the environment."""
-    try:
-        import torch
-        from stable_baselines3 import PPO
-        from stable_baselines3.common.vec_env import VecEnvWrapper, VecNormalize
-
-        from hunting_env.training.hyperparams import (
-            algo_kwargs_for_sb3,
-            load_hyperparams,
-            mixture_configs,
-            policy_kwargs,
-            split,
-        )
-        from hunting_env.vec_env import HuntingVecEnv
-    except ImportError:
-        return {"share": None}
-
-    class Timed(VecEnvWrapper):
-        seconds = 0.0
-
-        def reset(self):
-            start = time.perf_counter()
-            obs = self.venv.reset()
-            Timed.seconds += time.perf_counter() - start
-            return obs
-
-        def step_wait(self):
-            start = time.perf_counter()
-            out = self.venv.step_wait()
-            Timed.seconds += time.perf_counter() - start
-            return out
-
-    torch.set_num_threads(threads)
-    run, algo_kwargs = split(load_hyperparams("ppo", "mixed"))
-    base = HuntingConfig.from_scenario("mixed", **run["env_kwargs"])
-    configs = mixture_configs(base, run["mixture"])
-    venv = VecNormalize(Timed(HuntingVecEnv(configs, run["n_envs"])), **run["normalize"])
-    model = PPO(
-        "MlpPolicy",
-        venv,
-        seed=0,
-        device="cpu",
-        policy_kwargs=policy_kwargs(run["policy_kwargs"]),
-        **algo_kwargs_for_sb3(algo_kwargs),
-    )
-    start = time.perf_counter()
-    model.learn(total_timesteps=timesteps)
-    total = time.perf_counter() - start
-    return {
-        "share": Timed.seconds / total,
-        "agent_steps_per_s": model.num_timesteps / total,
-        "timesteps": int(model.num_timesteps),
-        "threads": threads,
-    }
-
-
-def ppo_side_by_side(timesteps: int, runs: int = 2) -> dict:
-    """``runs`` PPO runs at once, one torch thread each, in processes of their own (as
-    ``hunting_env.training.train --seeds`` runs seeds): each run's rate and their sum."""
-    import multiprocessing
-
-    with multiprocessing.get_context("spawn").Pool(runs) as pool:
-        results = pool.starmap(ppo_env_share, [(timesteps, 1)] * runs)
-    if any(r["share"] is None for r in results):
-        return {"total": None}
-    rates = [r["agent_steps_per_s"] for r in results]
-    return {"per_run": rates, "total": sum(rates), "timesteps": results[0]["timesteps"]}
-
-
 def policy_rate(batch: int, n: int, budget: int, rounds: int) -> float:
     cfg = HuntingConfig(n_pursuers=n)
     sim = BatchedHunting(cfg, num_envs=batch, seed=0)
@@ -205,6 +157,7 @@ def run(quick: bool) -> dict:
     calls, rounds = (50, 2) if quick else (5000, 5)
     budget = 5_000 if quick else 2_000_000  # env-steps per round, at most 2,000 calls
     batches = (1, 16, 256) if quick else (1, 16, 256, 4096, 65536)
+    cpus = set(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None
     results: dict = {
         "machine": f"{platform.machine()}, {os.cpu_count()} CPUs, "
         f"Python {platform.python_version()}, "
@@ -232,9 +185,11 @@ def run(quick: bool) -> dict:
     vec_sizes = (4, 16) if quick else (64, 1024)
     results["vec_env_n3"] = [vec_env_rate(e, budget, rounds) for e in vec_sizes]
     ppo_steps = 1 if quick else 2_000_000  # quick: one rollout of the recipe
+    unpin(cpus)  # training is not pinned: a second thread or a second run gets a core of its own
     results["ppo"] = ppo_env_share(ppo_steps)
     results["ppo_two_threads"] = ppo_env_share(ppo_steps, threads=2)
     results["ppo_side_by_side"] = ppo_side_by_side(ppo_steps)
+    pin_to_one_core()
     results["cooperative_policy_actions_per_s_B4096_n4"] = policy_rate(
         256 if quick else 4096, 4, budget, rounds
     )
@@ -248,7 +203,7 @@ def markdown(results: dict) -> str:
         f"Machine: {results['machine']}; {results['pinning']}; threads pinned to 1.",
         "",
         "MPE `simple_tag_v3` (continuous actions), `ParallelEnv.step`: "
-        + ("mpe2 not installed" if mpe is None else f"{mpe:,.0f} steps/s"),
+        + (mpe_anchor()[1] if mpe is None else f"{mpe:,.0f} steps/s"),
         "",
         "| ParallelEnv.step | steps/s | × MPE |",
         "|---|---|---|",

@@ -26,6 +26,13 @@ def test_quick_benchmark_writes_its_tables(tmp_path):
     ]
     assert [row["episodes"] for row in data["vec_env_n3"]] == [4, 16]
     assert 0 < data["ppo"]["share"] < 1
+    # the anchor ran (the dev extra installs the bench extra's mpe2 with its simple_tag_v3)
+    assert data["mpe_simple_tag_v3_steps_per_s"] > 0
+    # the PPO rows run on every CPU the process was given, as training does, not on one
+    import os
+
+    given = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None
+    assert data["ppo_two_threads"]["cpus"] == data["ppo_side_by_side"]["cpus"] == given
     assert all(row["env_steps_per_s"] > 0 for row in data["batched_core_n4"])
     assert {(r["n"], r["prey"]) for r in data["parallel_env"]} == {
         (3, "straight"),

@@ -1,6 +1,9 @@
 """Observation version 1 (``Hunting-v1``), episodes that go on after capture, and version 0
 unchanged bit for bit."""
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import gymnasium as gym
@@ -81,9 +84,44 @@ def test_v1_starts_with_the_v0_observation_and_changes_nothing_else(backend):
         assert np.array_equal(obs1[..., :OBS_DIM], obs0) and np.array_equal(bodies0, bodies1)
 
 
+def simd_of_the_recording() -> dict[str, str]:
+    """The environment that gives numpy the SIMD level of the machine that recorded
+    ``v0_episodes.npz`` (AVX2): every AVX-512 level this machine has, disabled. numpy's AVX-512
+    ``exp`` rounds differently in the last bit (the rewards' precision term moves by up to
+    3e-15; observations and dynamics agree exactly), so only at the recording's level can the
+    comparison be exact."""
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    above_avx2 = [
+        name
+        for name in __cpu_dispatch__
+        if (name.startswith("AVX512") or name == "X86_V4") and __cpu_features__.get(name)
+    ]
+    return {"NPY_DISABLE_CPU_FEATURES": " ".join(above_avx2)} if above_avx2 else {}
+
+
+def test_v0_is_unchanged_bit_for_bit(tmp_path):
+    """The episodes recorded with release 0.1.0, made again by this release with the same
+    script (``tests/data/make_v0_episodes.py``) at the recording's SIMD level, are the same
+    numbers exactly: random actions on both backends, and the cooperative law's captures."""
+    again = tmp_path / "v0_episodes.npz"
+    subprocess.run(
+        [sys.executable, str(GOLDEN.with_name("make_v0_episodes.py")), str(again)],
+        env={**os.environ, **simd_of_the_recording()},
+        check=True,
+        capture_output=True,
+    )
+    golden, made = np.load(GOLDEN), np.load(again)
+    assert sorted(made.files) == sorted(golden.files)
+    for key in golden.files:
+        assert np.array_equal(made[key], golden[key]), key
+    # the capture (and its bonus) is part of what is compared
+    assert golden["numpy_capture_terminated"].any() and golden["numba_capture_terminated"].any()
+
+
 @pytest.mark.parametrize("backend", BACKENDS)
-def test_v0_is_unchanged_bit_for_bit(backend):
-    """The episodes recorded with release 0.1.0 (``tests/data/make_v0_episodes.py``)."""
+def test_v0_agrees_with_the_recording_at_this_machines_simd_level(backend):
+    """In this process, whatever numpy's SIMD level: the same episodes within 1e-12."""
     golden = np.load(GOLDEN)
     for mode in ("mixed", "reactive_noisy"):
         cfg = HuntingConfig(prey_mode=mode, n_pursuers=3, max_cycles=60)
@@ -94,21 +132,12 @@ def test_v0_is_unchanged_bit_for_bit(backend):
             out = sim.step(rng.uniform(-1, 1, (4, 3, 2)))
             obs.append(out.obs.copy())
             rewards.append(out.rewards.copy())
-        assert np.array_equal(np.stack(obs), golden[f"{backend}_{mode}_obs"])
-        assert np.array_equal(np.stack(rewards), golden[f"{backend}_{mode}_rewards"])
-    cfg = HuntingConfig(prey_mode="straight", n_pursuers=3, max_cycles=400)
-    sim = BatchedHunting(cfg, num_envs=2, seed=11, backend=backend, autoreset=True)
-    law = POLICIES["cooperative"](cfg)
-    obs, rewards, ends = sim.reset(), [], []
-    for _ in range(300):
-        # float64 actions: float32 ones are scaled in float64 since 0.2.0 on the numpy path too
-        out = sim.step(law(obs).astype(np.float64))
-        obs = out.obs
-        rewards.append(out.rewards.copy())
-        ends.append(out.terminated.copy())
-    assert np.array_equal(np.stack(ends), golden[f"{backend}_capture_terminated"])
-    assert np.array_equal(np.stack(rewards), golden[f"{backend}_capture_rewards"])
-    assert np.stack(ends).any()  # the capture (and its bonus) is part of what is compared
+        np.testing.assert_allclose(
+            np.stack(obs), golden[f"{backend}_{mode}_obs"], rtol=0, atol=1e-12
+        )
+        np.testing.assert_allclose(
+            np.stack(rewards), golden[f"{backend}_{mode}_rewards"], rtol=0, atol=1e-12
+        )
 
 
 @pytest.mark.parametrize("backend", BACKENDS)

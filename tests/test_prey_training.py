@@ -108,17 +108,3 @@ def test_crossplay_plays_every_team_against_every_prey(runs, tmp_path):
         capture_output=True, text=True,
     )  # fmt: skip
     assert refused.returncode == 2 and "--prey 'cat'; allowed:" in refused.stderr
-
-
-def test_the_shipped_prey_reproduces_its_recorded_actions():
-    from hunting_env.training import SHIPPED_PREY
-    from hunting_env.training.ship import record_actions
-
-    record = np.load(SHIPPED_PREY / "recorded_actions.npz")
-    policy = LearnedPolicy(SHIPPED_PREY)
-    assert policy.side == "prey" and policy.record["args"]["pursuers"] == "cooperative"
-    assert policy.record["timesteps"] >= 5_000_000
-    assert record["observations"].shape == (8, 23) and record["actions"].shape == (8, 1)
-    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
-    again = record_actions(policy)  # the seeded episode, played again, gives them again
-    assert np.allclose(again["observations"], record["observations"], atol=1e-5)

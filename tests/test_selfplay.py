@@ -87,3 +87,72 @@ def test_the_self_play_recipe_keeps_the_recipes_slots_at_one_team_size(tmp_path)
     assert slots(derived) == slots(recipe)
     assert derived["mixture"]["n_pursuers"] == [3] and "prey_mode" not in derived["mixture"]
     assert derived["tolerance_curriculum"]["until"] == 3_000_000
+
+
+def parameters(run):
+    from stable_baselines3 import PPO
+
+    policy = PPO.load(run / "model.zip", device="cpu").policy
+    return np.concatenate([p.detach().numpy().ravel() for p in policy.parameters()])
+
+
+def test_self_play_can_start_both_sides_from_trained_policies(tmp_path):
+    from hunting_env.training import SHIPPED_POLICY, SHIPPED_PREY
+
+    out = str(tmp_path / "sp")
+    started = train(*ROUND, "--rounds", "1", "--out", out, "--seed", "3",
+                    "--init", str(SHIPPED_POLICY), "--init-prey", str(SHIPPED_PREY))  # fmt: skip
+    assert started.stdout.count("starting from the policy of") == 2
+    record = tmp_path / "sp" / "reactive" / "ppo_selfplay_s3" / "selfplay.json"
+    assert json.loads(record.read_text())["started_from"] == {
+        "pursuers": str(SHIPPED_POLICY),
+        "prey": str(SHIPPED_PREY),
+    }
+    fresh = str(tmp_path / "fresh")
+    train(*ROUND, "--rounds", "1", "--out", fresh, "--seed", "3")
+    for side, shipped in (("pursuers", SHIPPED_POLICY), ("prey", SHIPPED_PREY)):
+        after = parameters(tmp_path / "sp" / "reactive" / "ppo_selfplay_s3" / "rounds/1" / side)
+        scratch = parameters(
+            tmp_path / "fresh" / "reactive" / "ppo_selfplay_s3" / "rounds/1" / side
+        )
+        target = parameters(shipped)
+        # one round of a few thousand steps moves the started policy a little from where it
+        # began; a policy trained from scratch for as long is nowhere near it
+        assert np.abs(after - target).mean() < 0.1 * np.abs(scratch - target).mean()
+    recipe = tmp_path / "sp" / "reactive" / "ppo_selfplay_s3" / "ppo_pursuers.yml"
+    assert "tolerance_curriculum" not in recipe.read_text()  # a started team needs none
+
+
+def test_init_refuses_a_run_of_the_other_side_or_another_network(tmp_path):
+    from stable_baselines3 import PPO
+
+    from hunting_env.training import SHIPPED_POLICY, SHIPPED_POLICY_V0, SHIPPED_PREY
+    from hunting_env.training.starting_points import start_from
+
+    with pytest.raises(ValueError, match="no model.zip"):
+        start_from(None, tmp_path, "pursuers")
+    with pytest.raises(ValueError, match="a prey run, and this run trains the pursuers"):
+        start_from(None, SHIPPED_PREY, "pursuers")
+    model = PPO.load(SHIPPED_POLICY / "model.zip", device="cpu")  # observation v1
+    with pytest.raises(ValueError, match="does not fit this run's"):
+        start_from(model, SHIPPED_POLICY_V0, "pursuers")  # observation v0: other sizes
+    bad = subprocess.run(
+        [sys.executable, "-m", "hunting_env.cli", "train", "--init-prey", str(SHIPPED_PREY)],
+        capture_output=True,
+        text=True,
+    )
+    assert bad.returncode == 2 and "use it with --side both" in bad.stderr
+    both = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hunting_env.cli",
+            "train",
+            "--init",
+            str(SHIPPED_POLICY),
+            "--resume",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert both.returncode == 2 and "give one of them" in both.stderr

@@ -264,18 +264,6 @@ def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
         run("hunting_env.training.train", "--timesteps", "6000", "--resume", "--seed", "5", *common)
 
 
-def test_the_v0_policy_still_loads_and_reproduces_its_recorded_actions():
-    from hunting_env.training import SHIPPED_POLICY_V0 as SHIPPED_POLICY
-
-    record = np.load(SHIPPED_POLICY / "recorded_actions.npz")
-    policy = LearnedPolicy(SHIPPED_POLICY)
-    assert policy.obs_version == 0
-    assert policy.record["args"]["scenario"] == "mixed" and policy.record["timesteps"] >= 5_000_000
-    actions = policy(record["observations"])
-    assert actions.shape == record["actions"].shape == (8, 3, 2)
-    assert np.allclose(actions, record["actions"], atol=1e-5)
-
-
 def test_stages_end_where_the_file_says():
     from hunting_env.training.train import stage_ends
 
@@ -359,21 +347,6 @@ def test_a_tiny_budget_saves_and_evaluates_once_a_rollout_at_most(tmp_path):
     # one rollout of 32 steps x 14 slots: one checkpoint and one evaluation, not one per step
     assert len(list((folder / "checkpoints").glob("rl_model_*_steps.zip"))) == 1
     assert len(np.load(folder / "eval" / "evaluations.npz")["timesteps"]) == 1
-
-
-def test_the_shipped_policy_reproduces_its_recorded_actions():
-    from hunting_env.training import SHIPPED_POLICY
-    from hunting_env.training.ship import record_actions
-
-    record = np.load(SHIPPED_POLICY / "recorded_actions.npz")
-    policy = LearnedPolicy(SHIPPED_POLICY)
-    assert policy.obs_version == 1 and policy.record["timesteps"] >= 30_000_000
-    assert policy.record["train_configs"] == 16  # the recipe's mixture
-    assert record["observations"].shape == (8, 3, 19)
-    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
-    # the recorded observations are the seeded episode's: replaying it gives them again
-    again = record_actions(policy)
-    assert np.allclose(again["observations"], record["observations"], atol=1e-5)
 
 
 def test_evaluate_checks_its_output_folder_before_the_work(tmp_path):

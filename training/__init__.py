@@ -1,17 +1,28 @@
 """Training and evaluation of learned pursuers with Stable-Baselines3 (the ``train`` extra).
 
 ``SHIPPED_POLICY`` is the folder of the trained PPO run that ships with the package (observation
-version 1, any team size); ``SHIPPED_POLICY_V0`` is the first release's (observation version 0,
-three pursuers), kept loadable so that its published results can be checked. ``SHIPPED_PREY``
-is a prey trained against the cooperative law (``train --side prey``; three pursuers).
+version 1, recipe version 5, any team size); ``SHIPPED_POLICY_V1`` is the one shipped before it
+(observation version 1, recipe version 3) and ``SHIPPED_POLICY_V0`` the first release's
+(observation version 0, three pursuers), both kept loadable so that their published results can
+be checked. ``SHIPPED_PREY``
+is a prey trained against the cooperative law (``train --side prey``; three pursuers), and
+``SHIPPED_SELFPLAY_TEAM`` and ``SHIPPED_SELFPLAY_PREY`` are the two sides of a self-play run
+(``train --side both``; three pursuers).
 """
 
 from pathlib import Path
 
-SHIPPED_POLICY = Path(__file__).parent / "shipped" / "ppo_v1"
+SHIPPED_POLICY = Path(__file__).parent / "shipped" / "ppo_v5"
 """The shipped PPO run (``model.zip``, ``vecnormalize.pkl``, ``run.json``); load it with
 ``hunting_env.training.policy.LearnedPolicy(SHIPPED_POLICY)``."""
+SHIPPED_POLICY_V1 = Path(__file__).parent / "shipped" / "ppo_v1"
+"""The PPO run shipped before version 5 of the recipe (recipe version 3, seed 4)."""
 SHIPPED_POLICY_V0 = Path(__file__).parent / "shipped" / "ppo_mixed"
 """The first release's PPO run, trained on ``Hunting-v0`` observations."""
 SHIPPED_PREY = Path(__file__).parent / "shipped" / "prey_v1"
 """The shipped prey's run, trained against the cooperative law (the prey as ``prey_0``)."""
+SHIPPED_SELFPLAY_TEAM = Path(__file__).parent / "shipped" / "selfplay_team_v1"
+"""The pursuer team of the shipped self-play run (its last round), started from
+``SHIPPED_POLICY``."""
+SHIPPED_SELFPLAY_PREY = Path(__file__).parent / "shipped" / "selfplay_prey_v1"
+"""The prey of the shipped self-play run (its last round), started from ``SHIPPED_PREY``."""

@@ -1,7 +1,7 @@
 """Cross-play: every pursuer policy against every prey, on the same seeded episodes.
 
     hunting-env evaluate --crossplay --policy cooperative --policy individual \\
-        --learned ppo=training/shipped/ppo_v1 --learned-prey prey=runs/train/reactive/ppo_prey_s* \\
+        --learned ppo=training/shipped/ppo_v5 --learned-prey prey=runs/train/reactive/ppo_prey_s* \\
         --episodes 100 --out docs/eval/crossplay
 
 The preys are the built-in behaviours by name (``--prey straight``; they are played as the

@@ -16,6 +16,8 @@ The team size is the scenario's (three pursuers by default): the prey observes e
 so a prey policy is tied to one team size, and the pursuers' recipe is used with its mixture
 of team sizes cut to that one (and without its prey behaviours, since the prey is the agent),
 its tolerance curriculum ending by a third of the rounds' budget.
+``--init RUN`` and ``--init-prey RUN`` start the team and the prey from trained policies (the
+shipped ones, say) instead of from scratch; round 1 loads them, later rounds go on from there.
 Writes ``<out>/<scenario>/<algo>_selfplay_s<seed>/``.
 """
 
@@ -40,11 +42,14 @@ SCRIPTED_OPPONENTS = {"pursuers": "cooperative", "prey": "reactive"}
 SNAPSHOT_FILES = ("model.zip", "vecnormalize.pkl", "run.json")
 
 
-def pursuers_recipe(algo: str, n_pursuers: int, budget: int, folder: Path) -> Path:
+def pursuers_recipe(
+    algo: str, n_pursuers: int, budget: int, folder: Path, started: bool = False
+) -> Path:
     """The pursuers' recipe (``hyperparams/<algo>.yml``, ``default``) for self-play: its mixture
     at one team size and without prey behaviours, with as many episodes per configuration as
     keep the recipe's number of pursuer slots, and its tolerance curriculum (if any) ending by a
-    third of the pursuers' ``budget``; written to ``folder``."""
+    third of the pursuers' ``budget``, or none for a ``started`` team (``--init``: it already
+    captures at the task's tolerances); written to ``folder``."""
     recipe = yaml.safe_load((HYPERPARAMS_DIR / f"{algo}.yml").read_text())["default"]
     before = recipe.get("mixture", {})
     mixture = {k: v for k, v in before.items() if k != "prey_mode"}
@@ -55,6 +60,8 @@ def pursuers_recipe(algo: str, n_pursuers: int, budget: int, folder: Path) -> Pa
     combos = math.prod(len(v) for k, v in mixture.items() if k != "n_pursuers")
     recipe["n_envs"] = max(1, round(slots / (combos * n_pursuers)))
     recipe.update(mixture=mixture, stages=[])
+    if started:
+        recipe.pop("tolerance_curriculum", None)
     curriculum = recipe.get("tolerance_curriculum")
     if curriculum:
         curriculum["until"] = max(1, min(curriculum["until"], budget // 3))
@@ -80,7 +87,12 @@ def self_play(args: Args) -> Path:
     state_path = folder / "selfplay.json"
     if args.resume and not state_path.is_file():
         raise ValueError(f"--resume: no self-play record {state_path}")
-    state = json.loads(state_path.read_text()) if args.resume else {"rounds": []}
+    started_from = {"pursuers": args.init, "prey": args.init_prey}
+    state = (
+        json.loads(state_path.read_text())
+        if args.resume
+        else {"started_from": started_from, "rounds": []}
+    )
     folder.mkdir(parents=True, exist_ok=True)
     n = HuntingConfig.from_scenario(args.scenario).n_pursuers
     sides = {
@@ -89,7 +101,9 @@ def self_play(args: Args) -> Path:
             side="pursuers",
             out=str(folder / "pursuers"),
             hyperparams=str(
-                pursuers_recipe(args.algo, n, args.rounds * args.round_timesteps, folder)
+                pursuers_recipe(
+                    args.algo, n, args.rounds * args.round_timesteps, folder, bool(args.init)
+                )
             ),
             seeds=[],
         ),
@@ -107,6 +121,7 @@ def self_play(args: Args) -> Path:
             prey=",".join([SCRIPTED_OPPONENTS["prey"], *past_prey]),
             timesteps=last["pursuers_steps"] + args.round_timesteps,
             resume=k > 1,
+            init=args.init if k == 1 else "",
         )
         team_run = train(pursuers)
         snapshot(team_run, rounds / str(k) / "pursuers")
@@ -116,6 +131,7 @@ def self_play(args: Args) -> Path:
             pursuers=",".join([SCRIPTED_OPPONENTS["pursuers"], *past_teams]),
             timesteps=last["prey_steps"] + args.round_timesteps,
             resume=k > 1,
+            init=args.init_prey if k == 1 else "",
         )
         prey_run = train(prey)
         snapshot(prey_run, rounds / str(k) / "prey")

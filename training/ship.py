@@ -1,6 +1,6 @@
 """Copy a training run into ``training/shipped/`` with recorded actions for its test.
 
-    python -m hunting_env.training.ship runs/v1/mixed/ppo_s1 --out training/shipped/ppo_v1
+    python -m hunting_env.training.ship runs/train/mixed/ppo_s3 --out training/shipped/ppo_v5
 
 The folder gets the run's ``model.zip``, ``vecnormalize.pkl`` and ``run.json``, and
 ``recorded_actions.npz``: the observations of a seeded episode of the run's observation version

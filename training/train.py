@@ -61,6 +61,7 @@ from hunting_env.training.hyperparams import (
     policy_kwargs,
     split,
 )
+from hunting_env.training.starting_points import last_checkpoint, start_from
 from hunting_env.vec_env import HuntingVecEnv
 
 EVAL_SEED = 1_000_000
@@ -116,6 +117,11 @@ class Args:
     prey: str = ""
     """With --side pursuers: train against this prey as the agent prey_0 (straight, reactive,
     reactive_noisy, random, or a prey's run folder); empty for the scenario's own prey."""
+    init: str = ""
+    """Start from this trained run's policy (a run folder or a shipped policy of the same side
+    and sizes), then train it with this run's recipe; with --side both, the team's start."""
+    init_prey: str = ""
+    """With --side both: the prey's start, a trained prey's run folder (see --init)."""
 
 
 class FixedSeedReset(VecEnvWrapper):
@@ -134,19 +140,6 @@ class FixedSeedReset(VecEnvWrapper):
     def step_wait(self):
         """Pass the step through."""
         return self.venv.step_wait()
-
-
-def last_checkpoint(run: Path) -> tuple[Path, Path | None] | None:
-    """The newest checkpoint of a run folder (model, statistics), or ``None``."""
-    models = sorted(
-        (run / "checkpoints").glob("rl_model_*_steps.zip"),
-        key=lambda p: int(p.stem.split("_")[-2]),
-    )
-    if not models:
-        return None
-    steps = models[-1].stem.split("_")[-2]
-    stats = run / "checkpoints" / f"rl_model_vecnormalize_{steps}_steps.pkl"
-    return models[-1], stats if stats.is_file() else None
 
 
 def make_vec_env(
@@ -238,6 +231,9 @@ def train(args: Args) -> Path:
             )
         except TypeError as exc:
             raise HyperparamError(f"a hyperparameter is not one of {args.algo}'s: {exc}") from None
+        if args.init:
+            start_from(model, Path(args.init), args.side)
+            print(f"starting from the policy of {args.init}")
 
     eval_freq = args.eval_freq or max(total // 20, 1)
     per_call = env.num_envs
@@ -328,6 +324,10 @@ def parse_args(argv: list[str] | None = None) -> Args:
         parser.error(f"--side {args.side!r}; allowed: {', '.join(SIDES)}")
     if args.rounds < 1 or args.round_timesteps < 1:
         parser.error("--rounds and --round-timesteps must be >= 1")
+    if args.init and args.resume and args.side != "both":
+        parser.error("--init starts a new run and --resume goes on with one: give one of them")
+    if args.init_prey and args.side != "both":
+        parser.error("--init-prey is the prey's start in self-play: use it with --side both")
     if args.prey and args.side != "pursuers":
         parser.error("--prey names the pursuers' opponent: use it with --side pursuers")
     for seed in [args.seed, *args.seeds]:

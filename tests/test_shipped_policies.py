@@ -1,0 +1,80 @@
+"""The shipped policies: each reproduces its recorded actions, and the newest is the recipe's."""
+
+import json
+
+import numpy as np
+import pytest
+
+from hunting_env.training.policy import LearnedPolicy
+
+
+@pytest.mark.parametrize("name", ["SHIPPED_POLICY", "SHIPPED_POLICY_V1"])
+def test_the_shipped_policy_reproduces_its_recorded_actions(name):
+    from hunting_env import training
+    from hunting_env.training.ship import record_actions
+
+    shipped = getattr(training, name)
+    record = np.load(shipped / "recorded_actions.npz")
+    policy = LearnedPolicy(shipped)
+    assert policy.obs_version == 1 and policy.record["timesteps"] >= 30_000_000
+    assert policy.record["train_configs"] == 16  # the recipe's mixture
+    assert record["observations"].shape == (8, 3, 19)
+    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
+    # the recorded observations are the seeded episode's: replaying it gives them again
+    again = record_actions(policy)
+    assert np.allclose(again["observations"], record["observations"], atol=1e-5)
+
+
+def test_the_shipped_policy_was_trained_with_the_recipe_as_it_stands():
+    from hunting_env.training import SHIPPED_POLICY
+    from hunting_env.training.hyperparams import load_hyperparams
+
+    record = LearnedPolicy(SHIPPED_POLICY).record
+    recipe = json.loads(json.dumps(load_hyperparams("ppo", "mixed", None), default=str))
+    assert record["hyperparams"] == recipe  # a changed ppo.yml needs a newly shipped policy
+
+
+def test_the_v0_policy_still_loads_and_reproduces_its_recorded_actions():
+    from hunting_env.training import SHIPPED_POLICY_V0 as SHIPPED_POLICY
+
+    record = np.load(SHIPPED_POLICY / "recorded_actions.npz")
+    policy = LearnedPolicy(SHIPPED_POLICY)
+    assert policy.obs_version == 0
+    assert policy.record["args"]["scenario"] == "mixed" and policy.record["timesteps"] >= 5_000_000
+    actions = policy(record["observations"])
+    assert actions.shape == record["actions"].shape == (8, 3, 2)
+    assert np.allclose(actions, record["actions"], atol=1e-5)
+
+
+@pytest.mark.parametrize("name", ["SHIPPED_PREY", "SHIPPED_SELFPLAY_PREY"])
+def test_the_shipped_preys_reproduce_their_recorded_actions(name):
+    from hunting_env import training
+    from hunting_env.training.ship import record_actions
+
+    shipped = getattr(training, name)
+    record = np.load(shipped / "recorded_actions.npz")
+    policy = LearnedPolicy(shipped)
+    assert policy.side == "prey" and policy.record["timesteps"] >= 5_000_000
+    assert "cooperative" in policy.record["args"]["pursuers"].split(",")
+    assert record["observations"].shape == (8, 23) and record["actions"].shape == (8, 1)
+    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
+    again = record_actions(policy)  # the seeded episode, played again, gives them again
+    assert np.allclose(again["observations"], record["observations"], atol=1e-5)
+
+
+def test_the_shipped_self_play_team_reproduces_its_recorded_actions_and_its_rounds():
+    from hunting_env.training import SHIPPED_SELFPLAY_TEAM
+    from hunting_env.training.ship import record_actions
+
+    record = np.load(SHIPPED_SELFPLAY_TEAM / "recorded_actions.npz")
+    policy = LearnedPolicy(SHIPPED_SELFPLAY_TEAM)
+    assert policy.side == "pursuers" and policy.obs_version == 1
+    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
+    again = record_actions(policy)
+    assert np.allclose(again["observations"], record["observations"], atol=1e-5)
+    selfplay = json.loads((SHIPPED_SELFPLAY_TEAM / "selfplay.json").read_text())
+    rounds = selfplay["rounds"]
+    assert selfplay["started_from"]["pursuers"] == "training/shipped/ppo_v5"
+    # the team trained in every round, against the scripted prey and every earlier round's prey
+    assert policy.record["timesteps"] == rounds[-1]["pursuers_steps"]
+    assert len(rounds[-1]["pursuers_opponents"]) == len(rounds)
