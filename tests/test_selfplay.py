@@ -52,6 +52,18 @@ def test_self_play_runs_its_rounds_and_resumes_after_the_last(tmp_path):
     assert leftovers == []  # every snapshot was written whole
 
 
+def test_a_pool_size_keeps_the_latest_rounds_only(tmp_path):
+    from hunting_env.training.selfplay import pool_rounds
+
+    assert list(pool_rounds(3, 0)) == [1, 2, 3] and list(pool_rounds(3, 2)) == [2, 3]
+    assert list(pool_rounds(0, 2)) == [] and list(pool_rounds(1, 5)) == [1]
+    train(*ROUND, "--rounds", "3", "--pool-size", "1", "--out", str(tmp_path))
+    folder = tmp_path / "reactive" / "ppo_selfplay_s0"
+    rounds = json.loads((folder / "selfplay.json").read_text())["rounds"]
+    assert rounds[2]["pursuers_opponents"] == ["reactive", str(folder / "rounds" / "2" / "prey")]
+    assert rounds[2]["prey_opponents"] == ["cooperative", str(folder / "rounds" / "3" / "pursuers")]
+
+
 def test_a_pool_gives_each_episode_one_member():
     members = [
         lambda obs, k=k: np.full((len(obs), 1), float(k), dtype=np.float32) for k in range(3)

@@ -8,7 +8,8 @@ in whole rollouts) against a pool of the
 prey's snapshots of rounds ``1 .. k-1`` and the scripted reactive prey (eq. 26), then the prey
 for as many against a pool of the team's snapshots of rounds ``1 .. k`` and the cooperative
 law, so that neither side fits only the other's latest policy (``baselines.registry.Pool``:
-each episode meets one member). Each side is one ordinary run that goes on from round to round
+each episode meets one member; ``--pool-size K`` keeps only the other side's latest ``K``
+rounds). Each side is one ordinary run that goes on from round to round
 (``--resume``); after each round both are copied, whole, to ``rounds/<k>/``, and
 ``selfplay.json`` records the finished rounds, so ``--resume`` continues after the last one.
 
@@ -70,6 +71,12 @@ def pursuers_recipe(
     return path
 
 
+def pool_rounds(last: int, pool_size: int) -> range:
+    """The rounds ``1 .. last`` whose snapshots join a pool, or only the latest ``pool_size``
+    of them (``--pool-size``; 0 keeps every one)."""
+    return range(max(1, last - pool_size + 1) if pool_size else 1, last + 1)
+
+
 def snapshot(run: Path, target: Path) -> None:
     """Copy a run's model, statistics and record to ``target``, whole or not at all."""
     partial = target.with_name(f".{target.name}.partial")
@@ -115,7 +122,7 @@ def self_play(args: Args) -> Path:
         began = time.perf_counter()
         last = state["rounds"][-1] if state["rounds"] else {"pursuers_steps": 0, "prey_steps": 0}
         rounds = folder / "rounds"
-        past_prey = [str(rounds / str(j) / "prey") for j in range(1, k)]
+        past_prey = [str(rounds / str(j) / "prey") for j in pool_rounds(k - 1, args.pool_size)]
         pursuers = dataclasses.replace(
             sides["pursuers"],
             prey=",".join([SCRIPTED_OPPONENTS["prey"], *past_prey]),
@@ -125,7 +132,7 @@ def self_play(args: Args) -> Path:
         )
         team_run = train(pursuers)
         snapshot(team_run, rounds / str(k) / "pursuers")
-        past_teams = [str(rounds / str(j) / "pursuers") for j in range(1, k + 1)]
+        past_teams = [str(rounds / str(j) / "pursuers") for j in pool_rounds(k, args.pool_size)]
         prey = dataclasses.replace(
             sides["prey"],
             pursuers=",".join([SCRIPTED_OPPONENTS["pursuers"], *past_teams]),

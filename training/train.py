@@ -112,6 +112,9 @@ class Args:
     """With --side both: self-play rounds."""
     round_timesteps: int = 1_000_000
     """With --side both: agent-steps each side trains per round."""
+    pool_size: int = 0
+    """With --side both: how many of the other side's latest rounds each pool keeps (beside the
+    scripted opponent); 0 for every past round."""
     pursuers: str = "cooperative"
     """With --side prey: the pursuer team, a policy name or a trained run's folder."""
     prey: str = ""
@@ -322,8 +325,8 @@ def parse_args(argv: list[str] | None = None) -> Args:
         parser.error(f"--algo {args.algo!r}: allowed ppo, sac")
     if args.side not in SIDES:
         parser.error(f"--side {args.side!r}; allowed: {', '.join(SIDES)}")
-    if args.rounds < 1 or args.round_timesteps < 1:
-        parser.error("--rounds and --round-timesteps must be >= 1")
+    if args.rounds < 1 or args.round_timesteps < 1 or args.pool_size < 0:
+        parser.error("--rounds and --round-timesteps must be >= 1, --pool-size >= 0")
     if args.init and args.resume and args.side != "both":
         parser.error("--init starts a new run and --resume goes on with one: give one of them")
     if args.init_prey and args.side != "both":
