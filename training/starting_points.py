@@ -30,8 +30,9 @@ def start_from(model, run: Path, side: str) -> None:
         )
     record = run / "run.json"
     args = json.loads(record.read_text()).get("args", {}) if record.is_file() else {}
-    if args.get("side", "pursuers") != side:
-        raise ValueError(f"--init {run}: a {args['side']} run, and this run trains the {side}")
+    their_side = args.get("side", "pursuers")  # runs from before --side trained pursuers
+    if their_side != side:
+        raise ValueError(f"--init {run}: a {their_side} run, and this run trains the {side}")
     try:
         model.set_parameters(str(run / "model.zip"), exact_match=True, device="cpu")
     except (RuntimeError, ValueError, KeyError) as exc:
