@@ -79,9 +79,9 @@ def team_policy(pursuers: str | TeamPolicy, config: HuntingConfig) -> TeamPolicy
             "MODULE:CALLABLE, a run folder or a callable obs (B, n, d) -> actions (B, n, 2)"
         )
     if Path(pursuers).is_dir():
-        from hunting_env.training.policy import LearnedPolicy
+        from hunting_env.training.policy import load_run
 
-        return LearnedPolicy(pursuers)
+        return load_run(pursuers)
     return make_policy(pursuers, config)
 
 

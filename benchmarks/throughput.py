@@ -10,7 +10,9 @@ Measures, with warm-up and repeated rounds (medians reported):
     ``simple_tag_v3`` with continuous actions (package ``mpe2``, the ``bench`` extra);
   * the batched core at B = 1, 16, 256, 4096, 65536 for n = 4: env-steps/s, agent-steps/s and
     peak memory of a step (tracemalloc, which sees numpy's buffers);
-  * the batched cooperative Lyapunov policy (actions/s).
+  * the batched cooperative Lyapunov policy (actions/s);
+  * TorchRL collection with a random policy: the native batched env at B = 4096 beside TorchRL's
+    ``PettingZooWrapper`` of the ParallelEnv (``torchrl_speed.py``).
 Threads are pinned to 1 (BLAS, OpenMP) and the process to one CPU where the OS allows, except
 for PPO, which runs as training does: one run with one torch thread or two, and two runs side by
 side (``train --seeds``), on every CPU the process was given.
@@ -37,6 +39,7 @@ import hunting_env  # noqa: E402
 from hunting_env import BatchedHunting, HuntingConfig  # noqa: E402
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy  # noqa: E402
 from hunting_env.benchmarks.ppo_speed import ppo_env_share, ppo_side_by_side  # noqa: E402
+from hunting_env.benchmarks.torchrl_speed import torchrl_markdown, torchrl_rates  # noqa: E402
 from hunting_env.command_line import CommandParser, output_folder  # noqa: E402
 
 
@@ -193,6 +196,7 @@ def run(quick: bool) -> dict:
     results["cooperative_policy_actions_per_s_B4096_n4"] = policy_rate(
         256 if quick else 4096, 4, budget, rounds
     )
+    results["torchrl"] = torchrl_rates(quick)  # on the pinned CPU: "one core"
     return results
 
 
@@ -258,6 +262,7 @@ def markdown(results: dict) -> str:
         f"Cooperative Lyapunov policy, batched: "
         f"{results['cooperative_policy_actions_per_s_B4096_n4']:,.0f} actions/s",
     ]
+    lines += torchrl_markdown(results["torchrl"])
     return "\n".join(lines) + "\n"
 
 

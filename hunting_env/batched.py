@@ -347,6 +347,11 @@ class BatchedHunting:
         }
         return distances, bearings, shared
 
+    def episode_success(self) -> np.ndarray:
+        """``(B,)`` bool: whether each episode's prey has been captured (the ``is_success``
+        info), without copying the other infos."""
+        return self._episode_infos[2]
+
     def observations(self) -> np.ndarray:
         """The current observations ``(B, n, OBS_DIM)``."""
         return self._obs

@@ -30,7 +30,7 @@ FORWARDED = {
     ),
     "train": (
         "hunting_env.training.train",
-        "train pursuers (--backend sb3: PPO/SAC; --backend rllib: RLlib)",
+        "train pursuers (--backend sb3: PPO/SAC; torchrl: MAPPO/IPPO; rllib: RLlib)",
     ),
     "evaluate": ("hunting_env.training.evaluate", "evaluate policies on the scenario suite"),
     "bench": ("hunting_env.benchmarks.throughput", "throughput against the anchors"),
@@ -39,9 +39,9 @@ FORWARDED = {
 
 def _policy(name: str | None, checkpoint: str | None, config):
     if checkpoint:
-        from hunting_env.training.policy import LearnedPolicy
+        from hunting_env.training.policy import load_run
 
-        return LearnedPolicy(checkpoint)
+        return load_run(checkpoint)
     from hunting_env.baselines import make_policy
 
     return make_policy(name, config)
@@ -171,11 +171,14 @@ def main(argv: list[str] | None = None) -> int:
 
         name, rest = FORWARDED[argv[0]][0], argv[1:]
         if argv[0] == "train":
-            # --backend sb3 (the default, training/train.py) or rllib (training/rllib_train.py,
-            # which needs no stable-baselines3: the RLlib environment has none)
+            # --backend sb3 (the default, training/train.py), torchrl (training/torchrl_ppo.py,
+            # through train.py) or rllib (training/rllib_train.py, which needs no
+            # stable-baselines3: the RLlib environment has none)
             backend, without = backend_option(rest)
-            if backend not in ("sb3", "rllib"):
-                return fail("hunting-env train", f"--backend {backend!r}; allowed: sb3, rllib")
+            if backend not in ("sb3", "torchrl", "rllib"):
+                return fail(
+                    "hunting-env train", f"--backend {backend!r}; allowed: sb3, torchrl, rllib"
+                )
             if backend == "rllib":
                 name, rest = "hunting_env.training.rllib_train", without
         try:

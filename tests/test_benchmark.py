@@ -40,6 +40,10 @@ def test_quick_benchmark_writes_its_tables(tmp_path):
         (6, "straight"),
         (6, "reactive"),
     }
+    # the TorchRL rows: the native batched env and the PettingZoo wrapper, in the same run
+    torchrl = data["torchrl"]
+    assert torchrl["B"] == 256 and torchrl["native"] > torchrl["pettingzoo_wrapper"] > 0
+    assert "| HuntingTorchRLEnv, B=256, TorchRL collector |" in result.stdout
     assert (tmp_path / "bench.md").read_text().startswith("Machine:")
     assert (tmp_path / "bench.png").stat().st_size > 1000
 

@@ -157,14 +157,16 @@ def test_write_video_leaves_no_partial_file(tmp_path):
 
 def test_train_backend_choice_is_checked():
     result = cli("train", "--backend", "jax", check=False)
-    assert result.returncode == 2 and "--backend 'jax'; allowed: sb3, rllib" in result.stderr
+    allowed = "--backend 'jax'; allowed: sb3, torchrl, rllib"
+    assert result.returncode == 2 and allowed in result.stderr
 
 
 def test_train_help_lists_the_backend_and_both_spellings_work():
     result = cli("train", "--help")
     assert "--backend" in result.stdout and "--seeds" in result.stdout
     result = cli("train", "--backend=jax", check=False)
-    assert result.returncode == 2 and "--backend 'jax'; allowed: sb3, rllib" in result.stderr
+    allowed = "--backend 'jax'; allowed: sb3, torchrl, rllib"
+    assert result.returncode == 2 and allowed in result.stderr
 
 
 def test_train_with_rllib_missing_is_one_line():

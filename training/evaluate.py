@@ -115,9 +115,9 @@ def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
         paths = sorted(glob.glob(pattern))
         if not paths:
             raise ValueError(f"--learned {spec!r}: no training run matches {pattern!r}")
-        from hunting_env.training.policy import LearnedPolicy
+        from hunting_env.training.policy import load_run
 
-        instances = [LearnedPolicy(path) for path in paths]
+        instances = [load_run(path) for path in paths]
         table[name] = [lambda cfg, p=p: p for p in instances]
         table[name + "@runs"] = paths
     return table

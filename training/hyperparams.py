@@ -6,7 +6,8 @@ from pathlib import Path
 from typing import Any
 
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
-ALGOS = ("ppo", "sac")
+ALGOS = ("ppo", "sac", "mappo", "ippo")
+"""SB3's PPO and SAC (``train.py``); TorchRL's MAPPO and IPPO (``torchrl_ppo.py``)."""
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
 RUN_KEYS = {
     "n_timesteps",

@@ -19,6 +19,23 @@ class CheckpointError(ValueError):
     """A run folder or checkpoint is missing, truncated or not a hunting-env run."""
 
 
+def load_run(run: str | Path, deterministic: bool = True):
+    """A training run's policy, whichever backend wrote it: ``LearnedPolicy`` for SB3's runs,
+    ``torchrl_models.TorchRLPolicy`` for MAPPO and IPPO (``train --backend torchrl``)."""
+    record = Path(run) / "run.json"
+    backend = "sb3"
+    if record.is_file():
+        try:
+            backend = json.loads(record.read_text())["args"].get("backend", "sb3")
+        except (json.JSONDecodeError, KeyError, TypeError, AttributeError):
+            pass  # LearnedPolicy names what is wrong with the record
+    if backend == "torchrl":
+        from hunting_env.training.torchrl_models import TorchRLPolicy
+
+        return TorchRLPolicy(run, deterministic)
+    return LearnedPolicy(run, deterministic)
+
+
 class LearnedPolicy:
     """Observations ``(..., d)`` to normalised actions ``(..., 2)`` with a trained model; for
     a prey's run (``train --side prey``, :attr:`side` ``"prey"``), the prey's observations

@@ -66,7 +66,8 @@ from hunting_env.vec_env import HuntingVecEnv
 
 EVAL_SEED = 1_000_000
 """The evaluation suite's episodes are seeded from here on: disjoint from training seeds."""
-BACKENDS = ("sb3", "rllib")
+BACKENDS = ("sb3", "rllib", "torchrl")
+ALGOS_OF_BACKEND = {"sb3": ("ppo", "sac"), "rllib": ("ppo",), "torchrl": ("mappo", "ippo")}
 SIDES = ("pursuers", "prey", "both")
 """Who learns: the pursuer team (one shared policy), or the prey against a given team."""
 VALIDATION_SEED = 2_000_000
@@ -76,7 +77,7 @@ VALIDATION_SEED = 2_000_000
 @dataclass
 class Args:
     algo: str = "ppo"
-    """Algorithm: ppo or sac."""
+    """Algorithm: ppo or sac (--backend sb3); mappo or ippo (--backend torchrl)."""
     scenario: str = "mixed"
     """Scenario name (hunting_env.HuntingConfig.from_scenario)."""
     seed: int = 0
@@ -104,7 +105,8 @@ class Args:
     resume: bool = False
     """Continue the run in the output folder from its last checkpoint, up to --timesteps."""
     backend: str = "sb3"
-    """sb3 (this module) or rllib (training/rllib_train.py, in its own virtual environment)."""
+    """sb3 (this module), torchrl (MAPPO and IPPO, training/torchrl_ppo.py) or rllib
+    (training/rllib_train.py, in its own virtual environment)."""
     side: str = "pursuers"
     """Who learns: pursuers (one shared policy), prey (against --pursuers), or both (self-play
     in rounds, each side against a pool of the other's past rounds)."""
@@ -321,8 +323,13 @@ def parse_args(argv: list[str] | None = None) -> Args:
     args = Args(**vars(parser.parse_args(argv)))
     if args.backend not in BACKENDS:
         parser.error(f"--backend {args.backend!r}; allowed: {', '.join(BACKENDS)}")
-    if args.algo not in ("ppo", "sac"):
-        parser.error(f"--algo {args.algo!r}: allowed ppo, sac")
+    allowed = ALGOS_OF_BACKEND[args.backend]
+    if args.algo not in allowed:
+        parser.error(
+            f"--algo {args.algo!r} with --backend {args.backend}: allowed {', '.join(allowed)}"
+        )
+    if args.backend == "torchrl" and (args.side != "pursuers" or args.init or args.prey):
+        parser.error("--backend torchrl trains the pursuers (no --side, --init or --prey)")
     if args.side not in SIDES:
         parser.error(f"--side {args.side!r}; allowed: {', '.join(SIDES)}")
     if args.rounds < 1 or args.round_timesteps < 1 or args.pool_size < 0:
@@ -362,15 +369,13 @@ def main(argv: list[str] | None = None) -> int:
 
         return train_seeds(args, argv)
     if args.side == "both":
-        from hunting_env.training.selfplay import self_play
-
-        try:
-            self_play(args)
-        except ValueError as exc:
-            return fail("hunting-env train", exc)
-        return 0
+        from hunting_env.training.selfplay import self_play as run
+    elif args.backend == "torchrl":
+        from hunting_env.training.torchrl_ppo import train as run
+    else:
+        run = train
     try:
-        train(args)
+        run(args)
     except ValueError as exc:  # HyperparamError, an unknown scenario, an invalid config field
         return fail("hunting-env train", exc)
     return 0
