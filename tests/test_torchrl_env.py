@@ -142,3 +142,24 @@ def test_bad_actions_are_refused_with_a_message(bad, message):
     with pytest.raises(ValueError, match=message) as info:
         env.step(td)
     assert "'pursuer', 'action'" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"n_pursuers": 0}, "n_pursuers"),
+        ({"num_envs": 0}, "num_envs"),
+        ({"bogus_field": 1}, "unknown HuntingConfig field"),
+    ],
+)
+def test_an_invalid_config_is_refused_with_its_name(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        HuntingTorchRLEnv(**kwargs)
+
+
+def test_a_non_finite_prey_action_is_refused():
+    env = HuntingTorchRLEnv(num_envs=2, seed=0, prey_mode="agent")
+    td = env.rand_action(env.reset())
+    td["prey", "action"] = torch.full((2, 1, 1), float("inf"))
+    with pytest.raises(ValueError, match="'prey', 'action'.*non-finite"):
+        env.step(td)

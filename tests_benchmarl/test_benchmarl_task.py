@@ -29,6 +29,25 @@ def test_the_task_builds_the_native_env_with_its_specs():
     assert env.configs[0].prey_mode == "reactive"
 
 
+def test_the_reward_scale_of_the_task_scales_the_pursuers_rewards_only():
+    from torchrl.envs import TransformedEnv
+
+    rewards = []
+    for config in ({}, {"reward_scale": 0.01}):
+        task = HuntingTask.STRAIGHT.get_task(config=config)
+        env = TransformedEnv(task.get_env_fun(3, True, 0, "cpu")())
+        for transform in task.get_env_transforms(env):
+            env.append_transform(transform)
+        torch.manual_seed(0)
+        rewards.append(env.rollout(5)["next", "pursuer", "reward"])
+        assert (
+            env.base_env.configs[0]
+            == HuntingTask.STRAIGHT.get_task(config={}).get_env_fun(3, True, 0, "cpu")().configs[0]
+        )  # reward_scale is the task's, not a config field
+    torch.testing.assert_close(rewards[1], rewards[0] * 0.01)
+    assert not torch.equal(rewards[0], rewards[1])
+
+
 def test_log_info_reports_the_capture_rate_of_ended_episodes():
     done = torch.tensor([[True], [True], [False], [True]])
     terminated = torch.tensor([[True], [False], [False], [False]])

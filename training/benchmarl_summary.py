@@ -24,10 +24,19 @@ from hunting_env.training.evaluate import markdown, summarise
 SCORE_FIELDS = tuple(EpisodeScores.__dataclass_fields__)
 
 
+def label(record: dict) -> str:
+    """The row name of a run: ``benchmarl_<algo>``, with the task's reward scale where set."""
+    scale = record.get("reward_scale")
+    return f"benchmarl_{record['algo']}" + ("" if scale is None else f" (reward x {scale:g})")
+
+
 def load_runs(folder: Path) -> dict[str, list[tuple[dict, dict[str, EpisodeScores]]]]:
-    """Algorithm to its seeds' records and per-scenario scores."""
+    """Row name (:func:`label`) to its seeds' records and per-scenario scores, from every
+    ``run.json`` beside a ``suite.npz`` below ``folder``."""
     runs: dict[str, list] = defaultdict(list)
-    for record_path in sorted(folder.glob("*_s*/run.json")):
+    for record_path in sorted(folder.rglob("run.json")):
+        if not (record_path.parent / "suite.npz").is_file():
+            continue
         record = json.loads(record_path.read_text())
         data = np.load(record_path.parent / "suite.npz")
         scenarios = sorted({key.split("/")[0] for key in data.files})
@@ -35,7 +44,7 @@ def load_runs(folder: Path) -> dict[str, list[tuple[dict, dict[str, EpisodeScore
             name: EpisodeScores(**{f: data[f"{name}/{f}"] for f in SCORE_FIELDS})
             for name in scenarios
         }
-        runs[record["algo"]].append((record, scores))
+        runs[label(record)].append((record, scores))
     return dict(runs)
 
 
@@ -43,18 +52,18 @@ def summary(folder: Path) -> str:
     """The Markdown table of every algorithm's seeds, with a line on each one's budget."""
     runs = load_runs(folder)
     if not runs:
-        raise ValueError(f"{folder} holds no BenchMARL run (<algo>_s<seed>/run.json)")
+        raise ValueError(f"{folder} holds no BenchMARL run (run.json beside suite.npz)")
     rows, notes, episodes = [], [], 0
-    for algo, seeds in runs.items():
+    for name, seeds in runs.items():
         records = [record for record, _ in seeds]
         for scenario in seeds[0][1]:
             scores = [by_scenario[scenario] for _, by_scenario in seeds]
             episodes = scores[0].success.size
-            rows.append(summarise(f"benchmarl_{algo}", scenario, scores))
+            rows.append(summarise(name, scenario, scores))
         frames = sorted({r["agent_steps"] for r in records})
         minutes = [r["train_seconds"] / 60 for r in records]
         notes.append(
-            f"- benchmarl_{algo}: seeds {sorted(r['seed'] for r in records)}, "
+            f"- {name}: seeds {sorted(r['seed'] for r in records)}, "
             f"{', '.join(f'{f:,}' for f in frames)} agent-steps each, "
             f"{min(minutes):.1f}–{max(minutes):.1f} min of training per seed"
         )

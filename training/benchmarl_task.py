@@ -6,14 +6,16 @@
 BenchMARL 1.5.2 resolves only with torchrl 0.11.1 and tensordict 0.11.0, so it lives in a
 virtual environment of its own (the README's "BenchMARL" section). The task is
 :class:`HuntingTask`, one member per randomised scenario; ``HuntingTask.MIXED.get_task(config)``
-takes ``HuntingConfig`` fields. Its environment is the native batched
+takes ``HuntingConfig`` fields, and ``reward_scale`` (a factor on the pursuers' rewards, TorchRL's
+``RewardScaling``; ``--reward-scale``). Its environment is the native batched
 ``hunting_env.torchrl_env.HuntingTorchRLEnv`` (BenchMARL's ``num_envs`` episodes in one batch),
 with the pursuers as the group ``pursuer`` and the global ``state`` for centralised critics.
 
 A BenchMARL "frame" is one step of one episode (``n`` agent-steps). After training, the command
 plays the trained policy, deterministically, on the evaluation suite's scenarios and seeds
 (those of ``hunting-env evaluate``) and writes the success and the hold of every episode to
-``<out>/<algo>_s<seed>/suite.npz``, beside BenchMARL's own output; in the main environment,
+``<out>/<algo>_s<seed>/suite.npz`` (``<out>/reward_scaled/...`` with ``--reward-scale``), beside
+BenchMARL's own output; in the main environment,
 ``python -m hunting_env.training.benchmarl_summary <out>`` tabulates them as ``hunting-env
 evaluate`` does (interquartile mean over seeds with rliable's interval).
 """
@@ -57,10 +59,22 @@ class HuntingClass(TaskClass):
 
     def get_env_fun(self, num_envs: int, continuous_actions: bool, seed: int | None, device: Any):
         config = {**TASK_DEFAULTS, **copy.deepcopy(self.config)}
+        config.pop("reward_scale", None)  # the task's, not the environment's (below)
         scenario = self.name.lower()
         return lambda: HuntingTorchRLEnv(
             scenario=scenario, num_envs=num_envs, seed=seed, device=device, **config
         )
+
+    def get_env_transforms(self, env: EnvBase) -> list:
+        """With ``reward_scale`` in the task's config, the pursuers' rewards times it (TorchRL's
+        ``RewardScaling``): the environment's rewards are a few units per step, and returns of
+        thousands, which a critic regressing them unscaled fits slowly."""
+        scale = self.config.get("reward_scale")
+        if scale is None:
+            return []
+        from torchrl.envs.transforms import RewardScaling
+
+        return [RewardScaling(loc=0.0, scale=float(scale), in_keys=[(PURSUER_GROUP, "reward")])]
 
     def supports_continuous_actions(self) -> bool:
         return True
@@ -220,7 +234,14 @@ def play_suite(act, config: dict[str, Any], episodes: int) -> dict[str, np.ndarr
 
 
 def run(
-    algo: str, seed: int, frames: int, out: Path, episodes: int, quick: bool, recipe: bool
+    algo: str,
+    seed: int,
+    frames: int,
+    out: Path,
+    episodes: int,
+    quick: bool,
+    recipe: bool,
+    reward_scale: float | None = None,
 ) -> Path:
     """Train one BenchMARL experiment on ``HuntingTask.MIXED`` and play the suite."""
     from benchmarl.experiment import Experiment
@@ -228,7 +249,9 @@ def run(
     folder = out / f"{algo}_s{seed}"
     folder.mkdir(parents=True, exist_ok=True)
     on_policy = algo in ("mappo", "ippo")
-    task = HuntingTask.MIXED.get_task(config={})
+    task = HuntingTask.MIXED.get_task(
+        config={} if reward_scale is None else {"reward_scale": reward_scale}
+    )
     experiment = Experiment(
         task=task,
         algorithm_config=algorithm_config(algo),
@@ -250,6 +273,7 @@ def run(
         "train_seconds": seconds,
         "task": {"scenario": "mixed", **TASK_DEFAULTS},
         "settings": "recipe" if recipe else "benchmarl defaults",
+        "reward_scale": reward_scale,
         "success": {name: float(suite[f"{name}/success"].mean()) for name in SUITE_SCENARIOS},
     }
     (folder / "run.json").write_text(json.dumps(record, indent=2))
@@ -272,13 +296,22 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="the batch shapes, learning rate and network of hyperparams/mappo.yml",
     )
+    parser.add_argument(
+        "--reward-scale", type=float, default=None, help="the task's reward_scale (none: 1)"
+    )
     args = parser.parse_args(argv)
+    if args.reward_scale is not None and not args.reward_scale > 0:
+        parser.error(f"--reward-scale {args.reward_scale}: allowed a number > 0")
     if args.frames < 1 or args.episodes < 1 or min(args.seed) < 0:
         parser.error("--frames and --episodes must be >= 1, --seed >= 0")
     torch.set_num_threads(1)
     for algo in args.algo:
         for seed in args.seed:
-            run(algo, seed, args.frames, Path(args.out), args.episodes, args.quick, args.recipe)
+            folder = Path(args.out) / ("" if args.reward_scale is None else "reward_scaled")
+            run(
+                algo, seed, args.frames, folder, args.episodes, args.quick, args.recipe,
+                args.reward_scale,
+            )  # fmt: skip
     return 0
 
 
