@@ -159,11 +159,8 @@ class HuntingTorchRLEnv(EnvBase):
         )
         done = Composite(
             {
-                **{
-                    key: Categorical(2, (*batch, 1), dtype=torch.bool, device=device)
-                    for key in DONE_KEYS
-                },
-                PURSUER_GROUP: _group(batch, n, **_done_specs(batch, n, device)),
+                **_done_specs((*batch, 1), device),
+                PURSUER_GROUP: _group(batch, n, **_done_specs((*batch, n, 1), device)),
             },
             shape=batch,
         )
@@ -178,7 +175,7 @@ class HuntingTorchRLEnv(EnvBase):
             )
             action[PREY_GROUP] = _group(batch, 1, action=_unit_box(batch, 1, 1, device))
             reward[PREY_GROUP] = _group(batch, 1, reward=Unbounded((*batch, 1, 1), device=device))
-            done[PREY_GROUP] = _group(batch, 1, **_done_specs(batch, 1, device))
+            done[PREY_GROUP] = _group(batch, 1, **_done_specs((*batch, 1, 1), device))
         self.observation_spec = observation
         self.action_spec = action
         self.reward_spec = reward
@@ -302,11 +299,9 @@ def _unit_box(batch: torch.Size, agents: int, size: int, device) -> Bounded:
     return Bounded(-1.0, 1.0, (*batch, agents, size), dtype=torch.float32, device=device)
 
 
-def _done_specs(batch: torch.Size, agents: int, device) -> dict[str, Categorical]:
-    return {
-        key: Categorical(2, (*batch, agents, 1), dtype=torch.bool, device=device)
-        for key in DONE_KEYS
-    }
+def _done_specs(shape: tuple[int, ...], device) -> dict[str, Categorical]:
+    """``done``, ``terminated`` and ``truncated`` flags of ``shape``."""
+    return {key: Categorical(2, shape, dtype=torch.bool, device=device) for key in DONE_KEYS}
 
 
 __all__ = ["PREY_GROUP", "PURSUER_GROUP", "HuntingTorchRLEnv"]

@@ -19,6 +19,16 @@ class CheckpointError(ValueError):
     """A run folder or checkpoint is missing, truncated or not a hunting-env run."""
 
 
+def run_files(run: Path, model: str) -> tuple[Path, Path]:
+    """A run folder's ``run.json`` and its ``model`` file; ``CheckpointError`` where either is
+    missing."""
+    paths = run / "run.json", run / model
+    for path in paths:
+        if not path.is_file():
+            raise CheckpointError(f"{path} does not exist: {run} is not a training run")
+    return paths
+
+
 def load_run(run: str | Path, deterministic: bool = True):
     """A training run's policy, whichever backend wrote it: ``LearnedPolicy`` for SB3's runs,
     ``torchrl_models.TorchRLPolicy`` for MAPPO and IPPO (``train --backend torchrl``)."""
@@ -54,11 +64,7 @@ class LearnedPolicy:
         import stable_baselines3 as sb3
 
         self.run = Path(run)
-        record_path = self.run / "run.json"
-        model_path = self.run / "model.zip"
-        for path in (record_path, model_path):
-            if not path.is_file():
-                raise CheckpointError(f"{path} does not exist: {self.run} is not a training run")
+        record_path, model_path = run_files(self.run, "model.zip")
         try:
             self.record = json.loads(record_path.read_text())
             algo = self.record["args"]["algo"]

@@ -24,7 +24,7 @@ from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor
 
 from hunting_env.baselines.decode import check_observations
 from hunting_env.torchrl_env import PURSUER_GROUP
-from hunting_env.training.policy import CheckpointError
+from hunting_env.training.policy import CheckpointError, run_files
 
 TORCHRL_ALGOS = ("mappo", "ippo")
 ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
@@ -102,6 +102,13 @@ def make_critic(
     raise ValueError(f"algo={algo!r} is invalid; allowed: {list(TORCHRL_ALGOS)}")
 
 
+def mean_actions(network: nn.Module, obs: np.ndarray) -> np.ndarray:
+    """The actor network's mean action for observations ``(..., d)``, clipped to ``[-1, 1]``."""
+    with torch.no_grad():
+        loc, _ = network(torch.from_numpy(np.asarray(obs, dtype=np.float32)))
+    return loc.clamp(-1.0, 1.0).numpy()
+
+
 class TorchRLPolicy:
     """A trained MAPPO or IPPO run (``hunting-env train --backend torchrl``) as a batched policy:
     observations ``(..., d)`` to normalised actions ``(..., 2)``, the actor's mean (or a sample,
@@ -117,10 +124,7 @@ class TorchRLPolicy:
 
     def __init__(self, run: str | Path, deterministic: bool = True) -> None:
         self.run = Path(run)
-        record_path, model_path = self.run / "run.json", self.run / "model.pt"
-        for path in (record_path, model_path):
-            if not path.is_file():
-                raise CheckpointError(f"{path} does not exist: {self.run} is not a training run")
+        record_path, model_path = run_files(self.run, "model.pt")
         try:
             self.record = json.loads(record_path.read_text())
             net = self.record["hyperparams"]["policy_kwargs"]
@@ -149,11 +153,12 @@ class TorchRLPolicy:
                 f"version {self.obs_version}); got {obs.shape[-1]}: make the task with "
                 f"obs_version={self.obs_version}"
             )
+        if self.deterministic:
+            return mean_actions(self.network, obs)
         with torch.no_grad():
             loc, scale = self.network(torch.from_numpy(obs))
-            if not self.deterministic:
-                loc = loc + scale * torch.randn(loc.shape, generator=self._generator)
-        return np.clip(loc.numpy(), -1.0, 1.0).astype(np.float32)
+            loc = loc + scale * torch.randn(loc.shape, generator=self._generator)
+        return loc.clamp(-1.0, 1.0).numpy()
 
 
-__all__ = ["TORCHRL_ALGOS", "TorchRLPolicy", "make_actor", "make_critic"]
+__all__ = ["TORCHRL_ALGOS", "TorchRLPolicy", "make_actor", "make_critic", "mean_actions"]

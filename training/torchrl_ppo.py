@@ -43,7 +43,7 @@ from hunting_env.training.atomic import write_text
 from hunting_env.training.curriculum import TOLERANCES, ToleranceCurriculum
 from hunting_env.training.hyperparams import HyperparamError, load_hyperparams, mixture_configs
 from hunting_env.training.torchrl_files import last_checkpoint, save_checkpoint, save_evaluations
-from hunting_env.training.torchrl_models import make_actor, make_critic
+from hunting_env.training.torchrl_models import make_actor, make_critic, mean_actions
 
 VALIDATION_SEED = 2_000_000
 TRAINING_KEYS = {
@@ -130,14 +130,15 @@ class Trainer:
         self.train_configs = mixture_configs(config, params["mixture"])
         episodes = params["n_envs"]
         # one environment over every configuration of the mixture: one step call per step
-        self.envs = [HuntingTorchRLEnv(self.train_configs, num_envs=episodes, seed=args.seed)]
-        env = self.envs[0]
+        self.env = env = HuntingTorchRLEnv(self.train_configs, num_envs=episodes, seed=args.seed)
         self.n = config.n_pursuers
         self.obs_size = env.observation_spec[PURSUER_GROUP, "observation"].shape[-1]
         state_size = env.observation_spec["state"].shape[-1]
         net = params["policy_kwargs"]
         torch.manual_seed(args.seed)
         self.actor = make_actor(self.obs_size, net)
+        self.actor_network = self.actor.module[0].module
+        """The actor's plain network (observation to mean and scale), what ``model.pt`` holds."""
         self.critic = make_critic(args.algo, self.obs_size, state_size, self.n, net)
         self.loss = ClipPPOLoss(
             self.actor,
@@ -175,22 +176,21 @@ class Trainer:
         )
         self.agent_steps = 0
         self.train_seconds = 0.0
-        self.evaluations: dict[str, list] = {"timesteps": [], "walltime": [], "successes": []}
-        self.evaluations["scenario_successes"] = []
-        self._tds = [env.reset() for env in self.envs]
+        self.evaluations: dict[str, list] = {
+            key: [] for key in ("timesteps", "walltime", "successes", "scenario_successes")
+        }
+        self._td = env.reset()
 
     # --- one iteration -------------------------------------------------------------------------
     def collect(self) -> TensorDict:
-        """``n_steps`` steps of every environment with the current policy: ``(B, n_steps)``."""
-        steps: list[list[TensorDict]] = [[] for _ in self.envs]
+        """``n_steps`` steps of every episode with the current policy: ``(B, n_steps)``."""
+        steps: list[TensorDict] = []
         # sampled actions: TorchRL's actors act with their mean unless told to explore
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for _ in range(self.params["n_steps"]):
-                for k, env in enumerate(self.envs):
-                    td = self.actor(self._tds[k])
-                    step, self._tds[k] = env.step_and_maybe_reset(td)
-                    steps[k].append(step)
-        return torch.cat([torch.stack(rows, dim=1) for rows in steps], dim=0)
+                step, self._td = self.env.step_and_maybe_reset(self.actor(self._td))
+                steps.append(step)
+        return torch.stack(steps, dim=1)
 
     def update(self, data: TensorDict, progress: float) -> dict[str, float]:
         """GAE over the batch, then ``n_epochs`` passes of minibatch PPO updates."""
@@ -235,17 +235,14 @@ class Trainer:
             cfg.replace(**{name: getattr(cfg, name) * factor for name in TOLERANCES})
             for cfg in self.train_configs  # the task's own tolerances, scaled
         ]
-        self.envs[0].reconfigure(scaled)
+        self.env.reconfigure(scaled)
 
     # --- validation and files ------------------------------------------------------------------
     def validate(self, scenarios: list[str], episodes: int) -> list[float]:
         """Deterministic success rate on each validation scenario (validation seeds)."""
-        network = self.actor.module[0].module
 
         def policy(obs: np.ndarray) -> np.ndarray:
-            with torch.no_grad():
-                loc, _ = network(torch.from_numpy(np.asarray(obs, dtype=np.float32)))
-            return loc.clamp(-1.0, 1.0).numpy()
+            return mean_actions(self.actor_network, obs)
 
         env_kwargs = self.params["env_kwargs"]
         rates = []
@@ -260,7 +257,7 @@ class Trainer:
 
     def state_dict(self) -> dict[str, Any]:
         return {
-            "actor": self.actor.module[0].module.state_dict(),
+            "actor": self.actor_network.state_dict(),
             "loss": self.loss.state_dict(),
             "optimizer": self.optimizer.state_dict(),
             "agent_steps": self.agent_steps,
@@ -318,7 +315,7 @@ def train(args) -> Path:
         trainer.load_state_dict(torch.load(checkpoint, map_location="cpu", weights_only=False))
         print(f"resuming from {checkpoint} at {trainer.agent_steps} agent-steps")
     total = args.timesteps or params["n_timesteps"]
-    per_iteration = sum(env.batch_size[0] for env in trainer.envs) * params["n_steps"] * trainer.n
+    per_iteration = trainer.env.batch_size[0] * params["n_steps"] * trainer.n
     eval_every = max(args.eval_freq or total // 20, per_iteration)
     save_every = max(total // max(args.checkpoints, 1), per_iteration)
     scenarios = params["validation"] or [args.scenario]
@@ -355,7 +352,7 @@ def train(args) -> Path:
     seconds = time.perf_counter() - start
     save_checkpoint(trainer, out, args.checkpoints)  # the end too, for --resume
     partial = out / "model.part"
-    torch.save({"actor": trainer.state_dict()["actor"]}, partial)
+    torch.save({"actor": trainer.actor_network.state_dict()}, partial)
     partial.replace(out / "model.pt")
     record = trainer.record(args, seconds, trainer.agent_steps - start_steps)
     write_text(out / "run.json", json.dumps(record, indent=2, default=str))
