@@ -15,6 +15,7 @@ from hunting_env.baselines.lyapunov import (
 )
 from hunting_env.baselines.policies import PurePursuitPolicy, RandomPolicy
 from hunting_env.baselines.registry import POLICIES, make_policy, policy_factory
+from hunting_env.baselines.safe import SafeCooperativePolicy, SafetyLayer
 
 __all__ = [
     "POLICIES",
@@ -25,6 +26,8 @@ __all__ = [
     "LyapunovPolicy",
     "PurePursuitPolicy",
     "RandomPolicy",
+    "SafeCooperativePolicy",
+    "SafetyLayer",
     "make_policy",
     "policy_factory",
 ]

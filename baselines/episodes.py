@@ -144,6 +144,9 @@ class EpisodeScores:
     final_err_r: np.ndarray  # mean over pursuers of |e_r| (m) at capture or time-out
     final_err_beta: np.ndarray  # the same for |e_beta| (rad)
     effort: np.ndarray
+    collisions: (
+        np.ndarray
+    )  # pursuer-steps in contact (infos["collisions"]) up to capture or time-out
 
 
 def play(
@@ -177,6 +180,7 @@ def play(
     steps = np.zeros(episodes)
     error_sum = np.zeros(episodes)
     effort_sum = np.zeros(episodes)
+    collisions = np.zeros(episodes)
     capture_step = np.full(episodes, -1)
     held = np.zeros(episodes)
     final_error = np.zeros(episodes)
@@ -190,6 +194,7 @@ def play(
         steps += live
         error_sum += live * out.infos["formation_error"]
         effort_sum += live * (np.clip(actions, -1, 1) ** 2).sum(-1).mean(-1)
+        collisions += live * out.infos["collisions"].sum(-1)
         final_error = np.where(live, out.infos["formation_error"], final_error)
         final_err_r = np.where(live, np.abs(out.infos["distance_error"]).mean(-1), final_err_r)
         final_err_beta = np.where(live, np.abs(out.infos["bearing_error"]).mean(-1), final_err_beta)
@@ -210,6 +215,7 @@ def play(
         final_err_r=final_err_r,
         final_err_beta=final_err_beta,
         effort=effort_sum / steps,
+        collisions=collisions,
     )
 
 

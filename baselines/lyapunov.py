@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hunting_env.baselines.decode import decode
+from hunting_env.baselines.decode import action_limits, check_observations, decode
 from hunting_env.config import HuntingConfig
 from hunting_env.relative import R_EPS, dynamics_terms, input_matrix_inverse
 
@@ -108,9 +108,18 @@ class LyapunovPolicy:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         """Normalised actions ``(..., 2)`` float32, saturated to ``[-1, 1]``."""
-        u = self.controls(obs)
-        limits = np.array([self.config.a_max, self.config.omega_max])
-        return np.clip(u / limits, -1.0, 1.0).astype(np.float32)
+        return normalise(self.controls(obs), obs, self.config)
+
+
+def normalise(controls: np.ndarray, obs: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
+    """``(a, omega)`` ``(..., 2)`` in SI units as normalised actions, saturated to ``[-1, 1]``:
+    over the team's limits, or in a mixed team each pursuer's own, read from its observation
+    ``obs (..., d)`` (``decode.action_limits``)."""
+    if cfg.is_mixed_team:
+        limits = action_limits(check_observations(obs, cfg), cfg)
+    else:
+        limits = np.array([cfg.a_max, cfg.omega_max])
+    return np.clip(controls / limits, -1.0, 1.0).astype(np.float32)
 
 
 def CooperativeLyapunovPolicy(config: HuntingConfig, **kwargs) -> LyapunovPolicy:  # noqa: N802

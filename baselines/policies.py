@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hunting_env.baselines.decode import check_observations, decode
+from hunting_env.baselines.lyapunov import normalise
 from hunting_env.config import HuntingConfig
 
 
@@ -46,8 +47,9 @@ class PurePursuitPolicy:
         prey_speed = np.hypot(
             d.r_dot + d.speed * np.cos(d.alpha), d.tangential + d.speed * np.sin(d.alpha)
         )
-        target = np.clip(prey_speed + self.k_speed * d.err_r, cfg.v_min, cfg.v_max)
+        # the physics clips each pursuer's own v_max; the target needs only the team's
+        v_max = float(cfg.pursuer_limits[:, 2].max())
+        target = np.clip(prey_speed + self.k_speed * d.err_r, cfg.v_min, v_max)
         accel = self.k_accel * (target - d.speed)
         omega = -self.k_heading * d.alpha
-        u = np.stack([accel / cfg.a_max, omega / cfg.omega_max], axis=-1)
-        return np.clip(u, -1.0, 1.0).astype(np.float32)
+        return normalise(np.stack([accel, omega], axis=-1), obs, cfg)

@@ -16,12 +16,14 @@ import numpy as np
 
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
 from hunting_env.baselines.policies import PurePursuitPolicy, RandomPolicy
+from hunting_env.baselines.safe import SafeCooperativePolicy
 from hunting_env.config import HuntingConfig
 
 POLICIES: dict[str, Callable[..., Any]] = {
     "cooperative": CooperativeLyapunovPolicy,
     "individual": IndividualLyapunovPolicy,
     "pure_pursuit": PurePursuitPolicy,
+    "safe_cooperative": SafeCooperativePolicy,
     "random": lambda config, seed=0: RandomPolicy(seed=seed),
 }
 """Scripted policies by name: each takes the task's ``HuntingConfig``. ``random`` is seeded

@@ -12,7 +12,9 @@ Measures, with warm-up and repeated rounds (medians reported):
     peak memory of a step (tracemalloc, which sees numpy's buffers);
   * the batched cooperative Lyapunov policy (actions/s);
   * TorchRL collection with a random policy: the native batched env at B = 4096 beside TorchRL's
-    ``PettingZooWrapper`` of the ParallelEnv (``torchrl_speed.py``).
+    ``PettingZooWrapper`` of the ParallelEnv (``torchrl_speed.py``);
+  * the batched core with obstacles, walls, sensing, a ring graph and a mixed team, beside the
+    open plane in the same run (``world_speed.py``).
 Threads are pinned to 1 (BLAS, OpenMP) and the process to one CPU where the OS allows, except
 for PPO, which runs as training does: one run with one torch thread or two, and two runs side by
 side (``train --seeds``), on every CPU the process was given.
@@ -40,6 +42,7 @@ from hunting_env import BatchedHunting, HuntingConfig  # noqa: E402
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy  # noqa: E402
 from hunting_env.benchmarks.ppo_speed import ppo_env_share, ppo_side_by_side  # noqa: E402
 from hunting_env.benchmarks.torchrl_speed import torchrl_markdown, torchrl_rates  # noqa: E402
+from hunting_env.benchmarks.world_speed import world_markdown, world_rates  # noqa: E402
 from hunting_env.command_line import CommandParser, output_folder  # noqa: E402
 
 
@@ -197,6 +200,7 @@ def run(quick: bool) -> dict:
         256 if quick else 4096, 4, budget, rounds
     )
     results["torchrl"] = torchrl_rates(quick)  # on the pinned CPU: "one core"
+    results["world"] = world_rates(quick)
     return results
 
 
@@ -263,6 +267,8 @@ def markdown(results: dict) -> str:
         f"{results['cooperative_policy_actions_per_s_B4096_n4']:,.0f} actions/s",
     ]
     lines += torchrl_markdown(results["torchrl"])
+    if "world" in results:
+        lines += world_markdown(results["world"])
     return "\n".join(lines) + "\n"
 
 

@@ -6,8 +6,19 @@ from typing import NamedTuple
 
 import numpy as np
 
-INFO_KEYS = ("distance_error", "bearing_error", "formation_error", "captured", "is_success", "time")
-"""Keys of the per-step information, the same at reset and at every step."""
+INFO_KEYS = (
+    "distance_error",
+    "bearing_error",
+    "formation_error",
+    "captured",
+    "is_success",
+    "time",
+    "collisions",
+)
+"""Keys of the per-step information, the same at reset and at every step. ``collisions`` is
+1 where the pursuer touched an obstacle, a wall or another pursuer during the step, else 0."""
+PURSUER_INFO_KEYS = ("distance_error", "bearing_error", "collisions")
+"""The keys of :data:`INFO_KEYS` that hold one value per pursuer."""
 EPISODE_INFO_KEYS = ("formation_error", "captured", "is_success", "time")
 """The keys of :data:`INFO_KEYS` that hold one value per episode (the others, one per pursuer)."""
 

@@ -19,26 +19,34 @@ import numpy as np
 
 from hunting_env import kernels
 from hunting_env.batch_step import EPISODE_INFO_KEYS, INFO_KEYS, BatchStep
+from hunting_env.comm import adjacency
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA, V
-from hunting_env.observation import OBS_DIM, extend, observation_bounds, observe
+from hunting_env.observation import OBS_DIM, extend, obs_fields, observation_bounds, observe
 from hunting_env.prey import AGENT
 from hunting_env.prey_observation import observe_prey, prey_observation_bounds
 from hunting_env.relative import Relative
 from hunting_env.reward import formation_error, prey_reward, reward
+from hunting_env.sensing import Sensing
 from hunting_env.sim import (
     HuntingState,
     Measurement,
-    draws_per_episode,
+    draw_initial_state,
     episode_end,
     episode_time,
-    initial_state,
     is_captured,
     is_newly_captured,
     measure,
     transition,
 )
-from hunting_env.validation import prey_action_batch, slot_seeds
+from hunting_env.state_vector import global_state, global_state_bounds
+from hunting_env.validation import (
+    check_num_envs,
+    check_reconfiguration,
+    prey_action_batch,
+    slot_seeds,
+)
+from hunting_env.world_observation import observe_world, sensed_fields, world_fields
 
 BACKENDS = ("auto", "numpy", "numba")
 """``numpy``: the reference path; ``numba``: the compiled kernel (``kernels.py``, the ``fast``
@@ -77,21 +85,12 @@ class BatchedHunting:
         if backend == "auto":
             backend = "numba" if kernels.AVAILABLE else "numpy"
         self.backend = backend
-        self._params = kernels.kernel_params(cfg)
-        if (
-            isinstance(num_envs, bool)
-            or not isinstance(num_envs, (int, np.integer))
-            or not 1 <= num_envs <= MAX_NUM_ENVS
-        ):
-            raise ValueError(
-                f"num_envs={num_envs!r} is invalid; allowed: an integer from 1 to "
-                f"{MAX_NUM_ENVS:,} (each episode owns a random generator; for more, step "
-                "several batches)"
-            )
-        self.cfg = cfg
+        check_num_envs(num_envs, MAX_NUM_ENVS)
         self.num_envs = int(num_envs)
         self.autoreset = autoreset
         self.obs_low, self.obs_high = observation_bounds(cfg)
+        self._sensing: Sensing | None = None
+        self._configure(cfg)
         self.prey_is_agent = cfg.prey_mode == AGENT
         """Whether the prey is an agent: :meth:`step` then needs ``prey_actions``."""
         self._prey_obs: np.ndarray | None = None
@@ -122,18 +121,22 @@ class BatchedHunting:
 
     def reconfigure(self, cfg: HuntingConfig) -> None:
         """Switch to another configuration of the same team size and observation bounds."""
-        if (
-            cfg.n_pursuers != self.cfg.n_pursuers
-            or cfg.obs_distance_clip != self.cfg.obs_distance_clip
-            or cfg.obs_version != self.cfg.obs_version
-            or (cfg.prey_mode == AGENT) != self.prey_is_agent
-        ):
-            raise ValueError(
-                "reconfigure() cannot change n_pursuers, obs_distance_clip, obs_version or "
-                "whether the prey is an agent (prey_mode='agent')"
-            )
+        check_reconfiguration(self.cfg, cfg)
+        self._configure(cfg)
+
+    def _configure(self, cfg: HuntingConfig) -> None:
         self.cfg = cfg
         self._params = kernels.kernel_params(cfg)
+        self._limits = np.array(cfg.pursuer_limits)  # what the compiled step reads
+        self._world_fields = bool(world_fields(cfg))
+        self._sensed = sensed_fields(cfg)
+        previous, self._sensing = self._sensing, None
+        if cfg.has_sensing:
+            self._sensing = Sensing(
+                cfg, self.num_envs, obs_fields(cfg), self.obs_low, self.obs_high
+            )
+            if previous is not None:  # the running episodes keep what they sensed
+                self._sensing.keep_memory_of(previous)
 
     def use_generators(self, generators: Sequence[np.random.Generator]) -> None:
         """Draw each slot's episodes from the given generators (e.g. Gymnasium's ``np_random``)."""
@@ -146,7 +149,7 @@ class BatchedHunting:
         observations ``(B, n, obs_dim(cfg))`` of every slot."""
         if indices is None or self.state is None:
             indices = np.arange(self.num_envs)
-            fresh = self._draw_initial_state(indices)
+            fresh = draw_initial_state(self.cfg, self._generators, indices)
             self.state = fresh
             self._first_capture[:] = -1
         else:
@@ -158,7 +161,7 @@ class BatchedHunting:
                     f"allowed: 0..{self.num_envs - 1}"
                 )
             if indices.size:
-                fresh = self._draw_initial_state(indices)
+                fresh = draw_initial_state(self.cfg, self._generators, indices)
                 self.state = HuntingState(
                     *(_replace_rows(old, new, indices) for old, new in zip(self.state, fresh))
                 )
@@ -172,12 +175,17 @@ class BatchedHunting:
                 for old, new in zip(self._episode_infos, fresh_infos)
             )
         self._episode_infos = fresh_infos
-        obs = observe(
-            self._meas, self.state.pursuers[..., V], self.cfg, (self.obs_low, self.obs_high)
-        )
-        self._obs = self._extend(obs)
+        self._obs = self._extend(self._observe(self._meas))
+        if self._sensing is not None:
+            self._obs = self._sensing.reset(self._obs, self.state.noise_key, indices)
         self._observe_prey()
         return self._obs
+
+    def _observe(self, meas: Measurement) -> np.ndarray:
+        """The exact version-0 observation of the current state (numpy)."""
+        pursuers = self.state.pursuers
+        heard = None if self.cfg.comm_graph == "all" else adjacency(pursuers, self.cfg)
+        return observe(meas, pursuers[..., V], self.cfg, (self.obs_low, self.obs_high), heard)
 
     def _episode_infos_of(self, meas: Measurement, captured: np.ndarray) -> tuple:
         """The per-episode infos (formation error, captured, success, time), as the compiled
@@ -190,36 +198,23 @@ class BatchedHunting:
         self._meas = meas
         self._err = np.stack([meas.err_r, meas.err_beta])
 
-    def _extend(self, obs: np.ndarray) -> np.ndarray:
-        """The configured observation version from the version-0 fields of the current state."""
-        if self.cfg.obs_version == 0:
+    def _extend(self, obs: np.ndarray, world: np.ndarray | None = None) -> np.ndarray:
+        """The configured observation from the version-0 fields of the current state, and
+        the sensed world fields (computed here when the compiled step has not)."""
+        if self.cfg.obs_version == 0 and not self._world_fields:
             return obs
         state = self.state
-        return extend(
-            obs,
-            self.measurement,
-            state.pursuers[..., V],
-            state.prey[:, THETA],
-            state.controls[:, -1, 1],
-            self.cfg,
-        )
+        if world is None and self._world_fields:
+            world = observe_world(state.pursuers, state.obstacles, self.cfg)
+        speeds, heading = state.pursuers[..., V], state.prey[:, THETA]
+        turn = state.controls[:, -1, 1]
+        return extend(obs, self.measurement, speeds, heading, turn, self.cfg, world)
 
     def _observe_prey(self) -> None:
         if self.prey_is_agent:
-            controls = self.state.controls[:, -1, 1]
-            rel = self.measurement.rel
-            bounds = self._prey_bounds
-            self._prey_obs = observe_prey(self.state.bodies, controls, rel, self.cfg, bounds)
-
-    def _draw_initial_state(self, indices: np.ndarray) -> HuntingState:
-        count = draws_per_episode(self.cfg)
-        uniforms = np.empty((len(indices), count))
-        keys = np.empty(len(indices), dtype=np.uint64)
-        for row, slot in enumerate(indices):
-            rng = self._generators[slot]
-            uniforms[row] = rng.random(count)
-            keys[row] = rng.integers(0, np.iinfo(np.uint64).max, dtype=np.uint64, endpoint=True)
-        return initial_state(self.cfg, uniforms, keys)
+            state, rel, bounds = self.state, self.measurement.rel, self._prey_bounds
+            turn = state.controls[:, -1, 1]
+            self._prey_obs = observe_prey(state.bodies, turn, rel, self.cfg, bounds)
 
     # --- stepping ------------------------------------------------------------------------------
     def step(
@@ -239,11 +234,9 @@ class BatchedHunting:
 
         The capture bonus is paid on the step the hold time is first completed; with
         ``terminate_on_capture=False`` the episode goes on and the bonus is not paid again
-        until the ring has been broken and formed anew.
-
-        Out-of-range actions are clipped to ``[-1, 1]``. A wrong shape raises ``ValueError``
-        here, on both backends; the finer checks (NaN, dtype) are the API layers' job, since
-        they know the agents' names for the message.
+        until the ring has been broken and formed anew. Out-of-range actions are clipped to
+        ``[-1, 1]``. A wrong shape raises ``ValueError`` here, on both backends; the finer
+        checks (NaN, dtype) are the API layers' job, since they know the agents' names.
         """
         if self.state is None:
             raise RuntimeError("step() called before reset(): call reset() first")
@@ -253,19 +246,23 @@ class BatchedHunting:
         if actions.shape != expected:
             raise ValueError(f"actions have shape {actions.shape}; allowed: {expected}")
         prey_actions = prey_action_batch(prey_actions, self.num_envs, self.cfg.prey_mode)
+        world = None
         if self.backend == "numba":
-            obs, rewards, terminated, truncated = self._step_compiled(actions, prey_actions)
+            obs, world, rewards, terminated, truncated = self._step_compiled(actions, prey_actions)
         else:
             self.state, meas = transition(self.state, actions, cfg, prey_actions)
             self._set_measurement(meas)
             captured = is_captured(self.state, cfg)
-            rewards = reward(meas, actions, is_newly_captured(self.state, cfg), cfg)
-            obs = observe(meas, self.state.pursuers[..., V], cfg, (self.obs_low, self.obs_high))
+            newly_captured = is_newly_captured(self.state, cfg)
+            rewards = reward(meas, actions, newly_captured, cfg, self.state.contacts)
+            obs = self._observe(meas)
             newly = captured & (self._first_capture < 0)
             self._first_capture[newly] = self.state.step[newly]
             self._episode_infos = self._episode_infos_of(meas, captured)
             terminated, truncated = episode_end(captured, self.state.step, cfg)
-        obs = self._obs = self._extend(obs)
+        obs = self._obs = self._extend(obs, world)
+        if self._sensing is not None:
+            obs = self._obs = self._sensing.step(obs, self.state.noise_key, self.state.step)
         self._observe_prey()
         prey_obs = self._prey_obs
         infos = self.infos() if with_infos or self.autoreset else None
@@ -288,7 +285,7 @@ class BatchedHunting:
         self, actions: np.ndarray, prey_actions: np.ndarray | None
     ) -> tuple[np.ndarray, ...]:
         s = self.state
-        out = kernels.StepOutputs.allocate(self.num_envs, self.cfg.n_pursuers)
+        out = kernels.StepOutputs.allocate(self.num_envs, self.cfg.n_pursuers, self._sensed)
         kernels.step_kernel_for_registry()(
             s.bodies,
             s.slots,
@@ -298,6 +295,8 @@ class BatchedHunting:
             s.step,
             s.hold_steps,
             self._first_capture,
+            s.obstacles,
+            self._limits,
             np.ascontiguousarray(actions, dtype=np.float64),
             self._no_prey_actions if prey_actions is None else prey_actions,
             self._params,
@@ -314,11 +313,14 @@ class BatchedHunting:
             s.noise_key,
             out.step,
             out.hold_steps,
+            s.obstacles,
+            out.contacts,
         )
         self._meas = None  # built from these when read (most steps never read it)
         self._rel, self._err = out.rel, out.err
         self._episode_infos = (out.formation_error, out.captured, out.success, out.time)
-        return out.obs, out.rewards, out.terminated, out.truncated
+        world = out.world if self._sensed else None
+        return out.obs, world, out.rewards, out.terminated, out.truncated
 
     # --- reading the state ---------------------------------------------------------------------
     @property
@@ -334,18 +336,23 @@ class BatchedHunting:
         """Information about the current state of every slot (keys :data:`INFO_KEYS`)."""
         distance_error, bearing_error = self._err.copy()
         infos = {"distance_error": distance_error, "bearing_error": bearing_error}
+        infos["collisions"] = self.state.contacts.astype(np.int64)
         for key, values in zip(EPISODE_INFO_KEYS, self._episode_infos):
             infos[key] = values.copy()
         return {key: infos[key] for key in INFO_KEYS}
 
-    def info_values(self, index: int) -> tuple[list[float], list[float], dict[str, Any]]:
-        """The :meth:`infos` of episode ``index`` as Python values: the distance and the bearing
-        error of each pursuer, and the episode's own values (the other keys)."""
+    def info_values(self, index: int) -> tuple[dict[str, list], dict[str, Any]]:
+        """The :meth:`infos` of episode ``index`` as Python values: each per-pursuer key
+        (``batch_step.PURSUER_INFO_KEYS``) to a list of one value per pursuer, and the
+        episode's own values (the other keys)."""
         distances, bearings = self._err[:, index].tolist()
+        collisions = self.state.contacts[index].astype(int).tolist()
+        per_pursuer = {"distance_error": distances, "bearing_error": bearings}
+        per_pursuer["collisions"] = collisions
         shared = {
             key: values.item(index) for key, values in zip(EPISODE_INFO_KEYS, self._episode_infos)
         }
-        return distances, bearings, shared
+        return per_pursuer, shared
 
     def episode_success(self) -> np.ndarray:
         """``(B,)`` bool: whether each episode's prey has been captured (the ``is_success``
@@ -373,20 +380,15 @@ class BatchedHunting:
         return low.copy(), high.copy()
 
     def global_state(self) -> np.ndarray:
-        """``(B, n * OBS_DIM + 1)`` float32 for centralised critics: every pursuer's observation
-        followed by the prey's current turn rate over its bound (0 when the bound is 0)."""
-        obs = self._obs
-        turn = self.state.controls[:, -1, 1] / max(self.cfg.prey_omega_max, 1e-12)
-        return np.concatenate(
-            [obs.reshape(self.num_envs, -1), np.clip(turn, -1.0, 1.0)[:, None]], axis=1
-        ).astype(np.float32)
+        """``(B, state size)`` float32 for centralised critics (``state_vector.py``): every
+        pursuer's observation, the prey's turn rate over its bound, and the communication
+        graph where it is not all-to-all."""
+        state = self.state
+        return global_state(self._obs, state.bodies, state.controls[:, -1, 1], self.cfg)
 
     def global_state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """Bounds of :meth:`global_state`, ``(n * OBS_DIM + 1,)`` each."""
-        n = self.cfg.n_pursuers
-        low = np.concatenate([np.tile(self.obs_low, n), [-1.0]]).astype(np.float32)
-        high = np.concatenate([np.tile(self.obs_high, n), [1.0]]).astype(np.float32)
-        return low, high
+        """Bounds of :meth:`global_state`, one ``(state size,)`` array each."""
+        return global_state_bounds(self.obs_low, self.obs_high, self.cfg)
 
 
 def _replace_rows(old: np.ndarray, new: np.ndarray, rows: np.ndarray) -> np.ndarray:

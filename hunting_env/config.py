@@ -16,13 +16,23 @@ from typing import Any
 
 import numpy as np
 
+from hunting_env.config_checks import (  # noqa: F401  (re-exported)
+    COMM_GRAPHS,
+    MAX_DISTANCE,
+    MAX_HOLD_TIME,
+    MAX_OBSTACLES,
+    MAX_RATE,
+    MAX_SPEED,
+    MIN_DT,
+    check_initial_state,
+    check_world,
+    require_choice,
+    require_float,
+    require_int,
+    require_limit,
+)
 from hunting_env.prey import PREY_MODES
 from hunting_env.scenarios import PAPER_SETUP, PAPER_UNBOUNDED, SCENARIOS
-
-# Limits beyond which the simulation overflows or cannot count its steps: the shortest control
-# period (s), the largest speed (m/s), rate bound or gain, distance (m or multiples of r0) and
-# capture hold time (s).
-MIN_DT, MAX_SPEED, MAX_RATE, MAX_DISTANCE, MAX_HOLD_TIME = 1e-6, 1e4, 1e6, 1e6, 1e9
 
 SLOT_ASSIGNMENTS = ("fixed", "nearest")
 START_MODES = ("random", "fixed")
@@ -49,14 +59,17 @@ class HuntingConfig:
     """Steps before the episode is truncated."""
 
     # --- pursuer limits (ours: the paper has none) -----------------------------------------
-    a_max: float = 10.0
-    """Acceleration bound ``|a| <= a_max`` (m/s^2); an action of +-1 maps to +-a_max."""
-    omega_max: float = 3.0
-    """Turn-rate bound ``|omega| <= omega_max`` (rad/s); an action of +-1 maps to +-omega_max."""
+    a_max: float | tuple[float, ...] = 10.0
+    """Acceleration bound ``|a| <= a_max`` (m/s^2); an action of +-1 maps to +-a_max. One
+    value for the team, or one per pursuer (a mixed team, whose observation then carries each
+    pursuer's limits: ``hunting_env.world_observation``)."""
+    omega_max: float | tuple[float, ...] = 3.0
+    """Turn-rate bound ``|omega| <= omega_max`` (rad/s); an action of +-1 maps to +-omega_max.
+    One value, or one per pursuer."""
     v_min: float = 0.0
     """Lowest pursuer speed (m/s); negative values allow reversing."""
-    v_max: float = 20.0
-    """Highest pursuer speed (m/s)."""
+    v_max: float | tuple[float, ...] = 20.0
+    """Highest pursuer speed (m/s). One value, or one per pursuer."""
 
     # --- desired encirclement (eq. 1) -------------------------------------------------------
     r0: float = 10.0
@@ -127,90 +140,125 @@ class HuntingConfig:
     prey's turn rate, its heading relative to the line of sight, fine-scale errors and the
     velocity across the line of sight (``hunting_env.observation``, ``Hunting-v1``)."""
 
+    # --- the world: obstacles, walls, contacts (off by default; docs/model.md, "The world") ---
+    obstacle_count: int = 0
+    """Static circular obstacles, placed anew at every reset (0 to 64)."""
+    obstacle_radius_min: float = 2.0
+    """Smallest obstacle radius (m); radii are uniform in ``[min, max]``."""
+    obstacle_radius_max: float = 5.0
+    """Largest obstacle radius (m)."""
+    obstacle_spread: float = 60.0
+    """On the open plane, obstacle centres are drawn in the square of this half-width (m)
+    around the prey's start; in an arena, anywhere inside it."""
+    arena_half_width: float = 0.0
+    """A square arena ``|x|, |y| <= arena_half_width`` (m) around the origin with walls; ``0``,
+    the open plane."""
+    robot_radius: float = 0.0
+    """Every robot's body radius (m) for contacts; with ``0`` pursuers never touch each other
+    (obstacles and walls still stop a point robot)."""
+    reward_collision_weight: float = 1.0
+    """Paid, negated, by a pursuer for each step in which it touched an obstacle, a wall or
+    another pursuer (``infos["collisions"]``)."""
+    prey_avoid_range: float = 20.0
+    """The nearest point of each obstacle and wall closer than this (m) to the prey counts as
+    one more threat in the reactive escape (eq. 26); ``0`` turns the avoidance off."""
+    obs_obstacles: int = 0
+    """How many of the nearest obstacles each pursuer observes (0 to 16)."""
+    obstacle_sensing_range: float = 30.0
+    """Obstacles and walls farther than this from a pursuer (m) are observed as absent."""
+
+    # --- sensing (off by default) ------------------------------------------------------------
+    sensing_noise: tuple[tuple[str, float], ...] = ()
+    """Gaussian noise on observed fields: ``{field name: sigma}`` (or pairs), sigma in the
+    field's own normalised units; the noisy value is kept within the field's bounds."""
+    sensing_delay: int = 0
+    """Each pursuer observes the measurement of this many control periods ago (0 to 100)."""
+    sensing_dropout: float = 0.0
+    """Chance per step that a pursuer's measurement is lost; it then keeps its last one."""
+
+    # --- communication (all-to-all by default) ----------------------------------------------
+    comm_graph: str = "all"
+    """One of :data:`COMM_GRAPHS`: over whom the team terms of the observation, and so the
+    cooperative law, are summed."""
+    comm_radius: float = 50.0
+    """For ``comm_graph="disk"``: pursuers closer than this (m) hear each other."""
+
     def __post_init__(self) -> None:
         for spec in dataclasses.fields(self):  # numpy scalars count as the numbers they hold
             value = getattr(self, spec.name)
             if isinstance(value, (np.integer, np.floating)):
                 object.__setattr__(self, spec.name, value.item())
-        _require_int(self, "n_pursuers", 2, 32)
-        _require_int(self, "substeps", 1, 1000)
-        _require_int(self, "max_cycles", 1, 10_000_000)
-        for name in ("dt", "a_max", "omega_max", "r0", "capture_tol_r", "capture_tol_beta"):
-            _require_float(self, name, low=0.0, strict=True)
-        _require_float(self, "dt", low=MIN_DT, high=10.0)
-        _require_float(self, "obs_distance_clip", low=1.0, high=MAX_DISTANCE, strict=True)
+        require_int(self, "n_pursuers", 2, 32)
+        require_int(self, "substeps", 1, 1000)
+        require_int(self, "max_cycles", 1, 10_000_000)
+        for name in ("dt", "r0", "capture_tol_r", "capture_tol_beta"):
+            require_float(self, name, low=0.0, strict=True)
+        require_float(self, "dt", low=MIN_DT, high=10.0)
+        require_float(self, "obs_distance_clip", low=1.0, high=MAX_DISTANCE, strict=True)
         # Beyond these the simulation overflows or cannot be counted in steps: refuse them.
-        _require_float(self, "v_min", low=-MAX_SPEED, high=MAX_SPEED)
-        for name in ("v_max", "prey_speed"):
-            _require_float(self, name, low=0.0, high=MAX_SPEED)
-        for name in ("a_max", "omega_max", "prey_omega_max", "prey_turn_rate", "prey_k_omega"):
-            _require_float(self, name, low=0.0, high=MAX_RATE)
+        require_float(self, "v_min", low=-MAX_SPEED, high=MAX_SPEED)
+        require_float(self, "prey_speed", low=0.0, high=MAX_SPEED)
+        require_limit(self, "a_max", 0.0, MAX_RATE)
+        require_limit(self, "omega_max", 0.0, MAX_RATE)
+        require_limit(self, "v_max", max(self.v_min, 0.0), MAX_SPEED)
+        for name in ("prey_omega_max", "prey_turn_rate", "prey_k_omega"):
+            require_float(self, name, low=0.0, high=MAX_RATE)
         for name in ("r0", "start_distance_max", "capture_tol_r"):
-            _require_float(self, name, low=0.0, high=MAX_DISTANCE)
-        _require_float(self, "capture_hold_time", low=0.0, high=MAX_HOLD_TIME)
-        _require_float(self, "start_distance_min", low=0.0)
-        _require_float(self, "prey_k_omega", low=0.0)
-        _require_float(self, "prey_turn_switch_rate", low=0.0)
-        _require_float(self, "v_min")
-        _require_float(self, "v_max", low=self.v_min, strict=True)
-        _require_float(self, "v_max", low=0.0, strict=True)
-        _require_float(self, "prey_speed", low=0.0)
-        _require_float(self, "prey_omega_max", low=0.0)
-        _require_float(self, "prey_turn_rate", low=0.0)
-        _require_float(self, "slot_offset")
-        _require_float(self, "start_distance_max", low=self.start_distance_min)
-        _require_float(self, "capture_hold_time", low=0.0)
-        _require_float(self, "capture_tol_beta", low=0.0, high=math.pi, strict=True)
+            require_float(self, name, low=0.0, high=MAX_DISTANCE)
+        require_float(self, "capture_hold_time", low=0.0, high=MAX_HOLD_TIME)
+        require_float(self, "start_distance_min", low=0.0)
+        require_float(self, "prey_k_omega", low=0.0)
+        require_float(self, "prey_turn_switch_rate", low=0.0)
+        require_float(self, "v_min")
+        require_float(self, "prey_speed", low=0.0)
+        require_float(self, "prey_omega_max", low=0.0)
+        require_float(self, "prey_turn_rate", low=0.0)
+        require_float(self, "slot_offset")
+        require_float(self, "start_distance_max", low=self.start_distance_min)
+        require_float(self, "capture_hold_time", low=0.0)
+        require_float(self, "capture_tol_beta", low=0.0, high=math.pi, strict=True)
         for name in (
             "reward_error_weight",
             "reward_precision_weight",
             "reward_control_weight",
             "capture_bonus",
         ):
-            _require_float(self, name, low=0.0)
-        _require_choice(self, "slot_assignment", SLOT_ASSIGNMENTS)
-        _require_choice(self, "prey_mode", PREY_MODES)
-        _require_choice(self, "start", START_MODES)
-        _require_choice(self, "reward_sharing", REWARD_SHARING)
-        _require_choice(self, "obs_version", OBS_VERSIONS)
-        _require_choice(self, "terminate_on_capture", (True, False))
-        self._check_initial_state()
-
-    def _check_initial_state(self) -> None:
-        # Lists (from YAML or JSON) become tuples, so that the config stays hashable.
-        if self.initial_pursuers is not None:
-            object.__setattr__(
-                self, "initial_pursuers", tuple(tuple(row) for row in self.initial_pursuers)
-            )
-        if self.initial_prey is not None:
-            object.__setattr__(self, "initial_prey", tuple(self.initial_prey))
-        if self.start == "fixed" and self.initial_pursuers is None:
-            raise ValueError(
-                "HuntingConfig.initial_pursuers is None, but start='fixed' needs one "
-                "(x, y, theta, v) per pursuer"
-            )
-        if self.initial_pursuers is not None:
-            rows = self.initial_pursuers
-            if len(rows) != self.n_pursuers or any(len(row) != 4 for row in rows):
-                raise ValueError(
-                    f"HuntingConfig.initial_pursuers={rows!r} must hold n_pursuers="
-                    f"{self.n_pursuers} rows of (x, y, theta, v)"
-                )
-            _require_finite_tuple("initial_pursuers", [value for row in rows for value in row])
-            speeds = [row[3] for row in rows]
-            if any(not self.v_min <= speed <= self.v_max for speed in speeds):
-                raise ValueError(
-                    f"HuntingConfig.initial_pursuers speeds {speeds} must lie in "
-                    f"[v_min, v_max] = [{self.v_min}, {self.v_max}]"
-                )
-        if self.initial_prey is not None:
-            if len(self.initial_prey) != 3:
-                raise ValueError(
-                    f"HuntingConfig.initial_prey={self.initial_prey!r} must be (x, y, theta)"
-                )
-            _require_finite_tuple("initial_prey", self.initial_prey)
+            require_float(self, name, low=0.0)
+        require_choice(self, "slot_assignment", SLOT_ASSIGNMENTS)
+        require_choice(self, "prey_mode", PREY_MODES)
+        require_choice(self, "start", START_MODES)
+        require_choice(self, "reward_sharing", REWARD_SHARING)
+        require_choice(self, "obs_version", OBS_VERSIONS)
+        require_choice(self, "terminate_on_capture", (True, False))
+        check_initial_state(self)
+        check_world(self)
 
     # --- derived quantities -----------------------------------------------------------------
+    @functools.cached_property
+    def pursuer_limits(self) -> np.ndarray:
+        """``(n, 3)``, read-only: each pursuer's ``(a_max, omega_max, v_max)``."""
+        limits = np.empty((self.n_pursuers, 3))
+        for column, name in enumerate(("a_max", "omega_max", "v_max")):
+            limits[:, column] = getattr(self, name)
+        limits.setflags(write=False)
+        return limits
+
+    @property
+    def is_mixed_team(self) -> bool:
+        """Whether a limit is given per pursuer (the observation then carries them)."""
+        return any(isinstance(getattr(self, n), tuple) for n in ("a_max", "omega_max", "v_max"))
+
+    @property
+    def has_world(self) -> bool:
+        """Whether obstacles, walls or robot bodies make contacts possible."""
+        return self.obstacle_count > 0 or self.arena_half_width > 0.0 or self.robot_radius > 0.0
+
+    @property
+    def has_sensing(self) -> bool:
+        """Whether noise, delay or dropped measurements change what the pursuers observe."""
+        noisy = any(sigma > 0.0 for _, sigma in self.sensing_noise)
+        return noisy or self.sensing_delay > 0 or self.sensing_dropout > 0.0
+
     @property
     def episode_duration(self) -> float:
         """Simulated seconds before truncation: ``max_cycles * dt``."""
@@ -218,13 +266,14 @@ class HuntingConfig:
 
     @property
     def pursuer_speed_scale(self) -> float:
-        """Largest pursuer speed magnitude, ``max(|v_min|, v_max)``: it normalises speeds."""
-        return max(abs(self.v_min), self.v_max)
+        """Largest pursuer speed magnitude, ``max(|v_min|, v_max)`` (the team's largest
+        ``v_max``): it normalises speeds."""
+        return max(abs(self.v_min), float(self.pursuer_limits[:, 2].max()))
 
     @property
     def speed_scale(self) -> float:
         """Largest possible relative speed, ``max(|v_min|, v_max) + v_p``: it normalises rates."""
-        return max(abs(self.v_min), self.v_max) + self.prey_speed
+        return self.pursuer_speed_scale + self.prey_speed
 
     @property
     def slot_spacing(self) -> float:
@@ -246,7 +295,8 @@ class HuntingConfig:
     def body_speed_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Speed limits ``(n + 1,)`` of the pursuers and the prey (whose speed is constant)."""
         v_min = np.full(self.n_pursuers + 1, self.v_min)
-        v_max = np.full(self.n_pursuers + 1, self.v_max)
+        v_max = np.full(self.n_pursuers + 1, self.prey_speed)
+        v_max[:-1] = self.pursuer_limits[:, 2]
         v_min[-1] = v_max[-1] = self.prey_speed
         # Read-only: the arrays are cached and shared by every episode of this configuration.
         v_min.setflags(write=False)
@@ -331,49 +381,3 @@ def _init_with_named_errors(self: HuntingConfig, *args: Any, **kwargs: Any) -> N
 
 
 HuntingConfig.__init__ = _init_with_named_errors  # type: ignore[method-assign]
-
-
-def _require_int(cfg: HuntingConfig, name: str, low: int, high: int) -> None:
-    value = getattr(cfg, name)
-    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-        raise ValueError(
-            f"HuntingConfig.{name}={value!r} is invalid; allowed: an integer in [{low}, {high}]"
-        )
-
-
-def _require_float(
-    cfg: HuntingConfig,
-    name: str,
-    low: float = -math.inf,
-    high: float = math.inf,
-    strict: bool = False,
-) -> None:
-    value = getattr(cfg, name)
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-    if ok:
-        ok = (value > low if strict else value >= low) and value <= high
-    if not ok:
-        bracket = "(" if strict else "["
-        raise ValueError(
-            f"HuntingConfig.{name}={value!r} is invalid; allowed: a finite number in "
-            f"{bracket}{low}, {high}]"
-        )
-
-
-def _require_choice(cfg: HuntingConfig, name: str, choices: tuple) -> None:
-    value = getattr(cfg, name)
-    if isinstance(value, np.generic):  # numpy scalars (from arrays or YAML) count as their value
-        value = value.item()
-        object.__setattr__(cfg, name, value)
-    # ``True == 1``: a flag and a number are never each other's choices.
-    if not any(value == c and isinstance(value, bool) == isinstance(c, bool) for c in choices):
-        raise ValueError(f"HuntingConfig.{name}={value!r} is invalid; allowed: {list(choices)}")
-
-
-def _require_finite_tuple(name: str, values: Any) -> None:
-    try:
-        finite = all(math.isfinite(float(value)) for value in values)
-    except (TypeError, ValueError):
-        finite = False
-    if not finite:
-        raise ValueError(f"HuntingConfig.{name} must hold finite numbers, got {values!r}")

@@ -19,6 +19,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hunting_env import prey
+from hunting_env.comm import graph_code
 from hunting_env.compiled import AVAILABLE, field_positions, njit, pack
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA, V, X, Y, clip_one, integrate_unicycle_one
@@ -27,14 +28,13 @@ from hunting_env.prey import prey_turn_rate_one, random_turn_one
 from hunting_env.relative import formation_errors_one, relative_kinematics_one
 from hunting_env.reward import REWARD_PARAMS, reward_one, reward_params
 from hunting_env.sim import episode_end_one, episode_time_one, in_tolerance_one
+from hunting_env.world import resolve_contacts_one, threat_points_one
+from hunting_env.world_observation import observe_world_one
 
 PARAMS = (
     "dt",
     "substeps",
-    "a_max",
-    "omega_max",
     "v_min",
-    "v_max",
     "prey_speed",
     "prey_k_omega",
     "prey_omega_max",
@@ -47,11 +47,20 @@ PARAMS = (
     "capture_hold_steps",
     "max_cycles",
     "terminate_on_capture",
+    "has_world",
+    "arena_half_width",
+    "robot_radius",
+    "prey_avoid_range",
+    "obs_obstacles",
+    "obstacle_sensing_range",
+    "comm_code",
+    "comm_radius",
 )
 """The ``HuntingConfig`` fields and properties the loop itself reads, by name, in the order
-:func:`kernel_params` packs them (``team_reward`` is ``reward_sharing == "team"``). The
-reward's and the observation's own parameters follow, as ``reward.REWARD_PARAMS`` and
-``observation.OBSERVATION_PARAMS`` name them."""
+:func:`kernel_params` packs them (``team_reward`` is ``reward_sharing == "team"``, ``comm_code``
+the code of ``comm_graph``). The reward's and the observation's own parameters follow, as
+``reward.REWARD_PARAMS`` and ``observation.OBSERVATION_PARAMS`` name them. The pursuers'
+limits, one row per pursuer, come as their own array (``HuntingConfig.pursuer_limits``)."""
 
 P = field_positions("KernelParam", PARAMS)
 """Where each of :data:`PARAMS` sits in the packed array: the kernel reads ``p[P.dt]``."""
@@ -67,6 +76,7 @@ class _KernelView:
     def __init__(self, cfg: HuntingConfig) -> None:
         self._cfg = cfg
         self.team_reward = cfg.reward_sharing == "team"
+        self.comm_code = graph_code(cfg)
 
     def __getattr__(self, name: str):
         return getattr(self._cfg, name)
@@ -114,9 +124,13 @@ class StepOutputs(NamedTuple):
     """``(B,)`` bool: the episode has been captured at some step."""
     time: np.ndarray
     """``(B,)``: simulated seconds (``sim.episode_time``)."""
+    contacts: np.ndarray
+    """``(B, n)`` bool: the pursuers in contact during the step (``world.resolve_contacts``)."""
+    world: np.ndarray
+    """``(B, n, W)`` float32: the sensed world fields (``world_observation.observe_world``)."""
 
     @classmethod
-    def allocate(cls, batch: int, n: int) -> StepOutputs:
+    def allocate(cls, batch: int, n: int, world: int = 0) -> StepOutputs:
         return cls(
             np.empty((batch, n + 1, 4)),
             np.empty((batch, n + 1, 2)),
@@ -133,6 +147,8 @@ class StepOutputs(NamedTuple):
             np.empty(batch),
             np.empty(batch, dtype=np.bool_),
             np.empty(batch),
+            np.empty((batch, n), dtype=np.bool_),
+            np.empty((batch, n, world), dtype=np.float32),
         )
 
 
@@ -146,6 +162,8 @@ def step_kernel(
     steps,
     hold_steps,
     first_capture,
+    obstacles,
+    limits,
     actions,
     prey_actions,
     p,
@@ -157,8 +175,9 @@ def step_kernel(
     :class:`StepOutputs` as a plain tuple (numba reads a plain tuple faster);
     ``first_capture (B,)``, the step of each episode's first capture (-1 before it), is updated
     in place. ``prey_actions (B,)`` are the normalised turn rates of agent preys (read only
-    where ``prey_mode`` is ``prey.AGENT_CODE``). ``p`` is :func:`kernel_params`; ``low``,
-    ``high`` the version-0 observation bounds."""
+    where ``prey_mode`` is ``prey.AGENT_CODE``). ``obstacles (B, K, 3)`` are the episodes'
+    obstacles, ``limits (n, 3)`` the pursuers' ``(a_max, omega_max, v_max)``. ``p`` is
+    :func:`kernel_params`; ``low``, ``high`` the version-0 observation bounds."""
     out = StepOutputs(*outputs)
     batch, bodies_n = bodies.shape[0], bodies.shape[1]
     n = bodies_n - 1
@@ -177,6 +196,17 @@ def step_kernel(
     trig = np.empty((4, n))  # cos, sin of theta_i - beta_i; cos, sin of theta_i
     weights = p[REWARD_AT:OBSERVATION_AT]
     scales = p[OBSERVATION_AT:]
+    has_world = p[P.has_world] > 0.5
+    half_width, rr = p[P.arena_half_width], p[P.robot_radius]
+    count = obstacles.shape[1]
+    threats = 0  # world.threat_count
+    if p[P.prey_avoid_range] > 0.0:
+        threats = count + (4 if half_width > 0.0 else 0)
+    threat_view = np.empty((n + threats + 1, 4))
+    push = np.empty((n, 2))
+    gaps = np.empty(count)
+    seen, graph = int(p[P.obs_obstacles]), int(p[P.comm_code])
+    contacts = out.contacts
     for b in range(batch):
         out.step[b] = steps[b] + 1
         mode = prey_mode[b]
@@ -192,16 +222,24 @@ def step_kernel(
         agent_turn = clip_one(prey_actions[b], -1.0, 1.0) * p[P.prey_omega_max]
         body = new_bodies[b]
         cos_p, sin_p = 0.0, 0.0
+        contacts[b, :] = False
         for _ in range(substeps):
-            # the prey steers at the start of each substep, from the positions there
+            # the prey steers at the start of each substep, from the positions there, with
+            # the obstacles and walls near it as threats
+            view = body
+            if threats > 0:
+                threat_points_one(
+                    threat_view, body, n, obstacles[b], half_width, p[P.prey_avoid_range]
+                )
+                view = threat_view
             omega_p = prey_turn_rate_one(
-                body, n, mode, turn, agent_turn, p[P.prey_k_omega], p[P.prey_omega_max]
+                view, n + threats, mode, turn, agent_turn, p[P.prey_k_omega], p[P.prey_omega_max]
             )
             for i in range(bodies_n):
                 if i < n:
-                    a = clip_one(actions[b, i, 0], -1.0, 1.0) * p[P.a_max]
-                    w = clip_one(actions[b, i, 1], -1.0, 1.0) * p[P.omega_max]
-                    v_lo, v_hi = p[P.v_min], p[P.v_max]
+                    a = clip_one(actions[b, i, 0], -1.0, 1.0) * limits[i, 0]
+                    w = clip_one(actions[b, i, 1], -1.0, 1.0) * limits[i, 1]
+                    v_lo, v_hi = p[P.v_min], limits[i, 2]
                 else:
                     a, w, v_lo, v_hi = 0.0, omega_p, p[P.prey_speed], p[P.prey_speed]
                 x, y, th, v, a_eff, cos_t, sin_t = integrate_unicycle_one(
@@ -214,6 +252,8 @@ def step_kernel(
                     trig[2, i], trig[3, i] = cos_t, sin_t
                 else:
                     cos_p, sin_p = cos_t, sin_t
+            if has_world:
+                resolve_contacts_one(body, n, obstacles[b], half_width, rr, contacts[b], push)
         for k in range(bodies_n):
             controls[b, k, 0] /= substeps
             controls[b, k, 1] /= substeps
@@ -251,7 +291,15 @@ def step_kernel(
             captured[b], out.step[b], p[P.max_cycles], p[P.terminate_on_capture] > 0.5
         )
 
-        observe_one(obs[b], rel[:, b], trig, err[1, b], body[:n, V], n, scales, low, high)
+        observe_one(
+            obs[b], rel[:, b], trig, err[1, b], body[:n, V], n, scales, low, high,
+            graph, p[P.comm_radius], body,
+        )  # fmt: skip
+        if out.world.shape[2] > 0:
+            observe_world_one(
+                out.world[b], body, n, obstacles[b], seen, half_width,
+                p[P.obstacle_sensing_range], gaps, trig[2], trig[3],
+            )  # fmt: skip
 
         completed = new_hold[b] == p[P.capture_hold_steps]
         mean = 0.0
@@ -259,7 +307,9 @@ def step_kernel(
         for i in range(n):
             u0 = clip_one(actions[b, i, 0], -1.0, 1.0)
             u1 = clip_one(actions[b, i, 1], -1.0, 1.0)
-            value, shaping = reward_one(err[0, b, i], err[1, b, i], u0, u1, completed, weights)
+            value, shaping = reward_one(
+                err[0, b, i], err[1, b, i], u0, u1, completed, contacts[b, i], weights
+            )
             rewards[b, i] = value
             shaping_sum += shaping
             mean += value

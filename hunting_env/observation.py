@@ -55,9 +55,11 @@ import math
 
 import numpy as np
 
+from hunting_env.comm import ALL, hears_one
 from hunting_env.compiled import field_positions, njit, pack
 from hunting_env.config import HuntingConfig
 from hunting_env.sim import Measurement
+from hunting_env.world_observation import team_limits, world_bounds, world_fields
 
 OBS_FIELDS = (
     "ERR_R",
@@ -115,8 +117,9 @@ OBS_DIM_V1 = len(OBS_FIELDS_V1)
 
 
 def obs_fields(cfg: HuntingConfig) -> tuple[str, ...]:
-    """The field names of ``cfg``'s observation version, in order."""
-    return OBS_FIELDS_V1 if cfg.obs_version == 1 else OBS_FIELDS
+    """The field names of ``cfg``'s observation, in order: those of its version, then the
+    world's (``hunting_env.world_observation``, none by default)."""
+    return (OBS_FIELDS_V1 if cfg.obs_version == 1 else OBS_FIELDS) + world_fields(cfg)
 
 
 def obs_dim(cfg: HuntingConfig) -> int:
@@ -130,6 +133,9 @@ def observation_bounds(cfg: HuntingConfig) -> tuple[np.ndarray, np.ndarray]:
     high = np.ones(obs_dim(cfg), dtype=np.float32)
     high[ERR_R] = high[TEAM_ERR_R] = cfg.obs_distance_clip - 1.0
     low[INV_TEAM_SIZE] = 0.0
+    world_low, world_high = world_bounds(cfg)
+    if world_low.size:
+        low[-world_low.size :], high[-world_low.size :] = world_low, world_high
     return low, high
 
 
@@ -138,11 +144,14 @@ def observe(
     speeds: np.ndarray,
     cfg: HuntingConfig,
     bounds: tuple[np.ndarray, np.ndarray] | None = None,
+    heard: np.ndarray | None = None,
 ) -> np.ndarray:
     """Version-0 observations ``(B, n, OBS_DIM)`` float32 from a measurement and pursuer speeds
     ``(B, n)``; :func:`extend` adds what a later version adds.
 
     ``bounds`` are :func:`observation_bounds` of ``cfg``, passed by callers that keep them.
+    ``heard (B, n, n)`` is ``comm.adjacency``: the team terms sum what each pursuer hears
+    (over ``n``); ``None`` hears everyone, and they are the team means.
     """
     rel = meas.rel
     n = cfg.n_pursuers
@@ -159,8 +168,12 @@ def observe(
     obs[..., SPEED] = speeds / cfg.pursuer_speed_scale
     obs[..., HEADING_SIN] = np.sin(rel.alpha)
     obs[..., HEADING_COS] = np.cos(rel.alpha)
-    obs[..., TEAM_ERR_R] = err_r.mean(axis=-1, keepdims=True)
-    obs[..., TEAM_ERR_BETA] = err_beta.mean(axis=-1, keepdims=True)
+    if heard is None:
+        obs[..., TEAM_ERR_R] = err_r.mean(axis=-1, keepdims=True)
+        obs[..., TEAM_ERR_BETA] = err_beta.mean(axis=-1, keepdims=True)
+    else:
+        obs[..., TEAM_ERR_R] = np.where(heard, err_r[:, None, :], 0.0).sum(axis=-1) / n
+        obs[..., TEAM_ERR_BETA] = np.where(heard, err_beta[:, None, :], 0.0).sum(axis=-1) / n
     obs[..., INV_TEAM_SIZE] = 1.0 / n
     # Rounding to float32 can step a value a hair past its bound: keep the space's promise.
     low, high = observation_bounds(cfg) if bounds is None else bounds
@@ -181,13 +194,14 @@ def observation_params(cfg: HuntingConfig) -> np.ndarray:
 
 
 @njit
-def observe_one(out, rel, trig, err_beta, speeds, n, q, low, high):
+def observe_one(out, rel, trig, err_beta, speeds, n, q, low, high, graph, radius, body):
     """:func:`observe` for one episode, written into ``out (n, OBS_DIM)``.
 
     ``rel (6, n)`` holds ``r, beta, r_dot, tangential, beta_dot, alpha``; ``trig (2, n)`` the
     cosine and sine of ``alpha``; ``err_beta (n,)`` the bearing errors; ``speeds (n,)`` the
     pursuers' speeds; ``q`` is :func:`observation_params`; ``low``, ``high`` are
-    :func:`observation_bounds`.
+    :func:`observation_bounds`; ``graph`` and ``radius`` the communication graph's code and
+    radius (``comm``), over the bodies ``body (n + 1, 4)``.
     """
     r0, distance_clip = q[Q.r0], q[Q.obs_distance_clip]
     speed_scale, pursuer_speed_scale = q[Q.speed_scale], q[Q.pursuer_speed_scale]
@@ -208,8 +222,18 @@ def observe_one(out, rel, trig, err_beta, speeds, n, q, low, high):
         out[i, HEADING_SIN] = trig[1, i]
         out[i, HEADING_COS] = trig[0, i]
     for i in range(n):
-        out[i, TEAM_ERR_R] = err_r_sum / n
-        out[i, TEAM_ERR_BETA] = err_beta_sum / n
+        if graph == ALL:
+            out[i, TEAM_ERR_R] = err_r_sum / n
+            out[i, TEAM_ERR_BETA] = err_beta_sum / n
+        else:
+            heard_r = 0.0
+            heard_beta = 0.0
+            for j in range(n):
+                if hears_one(i, j, n, graph, radius, body):
+                    heard_r += min(rel[0, j], distance_clip * r0) / r0 - 1.0
+                    heard_beta += err_beta[j] / math.pi
+            out[i, TEAM_ERR_R] = heard_r / n
+            out[i, TEAM_ERR_BETA] = heard_beta / n
         out[i, INV_TEAM_SIZE] = 1.0 / n
         for f in range(OBS_DIM):
             out[i, f] = min(max(out[i, f], low[f]), high[f])
@@ -222,8 +246,10 @@ def extend(
     prey_heading: np.ndarray,
     prey_turn_rate: np.ndarray,
     cfg: HuntingConfig,
+    world: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The observation of ``cfg.obs_version`` from the version-0 one ``obs (B, n, OBS_DIM)``.
+    """The observation of ``cfg`` from the version-0 one ``obs (B, n, OBS_DIM)``: the fields
+    its version adds, then the world's.
 
     Args:
         obs: the version-0 fields, as :func:`observe` (or the compiled step) computes them.
@@ -232,12 +258,23 @@ def extend(
         prey_heading: the prey's heading ``theta_p`` ``(B,)``.
         prey_turn_rate: the prey's turn rate ``omega_p`` over the last step ``(B,)``.
         cfg: the configuration.
+        world: the sensed world fields ``(B, n, world_observation.sensed_fields(cfg))``
+            (``world_observation.observe_world``), where ``cfg`` has any.
 
     Returns:
-        ``obs`` itself for version 0; a new ``(B, n, OBS_DIM_V1)`` float32 array for version 1.
+        ``obs`` itself for version 0 without world fields; else a new float32 array.
     """
-    if cfg.obs_version == 0:
+    if cfg.obs_version == 1:
+        obs = _version_1(obs, meas, speeds, prey_heading, prey_turn_rate, cfg)
+    if not world_fields(cfg):
         return obs
+    parts = [obs] if world is None else [obs, world]
+    if cfg.is_mixed_team:
+        parts.append(np.broadcast_to(team_limits(cfg), obs.shape[:-1] + (3,)))
+    return np.concatenate(parts, axis=-1)
+
+
+def _version_1(obs, meas, speeds, prey_heading, prey_turn_rate, cfg) -> np.ndarray:
     rel = meas.rel
     out = np.empty(obs.shape[:-1] + (OBS_DIM_V1,), dtype=np.float32)
     out[..., :OBS_DIM] = obs

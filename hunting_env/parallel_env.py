@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from hunting_env.batch_step import INFO_KEYS
 from hunting_env.batched import BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.prey import AGENT
@@ -243,11 +244,11 @@ class HuntingParallelEnv(ParallelEnv):
         return observations
 
     def _infos(self) -> dict[str, dict[str, Any]]:
-        distances, bearings, shared = self.sim.info_values(0)
-        infos = {
-            agent: {"distance_error": d, "bearing_error": b, **shared}
-            for agent, d, b in zip(self.pursuers, distances, bearings)
-        }
+        per_pursuer, shared = self.sim.info_values(0)
+        infos = {}
+        for i, agent in enumerate(self.pursuers):
+            own = {key: values[i] for key, values in per_pursuer.items()}
+            infos[agent] = {key: own[key] if key in own else shared[key] for key in INFO_KEYS}
         if self.prey_agent:
             infos[self.prey_agent] = dict(shared)  # the episode's own values
         return infos

@@ -23,6 +23,8 @@ BACKGROUND = (250, 250, 247)
 CIRCLE = (170, 170, 170)
 SLOT = (120, 120, 120)
 TEXT = (30, 30, 30)
+OBSTACLE = (110, 110, 120)
+WALL = (60, 60, 60)
 
 
 def _import_pygame():
@@ -61,8 +63,10 @@ class Renderer:
         time: float,
         formation_error: float,
         captured: bool,
+        obstacles: np.ndarray | None = None,
     ) -> np.ndarray | None:
-        """Render bodies ``(n + 1, 4)``, slots ``(n,)``, trails ``(T, n + 1, 2)``."""
+        """Render bodies ``(n + 1, 4)``, slots ``(n,)``, trails ``(T, n + 1, 2)`` and the
+        obstacles ``(K, 3)`` and walls of the arena, where there are any."""
         pg, canvas, cfg = self.pygame, self.canvas, self.cfg
         prey = bodies[-1]
         spread = np.abs(bodies[:, :2] - prey[:2]).max()
@@ -74,6 +78,13 @@ class Renderer:
             return np.stack([self.size / 2 + rel[..., 0], self.size / 2 - rel[..., 1]], axis=-1)
 
         canvas.fill(BACKGROUND)
+        for x, y, radius in () if obstacles is None else obstacles:
+            if radius > 0.0:
+                pg.draw.circle(canvas, OBSTACLE, to_screen((x, y)), max(1.0, radius * scale))
+        if cfg.arena_half_width > 0.0:
+            low = to_screen((-cfg.arena_half_width, cfg.arena_half_width))
+            side = 2.0 * cfg.arena_half_width * scale
+            pg.draw.rect(canvas, WALL, pg.Rect(*low.tolist(), side, side), width=3)
         centre = to_screen(prey[:2])
         pg.draw.circle(canvas, CIRCLE, centre, cfg.r0 * scale, width=1)
         for phi in slots:
@@ -172,6 +183,7 @@ class EpisodeView:
             time=float(info["time"][episode]),
             formation_error=float(info["formation_error"][episode]),
             captured=bool(info["captured"][episode]),
+            obstacles=sim.state.obstacles[episode],
         )
 
     def close(self) -> None:

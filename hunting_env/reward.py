@@ -6,6 +6,7 @@ Per pursuer ``i``, after the transition (nothing is cached or changed here)::
           + w_prec * exp(-(e_r / tol_r)^2 / 2 - (e_beta / tol_beta)^2 / 2)
           - w_ctrl * |u_i|^2
           + capture_bonus * [the capture hold time is completed at this step]
+          - w_coll * [the pursuer touched an obstacle, a wall or a pursuer in this step]
 
 with ``u_i`` the clipped normalised action. The shaping term alone tends to settle a learner at
 small offsets just outside a tight capture tolerance; the narrow Gaussian pays for precision
@@ -34,10 +35,15 @@ def formation_error(meas: Measurement, cfg: HuntingConfig) -> np.ndarray:
 
 
 def reward(
-    meas: Measurement, actions: np.ndarray, newly_captured: np.ndarray, cfg: HuntingConfig
+    meas: Measurement,
+    actions: np.ndarray,
+    newly_captured: np.ndarray,
+    cfg: HuntingConfig,
+    contacts: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Rewards ``(B, n)`` float64 for normalised actions ``(B, n, 2)`` and ``(B,)`` flags of
-    the episodes whose capture is completed at this step."""
+    """Rewards ``(B, n)`` float64 for normalised actions ``(B, n, 2)``, ``(B,)`` flags of
+    the episodes whose capture is completed at this step and ``(B, n)`` flags of the pursuers
+    in contact during it (``sim.HuntingState.contacts``; ``None``: none)."""
     precision = np.exp(
         -0.5 * (meas.err_r / cfg.capture_tol_r) ** 2
         - 0.5 * (meas.err_beta / cfg.capture_tol_beta) ** 2
@@ -50,6 +56,8 @@ def reward(
         - cfg.reward_control_weight * effort
         + cfg.capture_bonus * newly_captured[:, None]
     )
+    if contacts is not None and cfg.has_world:
+        rewards = rewards - cfg.reward_collision_weight * contacts
     if cfg.reward_sharing == "team":
         rewards = np.broadcast_to(rewards.mean(axis=-1, keepdims=True), rewards.shape).copy()
     return rewards
@@ -72,6 +80,7 @@ REWARD_PARAMS = (
     "reward_precision_weight",
     "reward_control_weight",
     "capture_bonus",
+    "reward_collision_weight",
 )
 """The ``HuntingConfig`` fields :func:`reward_one` reads, in the order :func:`reward_params`
 packs them: a new term's weight is added here and in the two forms, nowhere else."""
@@ -86,10 +95,11 @@ def reward_params(cfg: HuntingConfig) -> np.ndarray:
 
 
 @njit
-def reward_one(err_r, err_beta, u0, u1, completed, w):
+def reward_one(err_r, err_beta, u0, u1, completed, touched, w):
     """:func:`reward` of one pursuer, before any team sharing, and its shaping error
     (:func:`formation_error`). ``u0``, ``u1`` are the clipped normalised action; ``completed``
-    whether the capture hold time is completed at this step; ``w`` is :func:`reward_params`."""
+    whether the capture hold time is completed at this step; ``touched`` whether the pursuer
+    was in contact during it; ``w`` is :func:`reward_params`."""
     shaping = min(abs(err_r) / w[W.r0], ERROR_CLIP) + abs(err_beta) / math.pi
     precision = math.exp(
         -0.5 * (err_r / w[W.capture_tol_r]) ** 2 - 0.5 * (err_beta / w[W.capture_tol_beta]) ** 2
@@ -99,5 +109,6 @@ def reward_one(err_r, err_beta, u0, u1, completed, w):
         + w[W.reward_precision_weight] * precision
         - w[W.reward_control_weight] * (u0 * u0 + u1 * u1)
         + (w[W.capture_bonus] if completed else 0.0)
+        - (w[W.reward_collision_weight] if touched else 0.0)
     )
     return value, shaping

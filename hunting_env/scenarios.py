@@ -55,3 +55,43 @@ SCENARIOS: dict[str, dict[str, Any]] = {
 }
 """Named configurations: the paper's two cases (with and without the limits it does not have)
 and randomised training/evaluation starts."""
+
+SENSOR_NOISE: dict[str, float] = {
+    "ERR_R": 0.02,  # 0.2 m at r0 = 10 m
+    "ERR_BETA": 0.01,  # 0.03 rad
+    "ERR_BETA_SIN": 0.03,
+    "ERR_BETA_COS": 0.03,
+    "RANGE_RATE": 0.02,  # 0.6 m/s at the default speed scale of 30 m/s
+    "TANGENTIAL_RATE": 0.02,
+    "SPEED": 0.01,  # 0.2 m/s
+    "HEADING_SIN": 0.03,
+    "HEADING_COS": 0.03,
+    "TEAM_ERR_R": 0.02,
+    "TEAM_ERR_BETA": 0.01,
+}
+"""The ``noisy_sensing`` scenario's standard deviations, in each field's normalised units."""
+
+WORLD_SCENARIOS: dict[str, dict[str, Any]] = {
+    "obstacles": {
+        "prey_mode": "reactive",
+        "obstacle_count": 8,
+        "robot_radius": 0.5,
+        "obs_obstacles": 3,
+    },
+    "arena": {"prey_mode": "reactive", "arena_half_width": 150.0, "robot_radius": 0.5},
+    "noisy_sensing": {"prey_mode": "reactive", "sensing_noise": SENSOR_NOISE},
+    "delayed": {"prey_mode": "reactive", "sensing_delay": 3, "sensing_dropout": 0.2},
+    "ring_comm": {"prey_mode": "reactive", "n_pursuers": 6, "comm_graph": "ring"},
+    "mixed_team": {
+        "prey_mode": "reactive",
+        "n_pursuers": 4,
+        "a_max": (10.0, 10.0, 6.0, 6.0),
+        "omega_max": (3.0, 3.0, 2.0, 2.0),
+        "v_max": (20.0, 20.0, 15.0, 15.0),
+    },
+}
+"""The real world's scenarios against the reactive prey (docs/model.md, "The world",
+"Sensing", "Communication", "Mixed teams"): 8 obstacles; a 300 m square arena; noisy sensors;
+measurements 0.3 s old, a fifth of them lost; a ring of six that hears only its neighbours; two
+fast and two slow robots."""
+SCENARIOS.update(WORLD_SCENARIOS)

@@ -10,6 +10,7 @@ The model: docs/model.md, "The episode".
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -21,6 +22,7 @@ from hunting_env.dynamics import STATE_DIM, THETA, V, X, Y, integrate_unicycle
 from hunting_env.formation import assign_slots
 from hunting_env.noise import counter_uniform
 from hunting_env.relative import Relative, formation_errors, relative_kinematics
+from hunting_env.world import place_obstacles, resolve_contacts, threat_count, threat_points
 
 
 class HuntingState(NamedTuple):
@@ -42,6 +44,11 @@ class HuntingState(NamedTuple):
     """``(B,)`` int64: steps taken in the episode."""
     hold_steps: np.ndarray
     """``(B,)`` int64: consecutive steps, up to now, at which the capture condition held."""
+    obstacles: np.ndarray
+    """``(B, K, 3)`` float64: the episode's obstacles ``(x, y, radius)`` (``world.py``)."""
+    contacts: np.ndarray
+    """``(B, n)`` bool: which pursuers touched an obstacle, a wall or another pursuer during
+    the last step."""
 
     @property
     def pursuers(self) -> np.ndarray:
@@ -73,6 +80,21 @@ def draws_per_episode(cfg: HuntingConfig) -> int:
     count)``), so that adding one leaves every other seeded start as it was.
     """
     return 3 * cfg.n_pursuers + 3
+
+
+def draw_initial_state(
+    cfg: HuntingConfig, generators: Sequence[np.random.Generator], indices: np.ndarray
+) -> HuntingState:
+    """The starting state of new episodes in the slots ``indices``, each drawn from its slot's
+    generator: :func:`draws_per_episode` uniforms, then the key of its noise."""
+    count = draws_per_episode(cfg)
+    uniforms = np.empty((len(indices), count))
+    keys = np.empty(len(indices), dtype=np.uint64)
+    for row, slot in enumerate(indices):
+        rng = generators[slot]
+        uniforms[row] = rng.random(count)
+        keys[row] = rng.integers(0, np.iinfo(np.uint64).max, dtype=np.uint64, endpoint=True)
+    return initial_state(cfg, uniforms, keys)
 
 
 def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) -> HuntingState:
@@ -107,7 +129,7 @@ def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) ->
         bodies[:, :n, X] = bodies[:, n, None, X] + distance * np.cos(bearing)
         bodies[:, :n, Y] = bodies[:, n, None, Y] + distance * np.sin(bearing)
         bodies[:, :n, THETA] = np.pi * (2.0 * u_heading - 1.0)
-        bodies[:, :n, V] = np.clip(0.0, cfg.v_min, cfg.v_max)
+        bodies[:, :n, V] = np.clip(0.0, cfg.v_min, cfg.pursuer_limits[:, 2])
 
     names = prey_law.prey_behaviour_names()
     if cfg.prey_mode == prey_law.AGENT:
@@ -130,6 +152,8 @@ def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) ->
         noise_key=np.asarray(keys, dtype=np.uint64).reshape(batch),
         step=zeros,
         hold_steps=zeros.copy(),
+        obstacles=place_obstacles(cfg, bodies, keys),
+        contacts=np.zeros((batch, n), dtype=bool),
     )
 
 
@@ -222,8 +246,8 @@ def transition(
     clipped = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
     accel = np.zeros(state.bodies.shape[:2])
     omega = np.zeros(state.bodies.shape[:2])
-    accel[:, :n] = clipped[..., 0] * cfg.a_max
-    omega[:, :n] = clipped[..., 1] * cfg.omega_max
+    accel[:, :n] = clipped[..., 0] * cfg.pursuer_limits[:, 0]
+    omega[:, :n] = clipped[..., 1] * cfg.pursuer_limits[:, 1]
 
     # Each episode's behaviour code, drawn at reset, decides how its prey steers: a change of
     # ``prey_mode`` reaches an episode at its next reset, on both backends.
@@ -251,10 +275,16 @@ def transition(
     bodies = state.bodies
     accel_sum = np.zeros_like(accel)
     omega_sum = np.zeros_like(omega)
+    contacts = np.zeros(state.contacts.shape, dtype=bool)
+    avoids = threat_count(cfg, state.obstacles.shape[1]) > 0
     for _ in range(cfg.substeps):
-        # The prey steers continuously: eq. 26 is re-evaluated every substep.
+        # The prey steers continuously: eq. 26 is re-evaluated every substep; obstacles and
+        # walls near it count as threats (world.threat_points).
+        threats = bodies[:, :n]
+        if avoids:
+            threats = np.concatenate([threats, threat_points(bodies, state.obstacles, cfg)], 1)
         omega[:, n] = prey_law.prey_turn_rate(
-            bodies[:, :n],
+            threats,
             bodies[:, n],
             state.prey_mode,
             random_turn,
@@ -264,11 +294,16 @@ def transition(
             agent_turn,
         )
         bodies, accel_effective = integrate_unicycle(bodies, accel, omega, h, v_min, v_max)
+        if cfg.has_world:
+            bodies, touched = resolve_contacts(bodies, state.obstacles, cfg)
+            contacts |= touched
         accel_sum += accel_effective
         omega_sum += omega
     controls = np.stack([accel_sum, omega_sum], axis=-1) / cfg.substeps
 
-    provisional = state._replace(bodies=bodies, controls=controls, prey_random_turn=random_turn)
+    provisional = state._replace(
+        bodies=bodies, controls=controls, prey_random_turn=random_turn, contacts=contacts
+    )
     meas = measure(provisional, cfg)
     hold_steps = np.where(capture_condition(meas, cfg), state.hold_steps + 1, 0)
     return provisional._replace(step=state.step + 1, hold_steps=hold_steps), meas

@@ -203,3 +203,36 @@ def check_render_mode(render_mode: str | None, allowed: list[str]) -> None:
     """``ValueError`` naming the allowed modes unless ``render_mode`` is one of them or None."""
     if render_mode is not None and render_mode not in allowed:
         raise ValueError(f"render_mode={render_mode!r} is invalid; allowed: {allowed} or None")
+
+
+def check_num_envs(num_envs: Any, largest: int) -> None:
+    """A batch size: an integer from 1 to ``largest``."""
+    if (
+        isinstance(num_envs, bool)
+        or not isinstance(num_envs, (int, np.integer))
+        or not 1 <= num_envs <= largest
+    ):
+        raise ValueError(
+            f"num_envs={num_envs!r} is invalid; allowed: an integer from 1 to {largest:,} (each "
+            "episode owns a random generator; for more, step several batches)"
+        )
+
+
+def check_reconfiguration(old, new) -> None:
+    """What ``BatchedHunting.reconfigure`` may not change between configurations ``old`` and
+    ``new``: the shapes of its arrays, its observation and whether the prey is an agent."""
+    from hunting_env.observation import obs_fields  # the observation imports the configuration
+
+    if (
+        new.n_pursuers != old.n_pursuers
+        or new.obs_distance_clip != old.obs_distance_clip
+        or obs_fields(new) != obs_fields(old)
+        or (new.prey_mode == AGENT) != (old.prey_mode == AGENT)
+        or new.obstacle_count != old.obstacle_count
+        or new.sensing_delay != old.sensing_delay
+    ):
+        raise ValueError(
+            "reconfigure() cannot change n_pursuers, obs_distance_clip, the observed fields "
+            "(obs_version, obs_obstacles, the arena, a mixed team), obstacle_count, "
+            "sensing_delay or whether the prey is an agent (prey_mode='agent')"
+        )

@@ -242,6 +242,7 @@ class HuntingVecEnv(SlotMethods, VecEnv):
                         "bearing_error": float(out.final_infos["bearing_error"][b, i]),
                         "formation_error": float(out.final_infos["formation_error"][b]),
                         "time": float(out.final_infos["time"][b]),
+                        "collisions": int(out.final_infos["collisions"][b, i]),
                     }
             if self.render_mode is not None:
                 for b, view in enumerate(self._views[g]):

@@ -44,6 +44,13 @@ def test_quick_benchmark_writes_its_tables(tmp_path):
     torchrl = data["torchrl"]
     assert torchrl["B"] == 256 and torchrl["native"] > torchrl["pettingzoo_wrapper"] > 0
     assert "| HuntingTorchRLEnv, B=256, TorchRL collector |" in result.stdout
+    # the world's rows, each against the open plane of its backend in the same run
+    world = data["world"]
+    assert world["B"] == 256 and len(world["rows"]) == 12
+    anchors = [r for r in world["rows"] if r["variant"] == "open plane (anchor)"]
+    assert [r["x_open_plane"] for r in anchors] == [1.0, 1.0]
+    assert all(r["agent_steps_per_s"] > 0 for r in world["rows"])
+    assert "| 8 obstacles | numba |" in result.stdout
     assert (tmp_path / "bench.md").read_text().startswith("Machine:")
     assert (tmp_path / "bench.png").stat().st_size > 1000
 

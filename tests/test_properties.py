@@ -111,6 +111,19 @@ NUMERIC_BOUNDS = {
     "reward_precision_weight": (-0.1, None),
     "reward_control_weight": (-0.1, None),
     "capture_bonus": (-0.1, None),
+    "obstacle_count": (-1, 65),
+    "obs_obstacles": (-1, 17),
+    "sensing_delay": (-1, 101),
+    "obstacle_radius_min": (0.0, 2e6),
+    "obstacle_radius_max": (1.0, 2e6),
+    "obstacle_spread": (0.0, 2e6),
+    "obstacle_sensing_range": (0.0, 2e6),
+    "comm_radius": (0.0, 2e6),
+    "arena_half_width": (-0.1, 2e6),
+    "robot_radius": (-0.1, 2e6),
+    "prey_avoid_range": (-0.1, 2e6),
+    "reward_collision_weight": (-0.1, None),
+    "sensing_dropout": (-0.1, 1.0),
 }
 
 
@@ -132,8 +145,10 @@ def test_every_field_is_covered_by_a_bound_or_a_choice():
         "reward_sharing",
         "obs_version",
         "terminate_on_capture",
+        "comm_graph",
     }
     special = {
+        "sensing_noise",
         "v_min",
         "v_max",
         "slot_offset",

@@ -7,7 +7,19 @@ import math
 import numpy as np
 import pytest
 
-from hunting_env import HuntingConfig, noise, observation, prey, relative, reward, sim
+from hunting_env import (
+    BatchedHunting,
+    HuntingConfig,
+    comm,
+    noise,
+    observation,
+    prey,
+    relative,
+    reward,
+    sim,
+    world,
+    world_observation,
+)
 from hunting_env.dynamics import (
     clip_one,
     integrate_unicycle,
@@ -146,8 +158,36 @@ def test_observations_alike(clip):
         out = np.empty((4, observation.OBS_DIM), dtype=np.float32)
         rel = np.stack([getattr(meas.rel, f)[b] for f in meas.rel._fields])
         trig = np.stack([np.cos(rel[5]), np.sin(rel[5])])
-        observation.observe_one(out, rel, trig, meas.err_beta[b], speeds[b], 4, scales, low, high)
+        observation.observe_one(
+            out, rel, trig, meas.err_beta[b], speeds[b], 4, scales, low, high,
+            comm.ALL, 0.0, bodies[b],
+        )  # fmt: skip
         assert np.allclose(out, batch[b], atol=1e-6)
+
+
+@pytest.mark.parametrize("graph", ["ring", "disk"])
+def test_team_terms_alike_on_a_graph(graph):
+    cfg = HuntingConfig(n_pursuers=5, comm_graph=graph, comm_radius=35.0)
+    bodies, meas = _measurement(cfg)
+    speeds = bodies[:, :5, 3]
+    heard = comm.adjacency(bodies[:, :5], cfg)
+    assert 0 < heard.mean() < 1
+    batch = observation.observe(meas, speeds, cfg, heard=heard)
+    low, high = (b[: observation.OBS_DIM] for b in observation.observation_bounds(cfg))
+    scales = observation.observation_params(cfg)
+    for b in range(len(bodies)):
+        out = np.empty((5, observation.OBS_DIM), dtype=np.float32)
+        rel = np.stack([getattr(meas.rel, f)[b] for f in meas.rel._fields])
+        trig = np.stack([np.cos(rel[5]), np.sin(rel[5])])
+        observation.observe_one(
+            out, rel, trig, meas.err_beta[b], speeds[b], 5, scales, low, high,
+            comm.graph_code(cfg), cfg.comm_radius, bodies[b],
+        )  # fmt: skip
+        assert np.allclose(out, batch[b], atol=1e-6)
+        for i in range(5):
+            for j in range(5):
+                one = comm.hears_one(i, j, 5, comm.graph_code(cfg), cfg.comm_radius, bodies[b])
+                assert one == heard[b, i, j]
 
 
 @pytest.mark.parametrize("completed", [False, True])
@@ -164,10 +204,80 @@ def test_rewards_alike(completed):
         for i in range(3):
             u0, u1 = np.clip(actions[b, i], -1.0, 1.0)
             value, error = reward.reward_one(
-                meas.err_r[b, i], meas.err_beta[b, i], u0, u1, completed, weights
+                meas.err_r[b, i], meas.err_beta[b, i], u0, u1, completed, False, weights
             )
             assert math.isclose(value, batch[b, i], abs_tol=1e-9)
             assert math.isclose(error, shaping[b, i], abs_tol=1e-12)
+
+
+def test_a_contacts_cost_alike():
+    cfg = HuntingConfig(reward_collision_weight=2.0, robot_radius=0.5)
+    _, meas = _measurement(cfg)
+    actions = RNG.uniform(-1, 1, (64, 3, 2))
+    contacts = RNG.random((64, 3)) < 0.5
+    batch = reward.reward(meas, actions, np.zeros(64, dtype=bool), cfg, contacts)
+    weights = reward.reward_params(cfg)
+    for b in range(64):
+        for i in range(3):
+            value, _ = reward.reward_one(
+                meas.err_r[b, i], meas.err_beta[b, i], *actions[b, i], False, contacts[b, i],
+                weights,
+            )  # fmt: skip
+            assert math.isclose(value, batch[b, i], abs_tol=1e-9)
+
+
+def _world_bodies(cfg, count=64):
+    """Bodies scattered among a batch's obstacles, many of them inside one."""
+    sim = BatchedHunting(cfg, num_envs=count, seed=3)
+    sim.reset()
+    bodies = sim.state.bodies.copy()
+    obstacles = sim.state.obstacles
+    pick = RNG.integers(0, cfg.obstacle_count, bodies.shape[:2])
+    centre = np.take_along_axis(obstacles[..., :2], pick[..., None], axis=1)
+    near = RNG.random(bodies.shape[:2]) < 0.5
+    offset = RNG.normal(0.0, 3.0, bodies.shape[:2] + (2,))
+    bodies[..., :2] = np.where(near[..., None], centre + offset, bodies[..., :2])
+    bodies[:, 1, :2] = bodies[:, 0, :2] + RNG.normal(0.0, 0.4, (count, 2))  # pursuers touching
+    return bodies, obstacles
+
+
+@pytest.mark.parametrize("arena", [0.0, 40.0])
+def test_contacts_and_threats_alike(arena):
+    cfg = HuntingConfig(
+        n_pursuers=4, obstacle_count=6, robot_radius=0.5, arena_half_width=arena,
+        obstacle_spread=30.0, start_distance_max=30.0, start_distance_min=12.0,
+    )  # fmt: skip
+    bodies, obstacles = _world_bodies(cfg)
+    moved, touched = world.resolve_contacts(bodies, obstacles, cfg)
+    threats = world.threat_points(bodies, obstacles, cfg)
+    assert touched.any() and (threats[..., :2] != bodies[:, -1:, :2]).any()
+    for b in range(len(bodies)):
+        one = bodies[b].copy()
+        flags = np.zeros(4, dtype=bool)
+        world.resolve_contacts_one(one, 4, obstacles[b], arena, 0.5, flags, np.empty((4, 2)))
+        assert np.allclose(one, moved[b], atol=1e-9) and np.array_equal(flags, touched[b])
+        view = np.empty((4 + threats.shape[1] + 1, 4))
+        world.threat_points_one(view, bodies[b], 4, obstacles[b], arena, cfg.prey_avoid_range)
+        assert np.allclose(view[4:-1, :2], threats[b, :, :2], atol=1e-9)
+        assert np.array_equal(view[:4], bodies[b, :4]) and np.array_equal(view[-1], bodies[b, -1])
+
+
+@pytest.mark.parametrize("arena", [0.0, 40.0])
+def test_world_fields_alike(arena):
+    cfg = HuntingConfig(
+        n_pursuers=4, obstacle_count=6, robot_radius=0.5, arena_half_width=arena, obs_obstacles=4,
+        obstacle_spread=30.0, start_distance_max=30.0, start_distance_min=12.0,
+    )  # fmt: skip
+    bodies, obstacles = _world_bodies(cfg)
+    batch = world_observation.observe_world(bodies[:, :4], obstacles, cfg)
+    for b in range(len(bodies)):
+        out = np.empty((4, world_observation.sensed_fields(cfg)), dtype=np.float32)
+        theta = bodies[b, :4, 2]
+        world_observation.observe_world_one(
+            out, bodies[b], 4, obstacles[b], 4, arena, cfg.obstacle_sensing_range,
+            np.empty(6), np.cos(theta), np.sin(theta),
+        )  # fmt: skip
+        assert np.allclose(out, batch[b], atol=1e-6)
 
 
 def test_start_uniforms_are_the_keys_and_the_names_own():

@@ -40,12 +40,16 @@ def load_runs(folder: Path) -> dict[str, list[tuple[dict, dict[str, EpisodeScore
         record = json.loads(record_path.read_text())
         data = np.load(record_path.parent / "suite.npz")
         scenarios = sorted({key.split("/")[0] for key in data.files})
-        scores = {
-            name: EpisodeScores(**{f: data[f"{name}/{f}"] for f in SCORE_FIELDS})
-            for name in scenarios
-        }
+        scores = {name: _scores(data, name) for name in scenarios}
         runs[label(record)].append((record, scores))
     return dict(runs)
+
+
+def _scores(data, name: str) -> EpisodeScores:
+    """One scenario's scores; runs written before collisions were counted had none."""
+    values = {f: data[f"{name}/{f}"] for f in SCORE_FIELDS if f"{name}/{f}" in data.files}
+    values.setdefault("collisions", np.zeros_like(values["success"]))
+    return EpisodeScores(**values)
 
 
 def summary(folder: Path) -> str:

@@ -15,11 +15,14 @@ Metrics per policy and scenario: success rate (capture within the time limit) wi
 interval (Wilson for one policy instance; for several training seeds, the interquartile mean over
 seeds with rliable's stratified bootstrap interval), the hold metric (the episode runs on for
 10 s after capture; the fraction of that time the whole team is within the capture tolerances),
-time to capture (mean over captures), the formation error (``min(|e_r|/r0, 10) + |e_beta|/pi``,
-team mean) averaged up to capture or time-out and at that step, and control effort (mean
-``|u|^2`` per pursuer-step). Writes ``results.csv``, ``results.json``, ``results.md``,
-``success.png`` and, for learned policies, ``learning_curves.png`` (validation success over
-agent-steps and wall-clock, with a band across seeds).
+time to capture (mean over captures, with a 95% bootstrap interval over episodes), collisions
+per episode (pursuer-steps in contact with an obstacle, a wall or another pursuer, up to capture
+or time-out; the mean with its bootstrap interval), the formation error
+(``min(|e_r|/r0, 10) + |e_beta|/pi``, team mean) averaged up to capture or time-out and at
+that step, and control effort (mean ``|u|^2`` per pursuer-step). Writes ``results.csv``,
+``results.json``, ``results.md``, ``success.png`` and, for learned policies,
+``learning_curves.png`` (validation success over agent-steps and wall-clock, with a band
+across seeds).
 """
 
 from __future__ import annotations
@@ -37,9 +40,11 @@ from hunting_env import HuntingConfig
 from hunting_env.baselines import make_policy, policy_factory
 from hunting_env.baselines.episodes import HOLD_SECONDS, EpisodeScores, play
 from hunting_env.command_line import CommandParser, fail, output_folder
+from hunting_env.observation import obs_dim
+from hunting_env.scenarios import WORLD_SCENARIOS
 from hunting_env.training.atomic import save_with, write_text
 from hunting_env.training.curves import learning_curves
-from hunting_env.training.stats import iqm_interval, wilson_interval
+from hunting_env.training.stats import iqm_interval, mean_interval, wilson_interval
 
 EVAL_SEED = 1_000_000
 VALIDATION_SEED = 2_000_000
@@ -55,6 +60,11 @@ SUITE = (
     "fast_prey",
 )
 """The evaluation scenarios; the two paper cases are deterministic and played once."""
+WORLD_SUITE = tuple(WORLD_SCENARIOS)
+"""The real world's scenarios (``--suite world``): obstacles, an arena, noisy and delayed
+sensing, a ring of neighbours, a mixed team. A learned policy trained without the world's
+observation fields plays them blind: it is given the fields it was trained on, the rest dropped."""
+SUITES = {"default": SUITE, "world": WORLD_SUITE, "all": SUITE + WORLD_SUITE}
 DETERMINISTIC = ("paper_case_a", "paper_case_b", "paper_case_a_unbounded", "paper_case_b_unbounded")
 
 
@@ -80,6 +90,11 @@ def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
         hold, hold_low, hold_high = iqm_interval(run_holds)
     times = np.concatenate([r.capture_time for r in runs])
     times = times[np.isfinite(times)]
+    # episodes of every instance pooled: the mean and its bootstrap interval
+    _, time_low, time_high = mean_interval(times)
+    collisions, collisions_low, collisions_high = mean_interval(
+        np.concatenate([r.collisions for r in runs])
+    )
     return {
         "policy": policy,
         "scenario": scenario,
@@ -96,6 +111,11 @@ def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
         "formation_error": float(np.mean([r.formation_error.mean() for r in runs])),
         "final_error": float(np.mean([r.final_error.mean() for r in runs])),
         "effort": float(np.mean([r.effort.mean() for r in runs])),
+        "collisions": collisions,
+        "collisions_low": collisions_low,
+        "collisions_high": collisions_high,
+        "capture_time_low": time_low,
+        "capture_time_high": time_high,
     }
 
 
@@ -159,9 +179,19 @@ def evaluate(
         for make in policies[name]:
             policy = make(base)
             cfg = base.replace(obs_version=getattr(policy, "obs_version", base.obs_version))
-            runs.append(play(cfg, policy, count, seed=seed))
+            runs.append(play(cfg, blind_to_the_world(policy, cfg), count, seed=seed))
         rows.append(summarise(name, label, runs))
     return rows
+
+
+def blind_to_the_world(policy, cfg: HuntingConfig):
+    """``policy`` as it plays ``cfg``: a learned one (with an ``obs_size``) trained on fewer
+    fields than ``cfg`` observes is given its own leading fields (the version's), the world's
+    dropped; any other policy as it is."""
+    size = getattr(policy, "obs_size", None)
+    if size is None or size >= obs_dim(cfg):
+        return policy
+    return lambda obs: policy(np.asarray(obs)[..., :size])
 
 
 def _progress(items: list):
@@ -182,18 +212,21 @@ def markdown(rows: list[dict], episodes: int, seed: int = EVAL_SEED) -> str:
         "with the whole team within the capture tolerances (over captured episodes).",
         "",
         "| scenario | policy | success | 95% interval | hold | capture time (s) "
-        "| mean formation error | final formation error | effort |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| mean formation error | final formation error | effort | collisions |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         time = "–" if r["capture_time"] is None else f"{r['capture_time']:.1f}"
+        if r.get("capture_time_low") is not None:
+            time += f" [{r['capture_time_low']:.1f}, {r['capture_time_high']:.1f}]"
         hold = "–" if r["hold"] is None else f"{r['hold']:.0%}"
         if r.get("hold_low") is not None:
             hold += f" [{r['hold_low']:.0%}, {r['hold_high']:.0%}]"
         lines.append(
             f"| {r['scenario']} | {r['policy']} | {r['success']:.0%} | "
             f"[{r['success_low']:.0%}, {r['success_high']:.0%}] | {hold} | {time} | "
-            f"{r['formation_error']:.3f} | {r['final_error']:.3f} | {r['effort']:.3f} |"
+            f"{r['formation_error']:.3f} | {r['final_error']:.3f} | {r['effort']:.3f} | "
+            f"{r['collisions']:.2f} [{r['collisions_low']:.2f}, {r['collisions_high']:.2f}] |"
         )
     return "\n".join(lines) + "\n"
 
@@ -263,7 +296,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--learned", action="append", default=[], help="NAME=GLOB of training runs")
     parser.add_argument(
-        "--scenario", action="append", default=[], help=f"default: {', '.join(SUITE)}"
+        "--scenario", action="append", default=[], help="a scenario; default: the --suite's"
+    )
+    parser.add_argument(
+        "--suite",
+        choices=sorted(SUITES),
+        default="default",
+        help=f"default: {', '.join(SUITE)}; world: {', '.join(WORLD_SUITE)}; all: both",
     )
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per scenario")
     parser.add_argument(
@@ -296,7 +335,7 @@ def main(argv: list[str] | None = None) -> int:
         policies = load_policies(
             args.policy or ["cooperative", "individual", "pure_pursuit", "random"], args.learned
         )
-        scenarios = args.scenario or list(SUITE)
+        scenarios = args.scenario or list(SUITES[args.suite])
         for scenario in scenarios:
             HuntingConfig.from_scenario(scenario)
         rows = evaluate(policies, scenarios, args.episodes, args.team_sizes, args.seed_base)
@@ -321,6 +360,8 @@ __all__ = [
     "EVAL_SEED",
     "HOLD_SECONDS",
     "SUITE",
+    "SUITES",
+    "WORLD_SUITE",
     "VALIDATION_SEED",
     "EpisodeScores",
     "evaluate",

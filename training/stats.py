@@ -49,4 +49,18 @@ def iqm_interval(
     return float(point["x"][0]), float(low), float(high)
 
 
-__all__ = ["iqm_interval", "wilson_interval"]
+def mean_interval(
+    values: Sequence[float] | np.ndarray, seed: int = 0, reps: int = BOOTSTRAP_REPS
+) -> tuple[float | None, float | None, float | None]:
+    """The mean of per-episode values and its 95% percentile-bootstrap interval (resampling
+    episodes, seeded); ``(None, None, None)`` for no values."""
+    values = np.asarray(values, dtype=np.float64).reshape(-1)
+    if values.size == 0:
+        return None, None, None
+    rng = np.random.default_rng(seed)
+    means = values[rng.integers(0, values.size, (reps, values.size))].mean(axis=1)
+    low, high = np.percentile(means, [2.5, 97.5])
+    return float(values.mean()), float(low), float(high)
+
+
+__all__ = ["iqm_interval", "mean_interval", "wilson_interval"]

@@ -1,0 +1,98 @@
+"""Imperfect sensing: noise on each observed field, a measurement delay and lost measurements.
+
+Off by default (``sensing_noise=()``, ``sensing_delay=0``, ``sensing_dropout=0``); then nothing
+here runs. Otherwise each pursuer's observation at step ``t`` is made, in this order
+(docs/model.md, "Sensing"):
+
+1. **noise**: the exact observation plus a Gaussian of standard deviation ``sigma_f`` on each
+   field ``f`` named in ``sensing_noise`` (in the field's own normalised units), kept within the
+   field's bounds;
+2. **delay**: the noisy observation of step ``t - sensing_delay`` (the first one until then);
+3. **dropout**: with probability ``sensing_dropout`` the pursuer's measurement is lost and it
+   keeps what it observed at ``t - 1`` (a reset's first observation always arrives).
+
+Every draw is a function of the episode's noise key, the step and the pursuer (``noise.py``),
+so an episode senses the same whether it runs alone or in any slot of any batch. The reward,
+the capture test and ``infos`` read the true state, never these observations.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hunting_env.config import HuntingConfig
+from hunting_env.noise import counter_uniform, named_stream
+
+_NOISE_STREAMS = (named_stream("sensing_noise_radius"), named_stream("sensing_noise_angle"))
+_DROPOUT_STREAM = named_stream("sensing_dropout")
+
+
+class Sensing:
+    """The sensing of ``num_envs`` episodes of ``cfg``, whose observations have the fields
+    ``fields`` and the bounds ``low``, ``high``; it keeps the delay line and what each pursuer
+    last observed."""
+
+    def __init__(
+        self,
+        cfg: HuntingConfig,
+        num_envs: int,
+        fields: tuple[str, ...],
+        low: np.ndarray,
+        high: np.ndarray,
+    ) -> None:
+        self.cfg = cfg
+        self.low, self.high = low, high
+        self.sigma = np.zeros(len(fields))
+        for name, sigma in cfg.sensing_noise:
+            self.sigma[fields.index(name)] = sigma
+        self.noisy_fields = np.flatnonzero(self.sigma > 0.0)
+        shape = (cfg.sensing_delay + 1, num_envs, cfg.n_pursuers, len(fields))
+        self._line = np.zeros(shape, dtype=np.float32)  # the last delay + 1 noisy observations
+        self._last = np.zeros(shape[1:], dtype=np.float32)  # what each pursuer observed last
+
+    def keep_memory_of(self, other: Sensing) -> None:
+        """Take over the delay line and the last observations of ``other`` (a reconfigured
+        batch of the same shape)."""
+        self._line, self._last = other._line, other._last
+
+    def reset(self, obs: np.ndarray, keys: np.ndarray, indices: np.ndarray) -> np.ndarray:
+        """The first observations of the episodes in the slots ``indices`` (all when
+        ``obs`` covers every slot), from their exact ones ``obs (B, n, d)``."""
+        noisy = self._noisy(obs[indices], keys[indices], np.zeros(len(indices), dtype=np.int64))
+        self._line[:, indices] = noisy
+        self._last[indices] = noisy
+        sensed = obs.copy()
+        sensed[:] = self._last
+        return sensed
+
+    def step(self, obs: np.ndarray, keys: np.ndarray, steps: np.ndarray) -> np.ndarray:
+        """The observations ``(B, n, d)`` at steps ``steps (B,)`` from the exact ones."""
+        slots = np.arange(obs.shape[0])
+        depth = self.cfg.sensing_delay + 1
+        self._line[steps % depth, slots] = self._noisy(obs, keys, steps)
+        sensed = self._line[(steps - self.cfg.sensing_delay) % depth, slots]
+        if self.cfg.sensing_dropout > 0.0:
+            lost = self._uniforms(keys, steps, _DROPOUT_STREAM, 1)[..., 0]
+            lost = lost < self.cfg.sensing_dropout
+            sensed = np.where(lost[..., None], self._last, sensed)
+        self._last = sensed.astype(np.float32, copy=True)
+        return self._last.copy()
+
+    def _noisy(self, obs: np.ndarray, keys: np.ndarray, steps: np.ndarray) -> np.ndarray:
+        if self.noisy_fields.size == 0:
+            return obs
+        fields = self.noisy_fields
+        u_radius = self._uniforms(keys, steps, _NOISE_STREAMS[0], obs.shape[-1])[..., fields]
+        u_angle = self._uniforms(keys, steps, _NOISE_STREAMS[1], obs.shape[-1])[..., fields]
+        # Box-Muller: one standard normal per (episode, step, pursuer, field)
+        gauss = np.sqrt(-2.0 * np.log1p(-u_radius)) * np.cos(2.0 * np.pi * u_angle)
+        noisy = obs.astype(np.float64)
+        noisy[..., fields] += self.sigma[fields] * gauss
+        return np.clip(noisy, self.low, self.high).astype(np.float32)
+
+    def _uniforms(self, keys: np.ndarray, steps: np.ndarray, stream: int, width: int):
+        """``(B, n, width)`` uniforms of each episode's step, pursuer and field."""
+        n = self.cfg.n_pursuers
+        cell = np.arange(n * width, dtype=np.int64).reshape(1, n, width)
+        counters = steps.astype(np.int64)[:, None, None] * (n * width) + cell
+        return counter_uniform(keys[:, None, None], counters, stream)

@@ -1,0 +1,166 @@
+"""The observed world: the nearest obstacles, the nearest wall, and a mixed team's limits.
+
+These fields follow the fields of the observation version (``hunting_env.observation``), only
+when the configuration has what they describe, so every other task observes what it always
+did. Each is named; read them by name (``obs[..., world_field_index(cfg, "OBSTACLE_0_DISTANCE")]``).
+
+=============================  =====================================================  ======
+name                           meaning                                                range
+=============================  =====================================================  ======
+``OBSTACLE_k_DISTANCE``        distance from the pursuer to the ``k``-th nearest      [0, 1]
+                               obstacle's surface over ``obstacle_sensing_range``
+``OBSTACLE_k_SIN``, ``_COS``   its centre's bearing from the pursuer's heading        [-1, 1]
+``WALL_DISTANCE``              distance to the nearest wall over the sensing range    [0, 1]
+``WALL_SIN``, ``WALL_COS``     the bearing of that wall's outward normal              [-1, 1]
+``A_MAX``, ``OMEGA_MAX``,      the pursuer's own limit over the team's largest        [0, 1]
+``V_MAX``
+=============================  =====================================================  ======
+
+Obstacles: ``k = 0 .. obs_obstacles - 1``, nearest first (ties by index). Nothing within range
+(or fewer obstacles than ``obs_obstacles``) reads as distance 1 at bearing 0 (sin 0, cos 1). The
+wall fields are there in an arena (``arena_half_width > 0``), the limits in a mixed team (a limit
+given per pursuer).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hunting_env.compiled import njit
+from hunting_env.config import HuntingConfig
+from hunting_env.dynamics import THETA, X, Y
+
+LIMIT_FIELDS = ("A_MAX", "OMEGA_MAX", "V_MAX")
+
+
+def world_fields(cfg: HuntingConfig) -> tuple[str, ...]:
+    """The names of the world's fields under ``cfg``, in order (empty by default)."""
+    names: list[str] = []
+    for k in range(cfg.obs_obstacles):
+        names += [f"OBSTACLE_{k}_DISTANCE", f"OBSTACLE_{k}_SIN", f"OBSTACLE_{k}_COS"]
+    if cfg.arena_half_width > 0.0:
+        names += ["WALL_DISTANCE", "WALL_SIN", "WALL_COS"]
+    if cfg.is_mixed_team:
+        names += list(LIMIT_FIELDS)
+    return tuple(names)
+
+
+def sensed_fields(cfg: HuntingConfig) -> int:
+    """How many of :func:`world_fields` the step computes from the state (obstacles and wall;
+    the limits are constants of the task)."""
+    return 3 * cfg.obs_obstacles + (3 if cfg.arena_half_width > 0.0 else 0)
+
+
+def world_bounds(cfg: HuntingConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds of :func:`world_fields`: ``[0, 1]`` for distances and limits, else ``[-1, 1]``."""
+    names = world_fields(cfg)
+    low = np.array([-1.0 if name.endswith(("_SIN", "_COS")) else 0.0 for name in names])
+    return low.astype(np.float32), np.ones(len(names), dtype=np.float32)
+
+
+def team_limits(cfg: HuntingConfig) -> np.ndarray:
+    """``(n, 3)`` float32: each pursuer's limits over the team's largest (the limit fields)."""
+    limits = cfg.pursuer_limits
+    return (limits / limits.max(axis=0)).astype(np.float32)
+
+
+def observe_world(pursuers: np.ndarray, obstacles: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
+    """The sensed world fields ``(B, n, sensed_fields(cfg))`` float32 for pursuers
+    ``(B, n, 4)`` and obstacles ``(B, K, 3)``."""
+    batch, n = pursuers.shape[:2]
+    out = np.empty((batch, n, sensed_fields(cfg)), dtype=np.float32)
+    reach = cfg.obstacle_sensing_range
+    theta = pursuers[..., THETA]
+    k = cfg.obs_obstacles
+    if k:
+        dx = obstacles[:, None, :, 0] - pursuers[..., X, None]  # (B, n, K)
+        dy = obstacles[:, None, :, 1] - pursuers[..., Y, None]
+        surface = np.hypot(dx, dy) - obstacles[:, None, :, 2]
+        order = np.argsort(surface, axis=-1, kind="stable")
+        for slot in range(k):
+            if slot < obstacles.shape[1]:
+                pick = order[..., slot, None]
+                gap = np.take_along_axis(surface, pick, -1)[..., 0]
+                bearing = (
+                    np.arctan2(
+                        np.take_along_axis(dy, pick, -1)[..., 0],
+                        np.take_along_axis(dx, pick, -1)[..., 0],
+                    )
+                    - theta
+                )
+                seen = gap < reach
+            else:
+                gap = bearing = np.zeros((batch, n))
+                seen = np.zeros((batch, n), dtype=bool)
+            out[..., 3 * slot] = np.where(seen, np.clip(gap, 0.0, reach) / reach, 1.0)
+            out[..., 3 * slot + 1] = np.where(seen, np.sin(bearing), 0.0)
+            out[..., 3 * slot + 2] = np.where(seen, np.cos(bearing), 1.0)
+    if cfg.arena_half_width > 0.0:
+        half = cfg.arena_half_width
+        gaps = np.stack([half - pursuers[..., X], half + pursuers[..., X],
+                         half - pursuers[..., Y], half + pursuers[..., Y]], axis=-1)  # fmt: skip
+        wall = np.argmin(gaps, axis=-1)
+        gap = np.take_along_axis(gaps, wall[..., None], -1)[..., 0]
+        normal = np.array([0.0, math.pi, 0.5 * math.pi, -0.5 * math.pi])[wall]
+        seen = gap < reach
+        base = 3 * k
+        out[..., base] = np.where(seen, np.clip(gap, 0.0, reach) / reach, 1.0)
+        out[..., base + 1] = np.where(seen, np.sin(normal - theta), 0.0)
+        out[..., base + 2] = np.where(seen, np.cos(normal - theta), 1.0)
+    return out
+
+
+# --- scalar form, for the compiled step (kernels.py) -------------------------------------------
+
+_NORMALS = ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0))  # world.WALL_NORMALS
+
+
+@njit
+def observe_world_one(
+    out, body, n, obstacles, k, half_width, reach, gaps, heading_cos, heading_sin
+):
+    """:func:`observe_world` of one episode into ``out (n, sensed_fields)``, given the cosines
+    and sines of the pursuers' headings ``(n,)`` (which the integrator returns); ``gaps (K,)``
+    is scratch space. Bearings come from unit vectors, so no angle is taken."""
+    count = obstacles.shape[0]
+    for i in range(n):
+        x, y = body[i, X], body[i, Y]
+        cos_t, sin_t = heading_cos[i], heading_sin[i]
+        if k > 0:
+            for o in range(count):
+                gaps[o] = math.sqrt((obstacles[o, 0] - x) ** 2 + (obstacles[o, 1] - y) ** 2)
+                gaps[o] -= obstacles[o, 2]
+            for slot in range(k):
+                base = 3 * slot
+                out[i, base], out[i, base + 1], out[i, base + 2] = 1.0, 0.0, 1.0
+                best = -1  # the nearest not yet taken, ties by index (as a stable sort)
+                for o in range(count):
+                    if gaps[o] < math.inf and (best < 0 or gaps[o] < gaps[best]):
+                        best = o
+                if best < 0:
+                    continue
+                gap = gaps[best]
+                gaps[best] = math.inf  # taken
+                if gap < reach:
+                    dx, dy = obstacles[best, 0] - x, obstacles[best, 1] - y
+                    norm = math.sqrt(dx * dx + dy * dy)
+                    ux, uy = (dx / norm, dy / norm) if norm > 0.0 else (1.0, 0.0)
+                    out[i, base] = min(max(gap, 0.0), reach) / reach
+                    out[i, base + 1] = uy * cos_t - ux * sin_t
+                    out[i, base + 2] = ux * cos_t + uy * sin_t
+        if half_width > 0.0:
+            walls = (half_width - x, half_width + x, half_width - y, half_width + y)
+            wall = 0
+            for w in range(1, 4):
+                if walls[w] < walls[wall]:
+                    wall = w
+            gap = walls[wall]
+            base = 3 * k
+            out[i, base], out[i, base + 1], out[i, base + 2] = 1.0, 0.0, 1.0
+            if gap < reach:
+                nx, ny = _NORMALS[wall]
+                out[i, base] = min(max(gap, 0.0), reach) / reach
+                out[i, base + 1] = ny * cos_t - nx * sin_t
+                out[i, base + 2] = nx * cos_t + ny * sin_t

@@ -1,0 +1,98 @@
+"""Imperfect sensing (``hunting_env.sensing``): noise of the stated size, delay, dropout, all
+deterministic per seed and independent of the batch, and none of it touching the true state."""
+
+import numpy as np
+import pytest
+
+from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.observation import ERR_R, SPEED, obs_fields
+
+BACKENDS = ["numpy", "numba"]
+
+
+def rollout(cfg, backend, envs=16, steps=50, seed=3):
+    """Observations ``(T + 1, B, n, d)``, rewards and bodies along episodes of actions that do
+    not depend on the observations (so that sensing cannot change the trajectory)."""
+    sim = BatchedHunting(cfg, num_envs=envs, seed=seed, backend=backend)
+    obs, rewards, bodies, infos = [sim.reset().copy()], [], [], []
+    rng = np.random.default_rng(seed)
+    for _ in range(steps):
+        out = sim.step(rng.uniform(-1, 1, (envs, cfg.n_pursuers, 2)))
+        obs.append(out.obs.copy())
+        rewards.append(out.rewards.copy())
+        bodies.append(sim.state.bodies.copy())
+        infos.append(out.infos["distance_error"].copy())
+    return np.stack(obs), np.stack(rewards), np.stack(bodies), np.stack(infos)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_noise_has_the_stated_size_and_leaves_the_true_state_alone(backend):
+    base = HuntingConfig(prey_mode="random")
+    noisy = base.replace(sensing_noise={"ERR_R": 0.05, "SPEED": 0.02})
+    exact_obs, exact_rewards, exact_bodies, exact_infos = rollout(base, backend)
+    obs, rewards, bodies, infos = rollout(noisy, backend)
+    assert np.array_equal(bodies, exact_bodies) and np.array_equal(rewards, exact_rewards)
+    assert np.array_equal(infos, exact_infos)
+    error = (obs - exact_obs).astype(np.float64)
+    inside = exact_obs[..., SPEED] > 0.05  # away from the bound at 0, where noise is clipped
+    assert abs(error[..., ERR_R].std() - 0.05) < 0.003 and abs(error[..., ERR_R].mean()) < 0.003
+    assert abs(error[..., SPEED][inside].std() - 0.02) < 0.002
+    others = [k for k in range(obs.shape[-1]) if k not in (ERR_R, SPEED)]
+    assert np.array_equal(obs[..., others], exact_obs[..., others])
+    sim = BatchedHunting(noisy, num_envs=1, backend=backend)
+    assert (obs >= sim.obs_low).all() and (obs <= sim.obs_high).all()
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_delay_of_k_periods_shows_the_measurement_of_k_steps_ago(backend):
+    base = HuntingConfig(prey_mode="reactive")
+    exact, *_ = rollout(base, backend)
+    delayed, *_ = rollout(base.replace(sensing_delay=3), backend)
+    assert np.array_equal(delayed[3:], exact[:-3])
+    assert all(np.array_equal(delayed[t], exact[0]) for t in range(3))
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_dropped_measurement_keeps_the_last_one(backend):
+    base = HuntingConfig(prey_mode="reactive")
+    exact, *_ = rollout(base, backend, envs=32)
+    dropped, *_ = rollout(base.replace(sensing_dropout=0.3), backend, envs=32)
+    assert np.array_equal(dropped[0], exact[0])  # a reset's observation always arrives
+    fresh = (dropped[1:] == exact[1:]).all(-1)
+    held = (dropped[1:] == dropped[:-1]).all(-1)
+    assert (fresh | held).all()
+    assert 0.25 < 1.0 - fresh.mean() < 0.35
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_sensing_is_the_episodes_own_whatever_the_batch(backend):
+    cfg = HuntingConfig.from_scenario(
+        "noisy_sensing", sensing_delay=2, sensing_dropout=0.2, max_cycles=30
+    )
+    alone = BatchedHunting(cfg, num_envs=1, seed=21, backend=backend, autoreset=True)
+    batch = BatchedHunting(cfg, num_envs=6, seed=17, backend=backend, autoreset=True)
+    first_alone, first_batch = alone.reset(), batch.reset()
+    assert np.array_equal(first_alone[0], first_batch[4])
+    rng = np.random.default_rng(0)
+    for _ in range(70):  # through an auto-reset
+        actions = rng.uniform(-1, 1, (6, 3, 2))
+        out_batch = batch.step(actions)
+        out_alone = alone.step(actions[4:5])
+        assert np.array_equal(out_alone.obs[0], out_batch.obs[4])
+    again = BatchedHunting(cfg, num_envs=6, seed=17, backend=backend)
+    assert np.array_equal(again.reset(), first_batch)
+
+
+def test_bad_sensing_configs_name_the_field():
+    with pytest.raises(ValueError, match="sensing_noise names the field 'RANGE'"):
+        HuntingConfig(sensing_noise={"RANGE": 0.1})
+    with pytest.raises(ValueError, match="sensing_noise\\['ERR_R'\\]"):
+        HuntingConfig(sensing_noise={"ERR_R": -0.1})
+    with pytest.raises(ValueError, match="sensing_dropout"):
+        HuntingConfig(sensing_dropout=1.0)
+    with pytest.raises(ValueError, match="sensing_delay"):
+        HuntingConfig(sensing_delay=1.5)
+    # the world's fields can be noisy too, once they are observed
+    cfg = HuntingConfig(obs_obstacles=2, obstacle_count=2, sensing_noise={"OBSTACLE_1_SIN": 0.1})
+    assert cfg.sensing_noise == (("OBSTACLE_1_SIN", 0.1),)
+    assert "OBSTACLE_1_SIN" in obs_fields(cfg)

@@ -1,0 +1,32 @@
+"""With obstacles, walls, sensing, communication graphs and mixed teams all off (the
+defaults), every episode is the same, bit for bit, as before they existed."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from test_observation_v1 import simd_of_the_recording
+
+RECORDING = Path(__file__).parent / "data" / "default_episodes.json"
+
+
+def test_default_episodes_are_unchanged_bit_for_bit(tmp_path):
+    """``tests/data/make_default_episodes.py``, run by this release at the recording's SIMD
+    level, hashes every array of the recorded episodes (observations of both versions,
+    rewards, every info, the global state, the end flags, four policies, five configurations,
+    both backends) exactly as the recording did."""
+    again = tmp_path / "default_episodes.json"
+    subprocess.run(
+        [sys.executable, str(RECORDING.with_name("make_default_episodes.py")), str(again)],
+        env={**os.environ, **simd_of_the_recording()},
+        check=True,
+        capture_output=True,
+    )
+    recorded, made = json.loads(RECORDING.read_text()), json.loads(again.read_text())
+    # infos gained a key ("collisions"); every recorded array is still there and equal
+    assert set(recorded) <= set(made)
+    changed = sorted(key for key in recorded if made[key] != recorded[key])
+    assert not changed, changed
+    assert len(recorded) > 400
