@@ -1,5 +1,6 @@
 """The batched core with the real world switched on, against the same core on the open plane in
-the same run (``hunting-env bench``; alone: ``python -m hunting_env.benchmarks.world_speed``).
+the same run (``hunting-env bench``; alone: ``python -m hunting_env.benchmarks.world_speed
+[--quick] [--out docs/bench]``, which writes ``world.json`` and ``world.md``).
 
 Rows, n = 4, reactive prey, random actions, B = 4096 (256 with ``--quick``), on one pinned core:
 the open plane (the anchor); 8 obstacles with robot bodies and the 3 nearest observed (the
@@ -35,41 +36,43 @@ VARIANTS: dict[str, dict] = {
 """The configurations measured, as changes to the reactive task of four pursuers."""
 
 
-def core_rate(changes: dict, batch: int, backend: str, calls: int, rounds: int) -> float:
-    """Median agent-steps/s of ``BatchedHunting.step`` with random actions."""
+def _stepper(changes: dict, batch: int, backend: str):
+    """A warmed-up ``BatchedHunting.step`` with random actions for one variant."""
     cfg = HuntingConfig(n_pursuers=4, prey_mode="reactive", max_cycles=10**7, **changes)
     sim = BatchedHunting(cfg, num_envs=batch, seed=0, backend=backend)
     sim.reset()
     actions = np.random.default_rng(0).uniform(-1, 1, (batch, 4, 2))
     for _ in range(2):
         sim.step(actions)  # warm-up: the compiled step
-    rates = []
-    for _ in range(rounds):
-        start = time.perf_counter()
-        for _ in range(calls):
-            sim.step(actions)
-        rates.append(calls * batch * 4 / (time.perf_counter() - start))
-    return statistics.median(rates)
+    return lambda: sim.step(actions)
 
 
 def world_rates(quick: bool) -> dict:
-    """Every variant on both backends, with its ratio to the open plane of its backend."""
-    batch, calls, rounds = (256, 10, 2) if quick else (4096, 60, 5)
+    """Every variant on both backends, with its ratio to the open plane of its backend. The
+    variants take turns, round after round, so that a slow spell of the machine falls on all
+    of them alike; each reports its median round."""
+    batch, calls, rounds = (256, 10, 2) if quick else (4096, 40, 7)
     rows = []
     for backend in ("numba", "numpy"):
         try:
-            anchor = None
-            for name, changes in VARIANTS.items():
-                rate = core_rate(
-                    changes, batch, backend, calls if backend == "numba" else 10, rounds
-                )
-                anchor = rate if anchor is None else anchor
-                rows.append(
-                    {"variant": name, "backend": backend, "agent_steps_per_s": rate,
-                     "x_open_plane": rate / anchor}
-                )  # fmt: skip
+            steppers = {name: _stepper(c, batch, backend) for name, c in VARIANTS.items()}
         except ValueError:  # numba not installed
             continue
+        count = calls if backend == "numba" else max(2, calls // 4)
+        rates: dict[str, list[float]] = {name: [] for name in VARIANTS}
+        for _ in range(rounds):
+            for name, step in steppers.items():
+                start = time.perf_counter()
+                for _ in range(count):
+                    step()
+                rates[name].append(count * batch * 4 / (time.perf_counter() - start))
+        anchor = statistics.median(rates["open plane (anchor)"])
+        for name in VARIANTS:
+            rate = statistics.median(rates[name])
+            rows.append(
+                {"variant": name, "backend": backend, "agent_steps_per_s": rate,
+                 "x_open_plane": rate / anchor}
+            )  # fmt: skip
     return {"B": batch, "n": 4, "rows": rows}
 
 
@@ -89,8 +92,30 @@ def world_markdown(results: dict) -> list[str]:
     return lines
 
 
-if __name__ == "__main__":
+def main(argv: list[str] | None = None) -> dict:
+    import argparse
+    import json
+    import platform
+    from pathlib import Path
+
     from hunting_env.benchmarks.throughput import pin_to_one_core
 
-    print(pin_to_one_core())
-    print("\n".join(world_markdown(world_rates("--quick" in sys.argv))))
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="B = 256, a few calls")
+    parser.add_argument("--out", default=None, help="folder for world.json and world.md")
+    args = parser.parse_args(argv)
+    pinning = pin_to_one_core()
+    results = world_rates(args.quick)
+    results["machine"] = f"{platform.machine()}, {pinning}, numpy {np.__version__}"
+    table = f"Machine: {results['machine']}.\n" + "\n".join(world_markdown(results)) + "\n"
+    print(table)
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "world.json").write_text(json.dumps(results, indent=2))
+        (out / "world.md").write_text(table)
+    return results
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

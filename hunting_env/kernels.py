@@ -204,7 +204,7 @@ def step_kernel(
         threats = count + (4 if half_width > 0.0 else 0)
     threat_view = np.empty((n + threats + 1, 4))
     push = np.empty((n, 2))
-    gaps = np.empty(count)
+    nearest = np.empty((2, max(int(p[P.obs_obstacles]), 1)))
     seen, graph = int(p[P.obs_obstacles]), int(p[P.comm_code])
     contacts = out.contacts
     for b in range(batch):
@@ -298,7 +298,7 @@ def step_kernel(
         if out.world.shape[2] > 0:
             observe_world_one(
                 out.world[b], body, n, obstacles[b], seen, half_width,
-                p[P.obstacle_sensing_range], gaps, trig[2], trig[3],
+                p[P.obstacle_sensing_range], nearest, trig[2], trig[3],
             )  # fmt: skip
 
         completed = new_hold[b] == p[P.capture_hold_steps]

@@ -33,10 +33,10 @@ class HuntingParallelEnv(ParallelEnv):
                           ``prey_0`` with ``prey_mode="agent"``
     Action shape          ``(2,)`` per pursuer; ``(1,)`` for ``prey_0``
     Action values         ``Box(-1, 1, (2,), float32)``; ``Box(-1, 1, (1,), float32)``
-    Observation shape     ``(d,)`` per pursuer: ``d = 12`` (v0), ``19`` (v1);
-                          ``(2 + 7 n,)`` for ``prey_0``
+    Observation shape     ``(d,)`` per pursuer: ``d = 12`` (v0), ``19`` (v1), plus the
+                          world's fields where configured; ``(2 + 7 n,)`` for ``prey_0``
     Observation values    ``Box``, bounded; layout in ``hunting_env.observation``
-    State shape           ``(d n + 1,)``
+    State shape           ``(d n + 1,)``, plus ``n^2`` on a communication graph
     ====================  ==========================================================
 
     ## Description
@@ -71,6 +71,12 @@ class HuntingParallelEnv(ParallelEnv):
     steering prey), fine-scale errors and the pursuer's velocity across and along the line of
     sight.
 
+    Where the configuration has obstacles (``obs_obstacles``), an arena or a mixed team, the
+    nearest obstacles and wall and the pursuer's own limits follow, by name
+    (``hunting_env.world_observation``). Sensing noise, delay and dropped measurements
+    (``sensing_noise``, ``sensing_delay``, ``sensing_dropout``) act on these observations; on a
+    communication graph (``comm_graph``) the team terms sum only what the pursuer hears.
+
     ``prey_0`` sees its own last turn rate, ``1/n``, and every pursuer, nearest first, in its
     own frame: distance ``r / (r + r0)``, bearing (sine, cosine), range rate, heading (sine,
     cosine) and speed relative to its own (``hunting_env.prey_observation`` has the table).
@@ -80,7 +86,9 @@ class HuntingParallelEnv(ParallelEnv):
     Per pursuer: ``-(min(|e_r|/r0, 10) + |e_beta|/pi)`` shaping, plus a Gaussian precision bonus
     around zero error, minus ``0.01 |action|^2``, plus ``capture_bonus`` (100) for every pursuer
     at capture. Weights are config fields; ``reward_sharing='team'`` pays each the team mean.
-    See ``hunting_env.reward``. ``prey_0`` receives the negative of the pursuers' team mean,
+    A pursuer that touched an obstacle, a wall or another pursuer in the step pays
+    ``reward_collision_weight`` (``infos["collisions"]``). See ``hunting_env.reward``.
+    ``prey_0`` receives the negative of the pursuers' team mean,
     capture bonus included: a zero-sum game with the team.
 
     ## Starting State
@@ -88,7 +96,8 @@ class HuntingParallelEnv(ParallelEnv):
     Random by default: prey at the origin with a uniform heading; pursuers at uniform bearings
     and distances in ``[20, 60]`` m, uniform headings, speed 0. ``HuntingConfig.paper_case_a()``
     and ``paper_case_b()`` give the paper's initial state. Slots are assigned at reset
-    (``slot_assignment``: ``nearest`` by default, or ``fixed``).
+    (``slot_assignment``: ``nearest`` by default, or ``fixed``). Obstacles, if any, are placed
+    anew at every reset, clear of the robots and of the desired circle (``hunting_env.world``).
 
     ## Episode End
 

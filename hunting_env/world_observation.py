@@ -119,35 +119,41 @@ _NORMALS = ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0))  # world.WALL_NORM
 
 @njit
 def observe_world_one(
-    out, body, n, obstacles, k, half_width, reach, gaps, heading_cos, heading_sin
+    out, body, n, obstacles, k, half_width, reach, nearest, heading_cos, heading_sin
 ):
     """:func:`observe_world` of one episode into ``out (n, sensed_fields)``, given the cosines
-    and sines of the pursuers' headings ``(n,)`` (which the integrator returns); ``gaps (K,)``
-    is scratch space. Bearings come from unit vectors, so no angle is taken."""
+    and sines of the pursuers' headings ``(n,)`` (which the integrator returns); ``nearest
+    (2, k)`` is scratch space. One pass over the obstacles in range keeps the ``k`` nearest
+    in order (ties by index, as a stable sort), and bearings come from unit vectors, so no
+    angle is taken."""
     count = obstacles.shape[0]
     for i in range(n):
         x, y = body[i, X], body[i, Y]
         cos_t, sin_t = heading_cos[i], heading_sin[i]
         if k > 0:
+            kept = 0
             for o in range(count):
-                gaps[o] = math.sqrt((obstacles[o, 0] - x) ** 2 + (obstacles[o, 1] - y) ** 2)
-                gaps[o] -= obstacles[o, 2]
+                dx, dy = obstacles[o, 0] - x, obstacles[o, 1] - y
+                if dx * dx + dy * dy >= (reach + obstacles[o, 2]) ** 2:
+                    continue  # out of range: observed as absent, whatever its rank
+                gap = math.sqrt(dx * dx + dy * dy) - obstacles[o, 2]
+                if kept == k and gap >= nearest[0, k - 1]:
+                    continue
+                slot = kept if kept < k else k - 1
+                while slot > 0 and gap < nearest[0, slot - 1]:  # insertion, stable
+                    nearest[0, slot], nearest[1, slot] = nearest[0, slot - 1], nearest[1, slot - 1]
+                    slot -= 1
+                nearest[0, slot], nearest[1, slot] = gap, o
+                kept = min(kept + 1, k)
             for slot in range(k):
                 base = 3 * slot
                 out[i, base], out[i, base + 1], out[i, base + 2] = 1.0, 0.0, 1.0
-                best = -1  # the nearest not yet taken, ties by index (as a stable sort)
-                for o in range(count):
-                    if gaps[o] < math.inf and (best < 0 or gaps[o] < gaps[best]):
-                        best = o
-                if best < 0:
-                    continue
-                gap = gaps[best]
-                gaps[best] = math.inf  # taken
-                if gap < reach:
-                    dx, dy = obstacles[best, 0] - x, obstacles[best, 1] - y
+                if slot < kept:
+                    o = int(nearest[1, slot])
+                    dx, dy = obstacles[o, 0] - x, obstacles[o, 1] - y
                     norm = math.sqrt(dx * dx + dy * dy)
                     ux, uy = (dx / norm, dy / norm) if norm > 0.0 else (1.0, 0.0)
-                    out[i, base] = min(max(gap, 0.0), reach) / reach
+                    out[i, base] = min(max(nearest[0, slot], 0.0), reach) / reach
                     out[i, base + 1] = uy * cos_t - ux * sin_t
                     out[i, base + 2] = ux * cos_t + uy * sin_t
         if half_width > 0.0:

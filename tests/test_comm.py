@@ -38,8 +38,8 @@ def test_the_team_terms_sum_what_each_pursuer_hears(backend, graph):
 def law_action_of_pursuer_0(graph, moved, backend):
     """The cooperative law's action for pursuer 0 at the start, with pursuer 3 (which a ring of
     six does not connect to pursuer 0) placed at ``moved``."""
-    start = [[-20.0, 5.0, 0.0, 0.0], [5.0, 25.0, 1.0, 0.0], [15.0, 15.0, 2.0, 0.0],
-             [moved, -30.0, 0.5, 0.0], [-5.0, -25.0, -1.0, 0.0], [-25.0, -10.0, 0.3, 0.0]]  # fmt: skip
+    start = [[-20.0, 5.0, 0.0, 0.0], [5.0, 25.0, 1.0, 0.0], [15.0, 15.0, 2.0, 0.0]]
+    start += [[moved, -30.0, 0.5, 0.0], [-5.0, -25.0, -1.0, 0.0], [-25.0, -10.0, 0.3, 0.0]]
     cfg = HuntingConfig(
         n_pursuers=6,
         comm_graph=graph,

@@ -38,8 +38,8 @@ def test_the_limits_are_observed_and_the_laws_saturate_at_them():
     names = obs_fields(cfg)
     assert names[-3:] == ("A_MAX", "OMEGA_MAX", "V_MAX")
     obs = BatchedHunting(cfg, num_envs=4, seed=0).reset()
-    assert np.allclose(obs[0, :, -3:], np.array([MIXED[k] for k in ("a_max", "omega_max",
-                                                                     "v_max")]).T / [10, 3, 20])  # fmt: skip
+    limits = np.array([MIXED[k] for k in ("a_max", "omega_max", "v_max")]).T
+    assert np.allclose(obs[0, :, -3:], limits / [10, 3, 20])
     limits = action_limits(obs, cfg)
     assert np.allclose(limits[0], [[10, 3], [4, 1], [7, 2]], atol=1e-5)
     law = POLICIES["cooperative"](cfg)

@@ -146,48 +146,34 @@ def test_the_capture_condition_alike():
     assert list(batch) == one and 0 < batch.sum() < 400
 
 
-@pytest.mark.parametrize("clip", [50.0, 2.5])
-def test_observations_alike(clip):
-    cfg = HuntingConfig(n_pursuers=4, obs_distance_clip=clip, v_min=-5.0)
-    bodies, meas = _measurement(cfg)
-    speeds = bodies[:, :4, 3]
-    batch = observation.observe(meas, speeds, cfg)
-    low, high = (b[: observation.OBS_DIM] for b in observation.observation_bounds(cfg))
-    scales = (cfg.r0, cfg.obs_distance_clip, cfg.speed_scale, cfg.pursuer_speed_scale)
-    for b in range(len(bodies)):
-        out = np.empty((4, observation.OBS_DIM), dtype=np.float32)
-        rel = np.stack([getattr(meas.rel, f)[b] for f in meas.rel._fields])
-        trig = np.stack([np.cos(rel[5]), np.sin(rel[5])])
-        observation.observe_one(
-            out, rel, trig, meas.err_beta[b], speeds[b], 4, scales, low, high,
-            comm.ALL, 0.0, bodies[b],
-        )  # fmt: skip
-        assert np.allclose(out, batch[b], atol=1e-6)
-
-
-@pytest.mark.parametrize("graph", ["ring", "disk"])
-def test_team_terms_alike_on_a_graph(graph):
-    cfg = HuntingConfig(n_pursuers=5, comm_graph=graph, comm_radius=35.0)
+@pytest.mark.parametrize(
+    "clip, graph", [(50.0, "all"), (2.5, "all"), (50.0, "ring"), (50.0, "disk")]
+)
+def test_observations_alike(clip, graph):
+    cfg = HuntingConfig(
+        n_pursuers=5, obs_distance_clip=clip, v_min=-5.0, comm_graph=graph, comm_radius=35.0
+    )
     bodies, meas = _measurement(cfg)
     speeds = bodies[:, :5, 3]
-    heard = comm.adjacency(bodies[:, :5], cfg)
-    assert 0 < heard.mean() < 1
+    heard = None if graph == "all" else comm.adjacency(bodies[:, :5], cfg)
+    assert heard is None or 0 < heard.mean() < 1
     batch = observation.observe(meas, speeds, cfg, heard=heard)
     low, high = (b[: observation.OBS_DIM] for b in observation.observation_bounds(cfg))
     scales = observation.observation_params(cfg)
+    code = comm.graph_code(cfg)
     for b in range(len(bodies)):
         out = np.empty((5, observation.OBS_DIM), dtype=np.float32)
         rel = np.stack([getattr(meas.rel, f)[b] for f in meas.rel._fields])
         trig = np.stack([np.cos(rel[5]), np.sin(rel[5])])
         observation.observe_one(
             out, rel, trig, meas.err_beta[b], speeds[b], 5, scales, low, high,
-            comm.graph_code(cfg), cfg.comm_radius, bodies[b],
+            code, cfg.comm_radius, bodies[b],
         )  # fmt: skip
         assert np.allclose(out, batch[b], atol=1e-6)
-        for i in range(5):
-            for j in range(5):
-                one = comm.hears_one(i, j, 5, comm.graph_code(cfg), cfg.comm_radius, bodies[b])
-                assert one == heard[b, i, j]
+        if heard is not None:
+            one = [[comm.hears_one(i, j, 5, code, cfg.comm_radius, bodies[b]) for j in range(5)]
+                   for i in range(5)]  # fmt: skip
+            assert np.array_equal(one, heard[b])
 
 
 @pytest.mark.parametrize("completed", [False, True])
@@ -275,7 +261,7 @@ def test_world_fields_alike(arena):
         theta = bodies[b, :4, 2]
         world_observation.observe_world_one(
             out, bodies[b], 4, obstacles[b], 4, arena, cfg.obstacle_sensing_range,
-            np.empty(6), np.cos(theta), np.sin(theta),
+            np.empty((2, 4)), np.cos(theta), np.sin(theta),
         )  # fmt: skip
         assert np.allclose(out, batch[b], atol=1e-6)
 

@@ -126,3 +126,19 @@ def test_every_scenario_passes_torchrls_spec_check(name):
     env = HuntingTorchRLEnv(HuntingConfig.from_scenario(name), num_envs=3, seed=0)
     check_env_specs(env)
     assert env.observation_spec["state"].shape[-1] == env.cores[0].global_state().shape[-1]
+
+
+def test_the_contacts_split_into_obstacles_walls_and_pursuers():
+    from hunting_env.baselines.contacts import contact_split
+
+    cfg = HuntingConfig.from_scenario("obstacles", arena_half_width=70.0, max_cycles=200)
+    plain = contact_split(cfg, POLICIES["cooperative"](cfg), 20, seed=5)
+    safe = contact_split(cfg, SafeCooperativePolicy(cfg), 20, seed=5)
+    assert plain["obstacle"] > 0 and safe["obstacle"] < plain["obstacle"] / 2
+    # the parts add up to what infos["collisions"] counted
+    sim = BatchedHunting(cfg.replace(terminate_on_capture=False), num_envs=20, seed=5)
+    obs, total, law = sim.reset(), 0, POLICIES["cooperative"](cfg)
+    for _ in range(200):
+        out = sim.step(np.asarray(law(obs), dtype=np.float64))
+        obs, total = out.obs, total + out.infos["collisions"].sum()
+    assert np.isclose(sum(plain.values()), total / 20)
