@@ -48,3 +48,18 @@ fast_prey: {<<: *default}
 six_pursuers: {<<: *default}
 paper_case_a: {<<: *default}
 paper_case_b: {<<: *default}
+# The real world's scenarios (hunting_env.scenarios.WORLD_SCENARIOS): the same recipe, validated
+# on the scenario itself; a fixed team size where the scenario has one (the ring of six, the
+# mixed team of four).
+obstacles: {<<: *default, validation: [obstacles]}
+arena: {<<: *default, validation: [arena]}
+noisy_sensing: {<<: *default, validation: [noisy_sensing]}
+delayed: {<<: *default, validation: [delayed]}
+ring_comm:
+  <<: *default
+  mixture: {prey_mode: [straight, reactive], prey_speed: [10.0, 14.0]}
+  validation: [ring_comm]
+mixed_team:
+  <<: *default
+  mixture: {prey_mode: [straight, reactive], prey_speed: [10.0, 14.0]}
+  validation: [mixed_team]
