@@ -142,3 +142,20 @@ def test_the_contacts_split_into_obstacles_walls_and_pursuers():
         out = sim.step(np.asarray(law(obs), dtype=np.float64))
         obs, total = out.obs, total + out.infos["collisions"].sum()
     assert np.isclose(sum(plain.values()), total / 20)
+
+
+def test_evaluate_sets_a_field_in_every_scenario(tmp_path):
+    from hunting_env.training.evaluate import config_changes, main
+
+    assert config_changes(["sensing_delay=2", "v_max=[20, 15, 15]"]) == {
+        "sensing_delay": 2, "v_max": [20, 15, 15]
+    }  # fmt: skip
+    with pytest.raises(ValueError, match="FIELD=VALUE"):
+        config_changes(["sensing_delay"])
+    args = ["--scenario", "reactive", "--policy", "cooperative", "--episodes", "3"]
+    assert main([*args, "--set", "sensing_delay=2", "--out", str(tmp_path / "a")]) == 0
+    assert main([*args, "--out", str(tmp_path / "b")]) == 0
+    delayed = (tmp_path / "a" / "results.md").read_text()
+    assert delayed.startswith("Every scenario with {'sensing_delay': 2}.")
+    assert delayed != (tmp_path / "b" / "results.md").read_text()
+    assert main([*args, "--set", "sensing_delay=-1", "--out", str(tmp_path / "c")]) == 2

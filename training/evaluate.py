@@ -149,6 +149,7 @@ def evaluate(
     episodes: int,
     team_sizes: list[int] | None = None,
     seed: int = EVAL_SEED,
+    changes: dict | None = None,
 ) -> list[dict]:
     """One summary row per scenario (and team size) and policy, every policy on the same
     seeded episodes.
@@ -163,10 +164,11 @@ def evaluate(
             (rows named ``"<scenario> n=<n>"``); the paper cases keep their three pursuers.
         seed: the first episode's seed (``EVAL_SEED`` for the suite, ``VALIDATION_SEED`` to
             choose among runs).
+        changes: ``HuntingConfig`` fields set in every scenario (``--set``).
     """
     tasks = []
     for scenario in scenarios:
-        base = HuntingConfig.from_scenario(scenario)
+        base = HuntingConfig.from_scenario(scenario, **(changes or {}))
         if team_sizes and scenario not in DETERMINISTIC:
             tasks += [(f"{scenario} n={n}", base.replace(n_pursuers=n)) for n in team_sizes]
         else:
@@ -182,6 +184,19 @@ def evaluate(
             runs.append(play(cfg, blind_to_the_world(policy, cfg), count, seed=seed))
         rows.append(summarise(name, label, runs))
     return rows
+
+
+def config_changes(settings: list[str]) -> dict:
+    """``--set FIELD=VALUE`` options as ``HuntingConfig`` changes, each value read as YAML."""
+    import yaml
+
+    changes = {}
+    for setting in settings:
+        name, sep, value = setting.partition("=")
+        if not sep or not name:
+            raise ValueError(f"--set {setting!r}: expected FIELD=VALUE")
+        changes[name.strip()] = yaml.safe_load(value)
+    return changes
 
 
 def blind_to_the_world(policy, cfg: HuntingConfig):
@@ -319,6 +334,8 @@ def main(argv: list[str] | None = None) -> int:
         help=f"first episode seed: {EVAL_SEED} for the test suite, {VALIDATION_SEED} to "
         "choose among runs on validation episodes",
     )
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                        help="a HuntingConfig field (a YAML value) for every scenario")  # fmt: skip
     parser.add_argument("--out", default="runs/eval", help="output folder")
     args = parser.parse_args(argv)
     if args.episodes < 1:
@@ -336,12 +353,17 @@ def main(argv: list[str] | None = None) -> int:
             args.policy or ["cooperative", "individual", "pure_pursuit", "random"], args.learned
         )
         scenarios = args.scenario or list(SUITES[args.suite])
+        changes = config_changes(args.set)
         for scenario in scenarios:
-            HuntingConfig.from_scenario(scenario)
-        rows = evaluate(policies, scenarios, args.episodes, args.team_sizes, args.seed_base)
+            HuntingConfig.from_scenario(scenario, **changes)
+        rows = evaluate(
+            policies, scenarios, args.episodes, args.team_sizes, args.seed_base, changes
+        )
     except ValueError as exc:
         return fail(parser.prog, exc)
     table = markdown(rows, args.episodes, args.seed_base)
+    if changes:
+        table = f"Every scenario with {changes}.\n\n" + table
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
     writer.writeheader()
