@@ -49,13 +49,16 @@ class Decoded(NamedTuple):
     """``n``, from ``1 / n`` in the observation."""
 
 
-def check_observations(obs: np.ndarray, cfg: HuntingConfig | None = None) -> np.ndarray:
+def check_observations(
+    obs: np.ndarray, cfg: HuntingConfig | None = None, sizes: set[int] | None = None
+) -> np.ndarray:
     """``obs`` as float64 ``(..., d)`` with ``d`` the size of observation version 0 or 1 (or
-    of ``cfg``'s observation, with its world fields); raises ``ValueError`` for other shapes
-    or NaN. Every layout starts with version 0's fields, which are all the cooperative law
-    reads."""
+    of ``cfg``'s observation, with its world fields, or one of ``sizes``); raises
+    ``ValueError`` for other shapes or NaN. Every layout starts with version 0's fields, which
+    are all the cooperative law reads."""
     obs = np.asarray(obs, dtype=np.float64)
     allowed = {OBS_DIM, OBS_DIM_V1} | ({obs_dim(cfg)} if cfg is not None else set())
+    allowed |= sizes or set()
     if obs.ndim == 0 or obs.shape[-1] not in allowed:
         sizes = " or ".join(f"(..., {size})" for size in sorted(allowed))
         raise ValueError(f"observations have shape {obs.shape}; allowed: {sizes}")

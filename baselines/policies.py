@@ -16,13 +16,15 @@ class RandomPolicy:
     """Uniform normalised actions in ``[-1, 1]^2`` from its own seeded generator."""
 
     seed: int | None = None
+    config: HuntingConfig | None = None
+    """The task, whose observation size it then accepts too (with the world's fields)."""
     rng: np.random.Generator = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.rng = np.random.default_rng(self.seed)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        obs = check_observations(obs)
+        obs = check_observations(obs, self.config)
         return self.rng.uniform(-1.0, 1.0, obs.shape[:-1] + (2,)).astype(np.float32)
 
 

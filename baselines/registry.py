@@ -24,7 +24,7 @@ POLICIES: dict[str, Callable[..., Any]] = {
     "individual": IndividualLyapunovPolicy,
     "pure_pursuit": PurePursuitPolicy,
     "safe_cooperative": SafeCooperativePolicy,
-    "random": lambda config, seed=0: RandomPolicy(seed=seed),
+    "random": lambda config, seed=0: RandomPolicy(seed=seed, config=config),
 }
 """Scripted policies by name: each takes the task's ``HuntingConfig``. ``random`` is seeded
 (seed 0 unless given), so that two evaluations agree."""

@@ -262,7 +262,7 @@ class BatchedHunting:
             terminated, truncated = episode_end(captured, self.state.step, cfg)
         obs = self._obs = self._extend(obs, world)
         if self._sensing is not None:
-            obs = self._obs = self._sensing.step(obs, self.state.noise_key, self.state.step)
+            obs = self._obs = self._sensing.step(obs, self.state, actions)
         self._observe_prey()
         prey_obs = self._prey_obs
         infos = self.infos() if with_infos or self.autoreset else None

@@ -175,6 +175,10 @@ class HuntingConfig:
     """Each pursuer observes the measurement of this many control periods ago (0 to 100)."""
     sensing_dropout: float = 0.0
     """Chance per step that a pursuer's measurement is lost; it then keeps its last one."""
+    obs_last_actions: int = 0
+    """Each pursuer also observes its own last this many actions (0 to 16), exactly: with a
+    delay of ``k`` periods, the delayed measurement and the last ``k`` actions make the
+    observation Markov again."""
 
     # --- communication (all-to-all by default) ----------------------------------------------
     comm_graph: str = "all"
@@ -255,9 +259,11 @@ class HuntingConfig:
 
     @property
     def has_sensing(self) -> bool:
-        """Whether noise, delay or dropped measurements change what the pursuers observe."""
+        """Whether noise, delay, dropped measurements or remembered actions change what the
+        pursuers observe (``hunting_env.sensing``)."""
         noisy = any(sigma > 0.0 for _, sigma in self.sensing_noise)
-        return noisy or self.sensing_delay > 0 or self.sensing_dropout > 0.0
+        delayed = self.sensing_delay > 0 or self.sensing_dropout > 0.0
+        return noisy or delayed or self.obs_last_actions > 0
 
     @property
     def episode_duration(self) -> float:

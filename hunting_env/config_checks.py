@@ -159,6 +159,7 @@ def check_world(self) -> None:
     require_int(self, "obstacle_count", 0, MAX_OBSTACLES)
     require_int(self, "obs_obstacles", 0, 16)
     require_int(self, "sensing_delay", 0, 100)
+    require_int(self, "obs_last_actions", 0, 16)
     require_float(self, "obstacle_radius_min", low=0.0, high=MAX_DISTANCE, strict=True)
     require_float(self, "obstacle_radius_max", low=self.obstacle_radius_min, high=MAX_DISTANCE)
     for name in ("obstacle_spread", "obstacle_sensing_range", "comm_radius"):
@@ -186,4 +187,5 @@ def check_world(self) -> None:
             )
     from hunting_env.observation import obs_fields  # it imports the configuration
 
-    require_sensing_noise(self, obs_fields(self))
+    remembered = 2 * self.obs_last_actions  # the last fields: own actions, never noisy
+    require_sensing_noise(self, obs_fields(self)[: len(obs_fields(self)) - remembered])

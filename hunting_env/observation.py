@@ -118,8 +118,24 @@ OBS_DIM_V1 = len(OBS_FIELDS_V1)
 
 def obs_fields(cfg: HuntingConfig) -> tuple[str, ...]:
     """The field names of ``cfg``'s observation, in order: those of its version, then the
-    world's (``hunting_env.world_observation``, none by default)."""
-    return (OBS_FIELDS_V1 if cfg.obs_version == 1 else OBS_FIELDS) + world_fields(cfg)
+    world's (``hunting_env.world_observation``, none by default), then the pursuer's own last
+    actions (``LAST_ACTION_j_ACCEL``, ``LAST_ACTION_j_TURN``, ``j = 0`` the latest; none by
+    default, ``obs_last_actions``)."""
+    remembered = []
+    for j in range(cfg.obs_last_actions):
+        remembered += [f"LAST_ACTION_{j}_ACCEL", f"LAST_ACTION_{j}_TURN"]
+    base = OBS_FIELDS_V1 if cfg.obs_version == 1 else OBS_FIELDS
+    return base + world_fields(cfg) + tuple(remembered)
+
+
+def observed_by(policy, cfg: HuntingConfig) -> HuntingConfig:
+    """``cfg`` as ``policy`` observes it: a learned policy's ``observation_settings`` (its
+    observation version and remembered actions), or an ``obs_version`` attribute alone;
+    other policies take ``cfg`` as it is."""
+    settings = getattr(policy, "observation_settings", None)
+    if settings is None and hasattr(policy, "obs_version"):
+        settings = {"obs_version": policy.obs_version}
+    return cfg.replace(**settings) if settings else cfg
 
 
 def obs_dim(cfg: HuntingConfig) -> int:
@@ -134,9 +150,12 @@ def observation_bounds(cfg: HuntingConfig) -> tuple[np.ndarray, np.ndarray]:
     high[ERR_R] = high[TEAM_ERR_R] = cfg.obs_distance_clip - 1.0
     low[INV_TEAM_SIZE] = 0.0
     world_low, world_high = world_bounds(cfg)
-    if world_low.size:
-        low[-world_low.size :], high[-world_low.size :] = world_low, world_high
-    return low, high
+    start = len(OBS_FIELDS_V1 if cfg.obs_version == 1 else OBS_FIELDS)
+    low[start : start + world_low.size], high[start : start + world_low.size] = (
+        world_low,
+        world_high,
+    )
+    return low, high  # remembered actions, the last fields, lie in [-1, 1]
 
 
 def observe(

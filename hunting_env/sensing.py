@@ -9,7 +9,9 @@ here runs. Otherwise each pursuer's observation at step ``t`` is made, in this o
    field's bounds;
 2. **delay**: the noisy observation of step ``t - sensing_delay`` (the first one until then);
 3. **dropout**: with probability ``sensing_dropout`` the pursuer's measurement is lost and it
-   keeps what it observed at ``t - 1`` (a reset's first observation always arrives).
+   keeps what it observed at ``t - 1`` (a reset's first observation always arrives);
+4. **remembered actions**: the pursuer's own last ``obs_last_actions`` actions, clipped to
+   ``[-1, 1]``, latest first (zeros before the episode's first), are appended exactly.
 
 Every draw is a function of the episode's noise key, the step and the pursuer (``noise.py``),
 so an episode senses the same whether it runs alone or in any slot of any batch. The reward,
@@ -41,19 +43,22 @@ class Sensing:
         high: np.ndarray,
     ) -> None:
         self.cfg = cfg
-        self.low, self.high = low, high
-        self.sigma = np.zeros(len(fields))
+        measured = len(fields) - 2 * cfg.obs_last_actions  # the remembered actions come last
+        self.low, self.high = low[:measured], high[:measured]
+        self.sigma = np.zeros(measured)
         for name, sigma in cfg.sensing_noise:
             self.sigma[fields.index(name)] = sigma
         self.noisy_fields = np.flatnonzero(self.sigma > 0.0)
-        shape = (cfg.sensing_delay + 1, num_envs, cfg.n_pursuers, len(fields))
+        shape = (cfg.sensing_delay + 1, num_envs, cfg.n_pursuers, measured)
         self._line = np.zeros(shape, dtype=np.float32)  # the last delay + 1 noisy observations
         self._last = np.zeros(shape[1:], dtype=np.float32)  # what each pursuer observed last
+        remembered = (num_envs, cfg.n_pursuers, cfg.obs_last_actions, 2)
+        self._actions = np.zeros(remembered, dtype=np.float32)  # latest first
 
     def keep_memory_of(self, other: Sensing) -> None:
-        """Take over the delay line and the last observations of ``other`` (a reconfigured
-        batch of the same shape)."""
-        self._line, self._last = other._line, other._last
+        """Take over the delay line, the last observations and the remembered actions of
+        ``other`` (a reconfigured batch of the same shape)."""
+        self._line, self._last, self._actions = other._line, other._last, other._actions
 
     def reset(self, obs: np.ndarray, keys: np.ndarray, indices: np.ndarray) -> np.ndarray:
         """The first observations of the episodes in the slots ``indices`` (all when
@@ -61,12 +66,13 @@ class Sensing:
         noisy = self._noisy(obs[indices], keys[indices], np.zeros(len(indices), dtype=np.int64))
         self._line[:, indices] = noisy
         self._last[indices] = noisy
-        sensed = obs.copy()
-        sensed[:] = self._last
-        return sensed
+        self._actions[indices] = 0.0
+        return self._with_actions(self._last)
 
-    def step(self, obs: np.ndarray, keys: np.ndarray, steps: np.ndarray) -> np.ndarray:
-        """The observations ``(B, n, d)`` at steps ``steps (B,)`` from the exact ones."""
+    def step(self, obs: np.ndarray, state, actions: np.ndarray) -> np.ndarray:
+        """The observations ``(B, n, d)`` of the new ``sim.HuntingState`` from the exact ones,
+        after the pursuers' actions ``(B, n, 2)``."""
+        keys, steps = state.noise_key, state.step
         slots = np.arange(obs.shape[0])
         depth = self.cfg.sensing_delay + 1
         self._line[steps % depth, slots] = self._noisy(obs, keys, steps)
@@ -76,7 +82,16 @@ class Sensing:
             lost = lost < self.cfg.sensing_dropout
             sensed = np.where(lost[..., None], self._last, sensed)
         self._last = sensed.astype(np.float32, copy=True)
-        return self._last.copy()
+        if self.cfg.obs_last_actions:
+            self._actions = np.roll(self._actions, 1, axis=2)
+            self._actions[:, :, 0] = np.clip(actions, -1.0, 1.0)
+        return self._with_actions(self._last)
+
+    def _with_actions(self, measured: np.ndarray) -> np.ndarray:
+        if not self.cfg.obs_last_actions:
+            return measured.copy()
+        remembered = self._actions.reshape(measured.shape[:2] + (-1,))
+        return np.concatenate([measured, remembered], axis=-1)
 
     def _noisy(self, obs: np.ndarray, keys: np.ndarray, steps: np.ndarray) -> np.ndarray:
         if self.noisy_fields.size == 0:

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env.config import HuntingConfig
+from hunting_env.observation import observed_by
 from hunting_env.parallel_env import HuntingParallelEnv
 
 VIDEO_SUFFIXES = (".gif", ".mp4")
@@ -26,10 +27,10 @@ def episode_frames(
 ) -> Iterator[np.ndarray]:
     """Frames of one episode: the first state, then every ``every``-th step and the last.
 
-    ``policy`` maps the pursuers' observations ``(n, d)`` to actions ``(n, 2)``; one with an
-    ``obs_version`` attribute (a learned policy) sees that version of the observation.
+    ``policy`` maps the pursuers' observations ``(n, d)`` to actions ``(n, 2)``; one with
+    ``observation_settings`` (a learned policy) sees the observation it was trained on.
     """
-    config = config.replace(obs_version=getattr(policy, "obs_version", config.obs_version))
+    config = observed_by(policy, config)
     env = HuntingParallelEnv(config=config, render_mode="rgb_array", render_size=size)
     obs, _ = env.reset(seed=seed)
     yield env.render()

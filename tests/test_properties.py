@@ -114,6 +114,7 @@ NUMERIC_BOUNDS = {
     "obstacle_count": (-1, 65),
     "obs_obstacles": (-1, 17),
     "sensing_delay": (-1, 101),
+    "obs_last_actions": (-1, 17),
     "obstacle_radius_min": (0.0, 2e6),
     "obstacle_radius_max": (1.0, 2e6),
     "obstacle_spread": (0.0, 2e6),

@@ -96,3 +96,35 @@ def test_bad_sensing_configs_name_the_field():
     cfg = HuntingConfig(obs_obstacles=2, obstacle_count=2, sensing_noise={"OBSTACLE_1_SIN": 0.1})
     assert cfg.sensing_noise == (("OBSTACLE_1_SIN", 0.1),)
     assert "OBSTACLE_1_SIN" in obs_fields(cfg)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_remembered_actions_are_the_pursuers_own_latest_first(backend):
+    cfg = HuntingConfig.from_scenario("delayed", obs_last_actions=3, max_cycles=20)
+    names = obs_fields(cfg)
+    assert names[-6:] == tuple(
+        f"LAST_ACTION_{j}_{part}" for j in range(3) for part in ("ACCEL", "TURN")
+    )
+    sim = BatchedHunting(cfg, num_envs=4, seed=0, backend=backend, autoreset=True)
+    obs = sim.reset()
+    assert (obs[..., -6:] == 0).all()
+    rng = np.random.default_rng(0)
+    given = []
+    for t in range(30):  # through an auto-reset at step 20
+        actions = rng.uniform(-1.5, 1.5, (4, 3, 2))
+        out = sim.step(actions)
+        given.append(np.clip(actions, -1, 1))
+        since = t % 20 + 1 if t < 19 else None
+        if t == 19:  # the new episode's first observation remembers nothing
+            assert (out.obs[..., -6:] == 0).all()
+            assert np.allclose(out.final_obs[..., -6:-4], given[-1])
+        elif since is not None:
+            base = len(names) - 6
+            for j in range(min(3, since)):
+                got = out.obs[..., base + 2 * j : base + 2 * j + 2]
+                assert np.allclose(got, given[-1 - j])
+    # the measured part is what it is without them
+    plain = BatchedHunting(cfg.replace(obs_last_actions=0), num_envs=4, seed=0, backend=backend)
+    assert np.array_equal(plain.reset(), BatchedHunting(cfg, num_envs=4, seed=0).reset()[..., :-6])
+    with pytest.raises(ValueError, match="sensing_noise names the field 'LAST_ACTION_0_TURN'"):
+        cfg.replace(sensing_noise={"LAST_ACTION_0_TURN": 0.1})

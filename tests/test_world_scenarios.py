@@ -159,3 +159,33 @@ def test_evaluate_sets_a_field_in_every_scenario(tmp_path):
     assert delayed.startswith("Every scenario with {'sensing_delay': 2}.")
     assert delayed != (tmp_path / "b" / "results.md").read_text()
     assert main([*args, "--set", "sensing_delay=-1", "--out", str(tmp_path / "c")]) == 2
+
+
+class Remembering:
+    """A stand-in for a learned policy trained with its last three actions observed."""
+
+    observation_settings = {"obs_version": 1, "obs_last_actions": 3}
+    obs_size = 25
+
+    def __call__(self, obs):
+        assert obs.shape[-1] == 25
+        return POLICIES["cooperative"](HuntingConfig(obs_version=1))(obs[..., :19])
+
+
+def test_a_learned_policy_plays_with_the_observation_it_was_trained_on():
+    from hunting_env.observation import observed_by
+
+    cfg = HuntingConfig.from_scenario("delayed")
+    assert observed_by(Remembering(), cfg).obs_last_actions == 3
+    assert observed_by(POLICIES["cooperative"](cfg), cfg) is cfg
+    rows = evaluate({"remembering": [lambda cfg: Remembering()]}, ["delayed"], episodes=3)
+    assert rows[0]["episodes"] == 3
+
+
+@pytest.mark.parametrize("name", ["obstacles", "mixed_team"])
+def test_every_scripted_policy_plays_the_worlds_observation(name):
+    cfg = HuntingConfig.from_scenario(name)
+    obs = BatchedHunting(cfg, num_envs=4, seed=0).reset()
+    for policy in POLICIES:
+        actions = POLICIES[policy](cfg)(obs)
+        assert actions.shape == obs.shape[:-1] + (2,) and np.isfinite(actions).all()

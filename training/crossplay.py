@@ -27,6 +27,7 @@ import numpy as np
 from hunting_env import HuntingConfig
 from hunting_env.baselines.episodes import play
 from hunting_env.command_line import CommandParser, fail, output_folder
+from hunting_env.observation import observed_by
 from hunting_env.training.atomic import save_with, write_text
 from hunting_env.training.evaluate import EVAL_SEED, load_policies, summarise
 
@@ -70,7 +71,7 @@ def crossplay(
         runs = []
         for make, prey_policy in product(pursuers[team], preys[prey]):
             policy = make(base)
-            cfg = base.replace(obs_version=getattr(policy, "obs_version", base.obs_version))
+            cfg = observed_by(policy, base)
             if prey_policy is None:
                 runs.append(play(cfg.replace(prey_mode=prey), policy, episodes, seed=seed))
             else:

@@ -40,7 +40,7 @@ from hunting_env import HuntingConfig
 from hunting_env.baselines import make_policy, policy_factory
 from hunting_env.baselines.episodes import HOLD_SECONDS, EpisodeScores, play
 from hunting_env.command_line import CommandParser, fail, output_folder
-from hunting_env.observation import obs_dim
+from hunting_env.observation import obs_dim, observed_by
 from hunting_env.scenarios import WORLD_SCENARIOS
 from hunting_env.training.atomic import save_with, write_text
 from hunting_env.training.curves import learning_curves
@@ -156,8 +156,9 @@ def evaluate(
 
     Args:
         policies: name to instance factories ``config -> policy`` (:func:`load_policies`). A
-            policy with an ``obs_version`` attribute (a learned one) plays tasks built with that
-            observation version; the dynamics and the seeded episodes are the same for all.
+            policy with ``observation_settings`` (a learned one) plays tasks built with its
+            observation (version, remembered actions); the dynamics and the seeded episodes
+            are the same for all.
         scenarios: scenario names.
         episodes: seeded episodes per scenario (the deterministic paper cases are played once).
         team_sizes: if given, every randomised scenario is played at each of these team sizes
@@ -180,7 +181,7 @@ def evaluate(
         runs = []
         for make in policies[name]:
             policy = make(base)
-            cfg = base.replace(obs_version=getattr(policy, "obs_version", base.obs_version))
+            cfg = observed_by(policy, base)
             runs.append(play(cfg, blind_to_the_world(policy, cfg), count, seed=seed))
         rows.append(summarise(name, label, runs))
     return rows

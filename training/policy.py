@@ -46,6 +46,13 @@ def load_run(run: str | Path, deterministic: bool = True):
     return LearnedPolicy(run, deterministic)
 
 
+def observation_settings(config) -> dict:
+    """The fields of a run's configuration (``run.json``'s ``config``) that shape its
+    observation: ``obs_version`` and ``obs_last_actions`` (0 where the run predates it)."""
+    config = config if isinstance(config, dict) else {}
+    return {name: int(config.get(name, 0)) for name in ("obs_version", "obs_last_actions")}
+
+
 class LearnedPolicy:
     """Observations ``(..., d)`` to normalised actions ``(..., 2)`` with a trained model; for
     a prey's run (``train --side prey``, :attr:`side` ``"prey"``), the prey's observations
@@ -92,6 +99,8 @@ class LearnedPolicy:
         """Who the run trained: ``pursuers`` or ``prey``."""
         config = self.record.get("config") or {}
         self.obs_version = int(config.get("obs_version", 0)) if isinstance(config, dict) else 0
+        self.observation_settings = observation_settings(config)
+        """The run's ``HuntingConfig`` fields that shape the observation, for the tasks it plays."""
 
     def _load_normalizer(self):
         """The run's ``VecNormalize`` statistics, checked against the model (every run that
@@ -126,7 +135,7 @@ class LearnedPolicy:
         if self.side == "prey":
             obs = batch_actions(obs, np.shape(obs), "prey observations").astype(np.float32)
         else:
-            obs = check_observations(obs).astype(np.float32)
+            obs = check_observations(obs, sizes={self.obs_size}).astype(np.float32)
         if obs.shape[-1] != self.obs_size and self.side == "prey":
             raise ValueError(
                 f"{self.run} is a prey trained against {(self.obs_size - 2) // 7} pursuers "

@@ -24,7 +24,7 @@ from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor
 
 from hunting_env.baselines.decode import check_observations
 from hunting_env.torchrl_env import PURSUER_GROUP
-from hunting_env.training.policy import CheckpointError, run_files
+from hunting_env.training.policy import CheckpointError, observation_settings, run_files
 
 TORCHRL_ALGOS = ("mappo", "ippo")
 ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
@@ -143,10 +143,11 @@ class TorchRLPolicy:
         self.deterministic = deterministic
         self.name = f"{scenario}/{self.run.name}"
         self.obs_version = int(self.record.get("config", {}).get("obs_version", 0))
+        self.observation_settings = observation_settings(self.record.get("config"))
         self._generator = torch.Generator().manual_seed(0)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        obs = check_observations(obs).astype(np.float32)
+        obs = check_observations(obs, sizes={self.obs_size}).astype(np.float32)
         if obs.shape[-1] != self.obs_size:
             raise ValueError(
                 f"{self.run} was trained on observations of size {self.obs_size} (observation "

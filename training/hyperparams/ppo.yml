@@ -54,7 +54,12 @@ paper_case_b: {<<: *default}
 obstacles: {<<: *default, validation: [obstacles]}
 arena: {<<: *default, validation: [arena]}
 noisy_sensing: {<<: *default, validation: [noisy_sensing]}
-delayed: {<<: *default, validation: [delayed]}
+# The delayed measurements with the pursuer's own last 3 actions observed (the delay is 3
+# periods: the delayed measurement and the actions since make the observation Markov again).
+delayed:
+  <<: *default
+  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, obs_last_actions: 3}
+  validation: [delayed]
 ring_comm:
   <<: *default
   mixture: {prey_mode: [straight, reactive], prey_speed: [10.0, 14.0]}
