@@ -46,7 +46,7 @@ from hunting_env.validation import (
     prey_action_batch,
     slot_seeds,
 )
-from hunting_env.world_observation import observe_world, sensed_fields, world_fields
+from hunting_env.world_observation import has_world_fields, observe_world, sensed_fields
 
 BACKENDS = ("auto", "numpy", "numba")
 """``numpy``: the reference path; ``numba``: the compiled kernel (``kernels.py``, the ``fast``
@@ -128,7 +128,7 @@ class BatchedHunting:
         self.cfg = cfg
         self._params = kernels.kernel_params(cfg)
         self._limits = np.array(cfg.pursuer_limits)  # what the compiled step reads
-        self._world_fields = bool(world_fields(cfg))
+        self._world_fields = has_world_fields(cfg)
         self._sensed = sensed_fields(cfg)
         previous, self._sensing = self._sensing, None
         if cfg.has_sensing:

@@ -28,7 +28,7 @@ from hunting_env.prey import prey_turn_rate_one, random_turn_one
 from hunting_env.relative import formation_errors_one, relative_kinematics_one
 from hunting_env.reward import REWARD_PARAMS, reward_one, reward_params
 from hunting_env.sim import episode_end_one, episode_time_one, in_tolerance_one
-from hunting_env.world import resolve_contacts_one, threat_points_one
+from hunting_env.world import resolve_contacts_one, threat_count_one, threat_points_one
 from hunting_env.world_observation import observe_world_one
 
 PARAMS = (
@@ -199,13 +199,11 @@ def step_kernel(
     has_world = p[P.has_world] > 0.5
     half_width, rr = p[P.arena_half_width], p[P.robot_radius]
     count = obstacles.shape[1]
-    threats = 0  # world.threat_count
-    if p[P.prey_avoid_range] > 0.0:
-        threats = count + (4 if half_width > 0.0 else 0)
+    threats = threat_count_one(count, half_width, p[P.prey_avoid_range])
     threat_view = np.empty((n + threats + 1, 4))
     push = np.empty((n, 2))
-    nearest = np.empty((2, max(int(p[P.obs_obstacles]), 1)))
     seen, graph = int(p[P.obs_obstacles]), int(p[P.comm_code])
+    nearest = np.empty((2, max(seen, 1)))
     contacts = out.contacts
     for b in range(batch):
         out.step[b] = steps[b] + 1

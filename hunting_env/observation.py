@@ -59,7 +59,12 @@ from hunting_env.comm import ALL, hears_one
 from hunting_env.compiled import field_positions, njit, pack
 from hunting_env.config import HuntingConfig
 from hunting_env.sim import Measurement
-from hunting_env.world_observation import team_limits, world_bounds, world_fields
+from hunting_env.world_observation import (
+    has_world_fields,
+    team_limits,
+    world_bounds,
+    world_fields,
+)
 
 OBS_FIELDS = (
     "ERR_R",
@@ -285,7 +290,7 @@ def extend(
     """
     if cfg.obs_version == 1:
         obs = _version_1(obs, meas, speeds, prey_heading, prey_turn_rate, cfg)
-    if not world_fields(cfg):
+    if not has_world_fields(cfg):
         return obs
     parts = [obs] if world is None else [obs, world]
     if cfg.is_mixed_team:

@@ -78,10 +78,10 @@ class Sensing:
         self._line[steps % depth, slots] = self._noisy(obs, keys, steps)
         sensed = self._line[(steps - self.cfg.sensing_delay) % depth, slots]
         if self.cfg.sensing_dropout > 0.0:
-            lost = self._uniforms(keys, steps, _DROPOUT_STREAM, 1)[..., 0]
+            lost = self._uniforms(keys, steps, _DROPOUT_STREAM, 1, np.zeros(1, np.int64))[..., 0]
             lost = lost < self.cfg.sensing_dropout
             sensed = np.where(lost[..., None], self._last, sensed)
-        self._last = sensed.astype(np.float32, copy=True)
+        self._last = sensed  # a new array: fancy indexing or np.where made it
         if self.cfg.obs_last_actions:
             self._actions = np.roll(self._actions, 1, axis=2)
             self._actions[:, :, 0] = np.clip(actions, -1.0, 1.0)
@@ -97,17 +97,19 @@ class Sensing:
         if self.noisy_fields.size == 0:
             return obs
         fields = self.noisy_fields
-        u_radius = self._uniforms(keys, steps, _NOISE_STREAMS[0], obs.shape[-1])[..., fields]
-        u_angle = self._uniforms(keys, steps, _NOISE_STREAMS[1], obs.shape[-1])[..., fields]
+        u_radius = self._uniforms(keys, steps, _NOISE_STREAMS[0], obs.shape[-1], fields)
+        u_angle = self._uniforms(keys, steps, _NOISE_STREAMS[1], obs.shape[-1], fields)
         # Box-Muller: one standard normal per (episode, step, pursuer, field)
         gauss = np.sqrt(-2.0 * np.log1p(-u_radius)) * np.cos(2.0 * np.pi * u_angle)
         noisy = obs.astype(np.float64)
         noisy[..., fields] += self.sigma[fields] * gauss
         return np.clip(noisy, self.low, self.high).astype(np.float32)
 
-    def _uniforms(self, keys: np.ndarray, steps: np.ndarray, stream: int, width: int):
-        """``(B, n, width)`` uniforms of each episode's step, pursuer and field."""
+    def _uniforms(self, keys, steps, stream: int, width: int, columns: np.ndarray):
+        """``(B, n, len(columns))`` uniforms of each episode's step and pursuer, for the
+        fields ``columns`` of an observation ``width`` fields wide (counted, but not drawn,
+        for the others)."""
         n = self.cfg.n_pursuers
-        cell = np.arange(n * width, dtype=np.int64).reshape(1, n, width)
+        cell = (np.arange(n, dtype=np.int64)[:, None] * width + columns[None, :])[None]
         counters = steps.astype(np.int64)[:, None, None] * (n * width) + cell
         return counter_uniform(keys[:, None, None], counters, stream)

@@ -49,9 +49,15 @@ def threat_count(cfg: HuntingConfig, obstacles: int) -> int:
     """How many points :func:`threat_points` adds to the prey's view: one per obstacle (of
     ``obstacles``), and four walls in an arena; 0 when the prey does not avoid
     (``prey_avoid_range=0``)."""
-    if cfg.prey_avoid_range <= 0.0:
+    return threat_count_one(obstacles, cfg.arena_half_width, cfg.prey_avoid_range)
+
+
+@njit
+def threat_count_one(obstacles, half_width, reach):
+    """:func:`threat_count` from the obstacle count, the arena's half-width and the range."""
+    if reach <= 0.0:
         return 0
-    return obstacles + (4 if cfg.arena_half_width > 0.0 else 0)
+    return obstacles + (4 if half_width > 0.0 else 0)
 
 
 def place_obstacles(cfg: HuntingConfig, bodies: np.ndarray, keys: np.ndarray) -> np.ndarray:

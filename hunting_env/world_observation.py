@@ -2,7 +2,7 @@
 
 These fields follow the fields of the observation version (``hunting_env.observation``), only
 when the configuration has what they describe, so every other task observes what it always
-did. Each is named; read them by name (``obs[..., world_field_index(cfg, "OBSTACLE_0_DISTANCE")]``).
+did. Each is named; read them by name (``obs[..., obs_fields(cfg).index("OBSTACLE_0_DISTANCE")]``).
 
 =============================  =====================================================  ======
 name                           meaning                                                range
@@ -31,8 +31,15 @@ import numpy as np
 from hunting_env.compiled import njit
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA, X, Y
+from hunting_env.world import WALL_NORMALS
 
 LIMIT_FIELDS = ("A_MAX", "OMEGA_MAX", "V_MAX")
+
+
+def has_world_fields(cfg: HuntingConfig) -> bool:
+    """Whether ``cfg`` observes any of :func:`world_fields` (without building their names,
+    which ``observation.extend`` would do at every step)."""
+    return cfg.obs_obstacles > 0 or cfg.arena_half_width > 0.0 or cfg.is_mixed_team
 
 
 def world_fields(cfg: HuntingConfig) -> tuple[str, ...]:
@@ -103,18 +110,17 @@ def observe_world(pursuers: np.ndarray, obstacles: np.ndarray, cfg: HuntingConfi
                          half - pursuers[..., Y], half + pursuers[..., Y]], axis=-1)  # fmt: skip
         wall = np.argmin(gaps, axis=-1)
         gap = np.take_along_axis(gaps, wall[..., None], -1)[..., 0]
-        normal = np.array([0.0, math.pi, 0.5 * math.pi, -0.5 * math.pi])[wall]
+        nx, ny = np.array(WALL_NORMALS)[wall].transpose(2, 0, 1)
         seen = gap < reach
         base = 3 * k
+        cos_t, sin_t = np.cos(theta), np.sin(theta)
         out[..., base] = np.where(seen, np.clip(gap, 0.0, reach) / reach, 1.0)
-        out[..., base + 1] = np.where(seen, np.sin(normal - theta), 0.0)
-        out[..., base + 2] = np.where(seen, np.cos(normal - theta), 1.0)
+        out[..., base + 1] = np.where(seen, ny * cos_t - nx * sin_t, 0.0)  # sin(normal - theta)
+        out[..., base + 2] = np.where(seen, nx * cos_t + ny * sin_t, 1.0)
     return out
 
 
 # --- scalar form, for the compiled step (kernels.py) -------------------------------------------
-
-_NORMALS = ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0))  # world.WALL_NORMALS
 
 
 @njit
@@ -166,7 +172,7 @@ def observe_world_one(
             base = 3 * k
             out[i, base], out[i, base + 1], out[i, base + 2] = 1.0, 0.0, 1.0
             if gap < reach:
-                nx, ny = _NORMALS[wall]
+                nx, ny = WALL_NORMALS[wall]
                 out[i, base] = min(max(gap, 0.0), reach) / reach
                 out[i, base + 1] = ny * cos_t - nx * sin_t
                 out[i, base + 2] = nx * cos_t + ny * sin_t

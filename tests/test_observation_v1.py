@@ -100,17 +100,22 @@ def simd_of_the_recording() -> dict[str, str]:
     return {"NPY_DISABLE_CPU_FEATURES": " ".join(above_avx2)} if above_avx2 else {}
 
 
+def make_again_at_the_recordings_simd(script: Path, out: Path) -> None:
+    """Run a recording script of ``tests/data`` into ``out`` at the recording's SIMD level."""
+    subprocess.run(
+        [sys.executable, str(script), str(out)],
+        env={**os.environ, **simd_of_the_recording()},
+        check=True,
+        capture_output=True,
+    )
+
+
 def test_v0_is_unchanged_bit_for_bit(tmp_path):
     """The episodes recorded with release 0.1.0, made again by this release with the same
     script (``tests/data/make_v0_episodes.py``) at the recording's SIMD level, are the same
     numbers exactly: random actions on both backends, and the cooperative law's captures."""
     again = tmp_path / "v0_episodes.npz"
-    subprocess.run(
-        [sys.executable, str(GOLDEN.with_name("make_v0_episodes.py")), str(again)],
-        env={**os.environ, **simd_of_the_recording()},
-        check=True,
-        capture_output=True,
-    )
+    make_again_at_the_recordings_simd(GOLDEN.with_name("make_v0_episodes.py"), again)
     golden, made = np.load(GOLDEN), np.load(again)
     assert sorted(made.files) == sorted(golden.files)
     for key in golden.files:

@@ -2,12 +2,9 @@
 defaults), every episode is the same, bit for bit, as before they existed."""
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
-from test_observation_v1 import simd_of_the_recording
+from test_observation_v1 import make_again_at_the_recordings_simd
 
 RECORDING = Path(__file__).parent / "data" / "default_episodes.json"
 
@@ -18,12 +15,7 @@ def test_default_episodes_are_unchanged_bit_for_bit(tmp_path):
     rewards, every info, the global state, the end flags, four policies, five configurations,
     both backends) exactly as the recording did."""
     again = tmp_path / "default_episodes.json"
-    subprocess.run(
-        [sys.executable, str(RECORDING.with_name("make_default_episodes.py")), str(again)],
-        env={**os.environ, **simd_of_the_recording()},
-        check=True,
-        capture_output=True,
-    )
+    make_again_at_the_recordings_simd(RECORDING.with_name("make_default_episodes.py"), again)
     recorded, made = json.loads(RECORDING.read_text()), json.loads(again.read_text())
     # infos gained a key ("collisions"); every recorded array is still there and equal
     assert set(recorded) <= set(made)

@@ -189,3 +189,12 @@ def test_every_scripted_policy_plays_the_worlds_observation(name):
     for policy in POLICIES:
         actions = POLICIES[policy](cfg)(obs)
         assert actions.shape == obs.shape[:-1] + (2,) and np.isfinite(actions).all()
+
+
+def test_whether_the_world_is_observed_agrees_with_its_fields():
+    from hunting_env.scenarios import SCENARIOS
+    from hunting_env.world_observation import has_world_fields, world_fields
+
+    for name in SCENARIOS:
+        cfg = HuntingConfig.from_scenario(name)
+        assert has_world_fields(cfg) == bool(world_fields(cfg)), name
