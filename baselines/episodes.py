@@ -147,6 +147,7 @@ class EpisodeScores:
     collisions: (
         np.ndarray
     )  # pursuer-steps in contact (infos["collisions"]) up to capture or time-out
+    clean_success: np.ndarray  # captured with no contact (collisions == 0) up to capture
 
 
 def play(
@@ -216,6 +217,7 @@ def play(
         final_err_beta=final_err_beta,
         effort=effort_sum / steps,
         collisions=collisions,
+        clean_success=(captured & (collisions == 0)).astype(float),
     )
 
 

@@ -18,6 +18,7 @@ from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy, Individual
 from hunting_env.baselines.policies import PurePursuitPolicy, RandomPolicy
 from hunting_env.baselines.safe import SafeCooperativePolicy
 from hunting_env.config import HuntingConfig
+from hunting_env.observation import fit_policy, observed_by
 
 POLICIES: dict[str, Callable[..., Any]] = {
     "cooperative": CooperativeLyapunovPolicy,
@@ -74,7 +75,7 @@ def team_policy(pursuers: str | TeamPolicy, config: HuntingConfig) -> TeamPolicy
     if callable(pursuers):
         return pursuers
     if isinstance(pursuers, str) and "," in pursuers:
-        return Pool([team_policy(spec, config) for spec in pursuers.split(",")])
+        return _pool(pursuers.split(","), config)
     if not isinstance(pursuers, str):
         raise ValueError(
             f"pursuers={pursuers!r} is invalid; allowed: a policy name {sorted(POLICIES)}, "
@@ -83,8 +84,30 @@ def team_policy(pursuers: str | TeamPolicy, config: HuntingConfig) -> TeamPolicy
     if Path(pursuers).is_dir():
         from hunting_env.training.policy import load_run
 
-        return load_run(pursuers)
+        team = load_run(pursuers)
+        if getattr(team, "side", "pursuers") != "pursuers":
+            raise ValueError(
+                f"pursuers={pursuers!r} is a run that trained the {team.side}, not a pursuer team"
+            )
+        return team
     return make_policy(pursuers, config)
+
+
+def _pool(specs: list[str], config: HuntingConfig) -> Pool:
+    """A :class:`Pool` of the teams ``specs``, each fed the fields it reads of one task: the
+    task observes as the pool's trained runs do (which must agree), and the scripted members
+    are made for that task."""
+    runs = [team_policy(spec, config) for spec in specs if Path(spec).is_dir()]
+    settings = [getattr(run, "observation_settings", None) for run in runs]
+    if any(s != settings[0] for s in settings):
+        raise ValueError(
+            f"the pool's runs observe differently ({settings}); a pool plays one task, so its "
+            "runs need one observation version and one number of remembered actions"
+        )
+    task = observed_by(runs[0], config) if runs else config
+    pool = Pool([fit_policy(team_policy(spec, task), task)[1] for spec in specs])
+    pool.observation_settings = settings[0] if runs else None
+    return pool
 
 
 class Pool:
@@ -96,6 +119,8 @@ class Pool:
         if not members:
             raise ValueError("a pool needs at least one policy")
         self.members = list(members)
+        self.observation_settings: dict | None = None
+        """The observation the members were fitted to (``observation.fit_policy``)."""
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = np.asarray(obs)

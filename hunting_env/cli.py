@@ -133,7 +133,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo = commands.add_parser(
         "demo", help="the paper's case A with the cooperative law: video and figures"
     )
-    demo.add_argument("--out", default="runs/demo", help="output folder (default runs/demo)")
+    demo.add_argument("--out", default="runs/demo", help="output folder")
     demo.add_argument("--format", choices=("gif", "mp4"), default="gif", help="video format")
     demo.add_argument("--seed", type=int, default=0, help="episode seed")
     demo.add_argument("--size", type=int, default=480, help="frame size in pixels")

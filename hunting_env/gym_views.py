@@ -21,7 +21,7 @@ from gymnasium import spaces
 
 from hunting_env.batched import INFO_KEYS, BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
-from hunting_env.observation import OBS_DIM
+from hunting_env.observation import OBS_DIM, fit_policy
 from hunting_env.render import EpisodeView
 from hunting_env.validation import batch_actions, check_render_mode, refuse_agent_prey
 
@@ -48,8 +48,13 @@ class _HuntingGymBase(gym.Env):
             refuse_agent_prey(self.config.prey_mode, type(self).__name__)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / self.config.dt))}
-        self.sim = BatchedHunting(self.config, num_envs=1, backend=backend)
-        self._view = EpisodeView(self.config, render_mode)
+        self._backend = backend
+        self._build(self.config)
+
+    def _build(self, config: HuntingConfig) -> None:
+        self.config = config
+        self.sim = BatchedHunting(config, num_envs=1, backend=self._backend)
+        self._view = EpisodeView(config, self.render_mode)
 
     def _reset_sim(self, seed: int | None, options: dict | None) -> np.ndarray:
         super().reset(seed=seed)
@@ -239,7 +244,9 @@ class PreyHuntingEnv(_HuntingGymBase):
         from hunting_env.baselines.registry import team_policy
 
         super().__init__(config, **{**kwargs, "prey_mode": "agent"})
-        self.pursuers = team_policy(pursuers, self.config)
+        task, self.pursuers = fit_policy(team_policy(pursuers, self.config), self.config)
+        if task != self.config:  # the pursuers observe as their run was trained to
+            self._build(task)
         low, high = self.sim.prey_observation_bounds()
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)

@@ -143,6 +143,50 @@ def observed_by(policy, cfg: HuntingConfig) -> HuntingConfig:
     return cfg.replace(**settings) if settings else cfg
 
 
+def fit_policy(policy, cfg: HuntingConfig):
+    """``(task, policy)``: the task ``cfg`` built with the observation ``policy`` was trained
+    on (:func:`observed_by`), and the policy fed, by name, the fields it reads.
+
+    A policy with ``observation_fields`` (a learned run records the names of its fields) is
+    given exactly those fields of the task's observation, in its own order, whatever else
+    the task observes (the world's fields of a run trained without them, say); a field it
+    reads that the task lacks is a ``ValueError`` naming it. Other policies play the task
+    as they are. This is the one adapter between a task's observation and a policy's.
+    """
+    task = observed_by(policy, cfg)
+    fields = getattr(policy, "observation_fields", None)
+    if fields is None:
+        return task, policy
+    fields, observed = tuple(fields), obs_fields(task)
+    if fields == observed:
+        return task, policy
+    missing = [name for name in fields if name not in observed]
+    if missing:
+        name = getattr(policy, "name", type(policy).__name__)
+        raise ValueError(
+            f"{name} reads the observation fields {missing}, which this task does not observe "
+            f"(it observes {len(observed)} fields: {', '.join(observed)})"
+        )
+    return task, FieldSelection(policy, [observed.index(name) for name in fields])
+
+
+class FieldSelection:
+    """``policy`` given the fields ``columns`` of each observation, in that order (see
+    :func:`fit_policy`); any other attribute is the policy's own."""
+
+    def __init__(self, policy, columns: list[int]) -> None:
+        self.policy = policy
+        self.columns = np.asarray(columns, dtype=np.intp)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.policy(np.asarray(obs)[..., self.columns])
+
+    def __getattr__(self, name: str):
+        if name in ("policy", "columns"):  # not set yet (copy, pickle): no recursion
+            raise AttributeError(name)
+        return getattr(self.policy, name)
+
+
 def obs_dim(cfg: HuntingConfig) -> int:
     """The size of one pursuer's observation under ``cfg``."""
     return len(obs_fields(cfg))

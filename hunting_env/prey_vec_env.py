@@ -26,6 +26,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 from hunting_env.baselines.registry import TeamPolicy, team_policy
 from hunting_env.batched import BatchedHunting
 from hunting_env.config import HuntingConfig, field_names, make_config
+from hunting_env.observation import fit_policy
 from hunting_env.prey import AGENT
 from hunting_env.validation import batch_actions, check_seed
 from hunting_env.vec_env import SlotMethods
@@ -63,13 +64,15 @@ class PreyVecEnv(SlotMethods, VecEnv):
                 "the configurations have different team sizes; the prey's observation has "
                 "2 + 7 n values, so one prey policy needs one n_pursuers"
             )
-        self.configs = configs
+        # the pursuers' observation is the team's (a run's version and fields, by name)
+        teams = [fit_policy(team_policy(pursuers, c), c) for c in configs]
+        self.configs = [task for task, _ in teams]
+        self.pursuers = [team for _, team in teams]
         self.render_mode = None
         self.sims = [
             BatchedHunting(c, num_envs=num_episodes, autoreset=True, backend=backend)
-            for c in configs
+            for c in self.configs
         ]
-        self.pursuers = [team_policy(pursuers, c) for c in configs]
         self._edges = np.cumsum([0] + [s.num_envs for s in self.sims])
         low, high = self.sims[0].prey_observation_bounds()
         super().__init__(

@@ -60,6 +60,14 @@ class Sensing:
         ``other`` (a reconfigured batch of the same shape)."""
         self._line, self._last, self._actions = other._line, other._last, other._actions
 
+    def start_from(self, obs: np.ndarray) -> None:
+        """Take the running episodes' exact observations ``obs (B, n, d)`` as every pursuer's
+        last measurement and the whole delay line (sensing switched on mid-episode by
+        ``reconfigure``), so that a lost or late measurement holds them, not zeros."""
+        measured = obs[..., : self._last.shape[-1]]
+        self._line[:] = measured
+        self._last = measured.astype(np.float32, copy=True)
+
     def reset(self, obs: np.ndarray, keys: np.ndarray, indices: np.ndarray) -> np.ndarray:
         """The first observations of the episodes in the slots ``indices`` (all when
         ``obs`` covers every slot), from their exact ones ``obs (B, n, d)``."""

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env.config import HuntingConfig
-from hunting_env.observation import observed_by
+from hunting_env.observation import fit_policy
 from hunting_env.parallel_env import HuntingParallelEnv
 
 VIDEO_SUFFIXES = (".gif", ".mp4")
@@ -28,9 +28,10 @@ def episode_frames(
     """Frames of one episode: the first state, then every ``every``-th step and the last.
 
     ``policy`` maps the pursuers' observations ``(n, d)`` to actions ``(n, 2)``; one with
-    ``observation_settings`` (a learned policy) sees the observation it was trained on.
+    ``observation_settings`` (a learned policy) sees the observation it was trained on, its
+    fields selected by name (``observation.fit_policy``).
     """
-    config = observed_by(policy, config)
+    config, policy = fit_policy(policy, config)
     env = HuntingParallelEnv(config=config, render_mode="rgb_array", render_size=size)
     obs, _ = env.reset(seed=seed)
     yield env.render()

@@ -13,8 +13,9 @@ import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines import POLICIES, SafeCooperativePolicy
 from hunting_env.baselines.episodes import play
+from hunting_env.observation import OBS_FIELDS, fit_policy, obs_fields
 from hunting_env.scenarios import WORLD_SCENARIOS
-from hunting_env.training.evaluate import SUITES, WORLD_SUITE, blind_to_the_world, evaluate
+from hunting_env.training.evaluate import SUITES, WORLD_SUITE, evaluate
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 NAMES = sorted(WORLD_SCENARIOS)
@@ -103,6 +104,7 @@ class Blind:
 
     obs_size = 12
     obs_version = 0
+    observation_fields = OBS_FIELDS
 
     def __call__(self, obs):
         assert obs.shape[-1] == 12
@@ -111,7 +113,7 @@ class Blind:
 
 def test_a_learned_policy_plays_the_world_blind():
     cfg = HuntingConfig.from_scenario("obstacles")
-    assert blind_to_the_world(POLICIES["cooperative"], cfg) is POLICIES["cooperative"]
+    assert fit_policy(POLICIES["cooperative"], cfg) == (cfg, POLICIES["cooperative"])
     rows = evaluate({"blind": [lambda cfg: Blind()]}, ["obstacles", "mixed_team"], episodes=4)
     assert [r["scenario"] for r in rows] == ["obstacles", "mixed_team"]
     assert all(r["collisions_low"] <= r["collisions"] <= r["collisions_high"] for r in rows)
@@ -165,11 +167,39 @@ class Remembering:
     """A stand-in for a learned policy trained with its last three actions observed."""
 
     observation_settings = {"obs_version": 1, "obs_last_actions": 3}
+    observation_fields = obs_fields(HuntingConfig(obs_version=1, obs_last_actions=3))
     obs_size = 25
+
+    def __init__(self):
+        self.previous = None
+        self.remembered = []
 
     def __call__(self, obs):
         assert obs.shape[-1] == 25
-        return POLICIES["cooperative"](HuntingConfig(obs_version=1))(obs[..., :19])
+        self.remembered.append((self.previous, obs[..., 19:21].copy()))
+        actions = POLICIES["cooperative"](HuntingConfig(obs_version=1))(obs[..., :19])
+        self.previous = np.clip(actions, -1, 1)
+        return actions
+
+
+@pytest.mark.parametrize("name", ["obstacles", "arena", "mixed_team"])
+def test_a_run_with_remembered_actions_reads_them_by_name_in_the_world(name):
+    """The world's fields come before the remembered actions in the task's observation: the
+    run must still be given its own last actions, not obstacle, wall or limit fields."""
+    policy = Remembering()
+    cfg, fitted = fit_policy(policy, HuntingConfig.from_scenario(name, max_cycles=20))
+    assert obs_fields(cfg)[19] != "LAST_ACTION_0_ACCEL"  # the world's fields sit there
+    play(cfg, fitted, 4, seed=3)
+    for previous, seen in policy.remembered[1:]:
+        np.testing.assert_allclose(seen, previous, atol=1e-6)
+
+
+def test_a_run_that_reads_a_field_the_task_lacks_is_refused_by_name():
+    class WorldRun(Blind):
+        observation_fields = obs_fields(HuntingConfig.from_scenario("obstacles"))
+
+    with pytest.raises(ValueError, match="OBSTACLE_0_DISTANCE"):
+        fit_policy(WorldRun(), HuntingConfig())
 
 
 def test_a_learned_policy_plays_with_the_observation_it_was_trained_on():

@@ -49,6 +49,8 @@ def _scores(data, name: str) -> EpisodeScores:
     """One scenario's scores; runs written before collisions were counted had none."""
     values = {f: data[f"{name}/{f}"] for f in SCORE_FIELDS if f"{name}/{f}" in data.files}
     values.setdefault("collisions", np.zeros_like(values["success"]))
+    clean = values["success"].astype(bool) & (values["collisions"] == 0)
+    values.setdefault("clean_success", clean.astype(float))
     return EpisodeScores(**values)
 
 

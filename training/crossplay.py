@@ -27,9 +27,9 @@ import numpy as np
 from hunting_env import HuntingConfig
 from hunting_env.baselines.episodes import play
 from hunting_env.command_line import CommandParser, fail, output_folder
-from hunting_env.observation import observed_by
+from hunting_env.observation import fit_policy
 from hunting_env.training.atomic import save_with, write_text
-from hunting_env.training.evaluate import EVAL_SEED, load_policies, summarise
+from hunting_env.training.evaluate import EVAL_SEED, config_changes, load_policies, summarise
 
 SCRIPTED_PREY = ("straight", "reactive", "reactive_noisy", "random")
 """The built-in preys of the default table."""
@@ -61,17 +61,22 @@ def load_preys(scripted: list[str], learned: list[str]) -> dict[str, list]:
 
 
 def crossplay(
-    pursuers: dict[str, list], preys: dict[str, list], scenario: str, episodes: int, seed: int
+    pursuers: dict[str, list],
+    preys: dict[str, list],
+    scenario: str,
+    episodes: int,
+    seed: int,
+    changes: dict | None = None,
 ) -> list[dict]:
     """One row per (pursuer policy, prey): :func:`evaluate.summarise` of every pair of their
-    instances on ``episodes`` seeded episodes of ``scenario``, with ``prey`` naming the prey."""
-    base = HuntingConfig.from_scenario(scenario)
+    instances on ``episodes`` seeded episodes of ``scenario`` (with the ``HuntingConfig``
+    ``changes``, ``--set``), with ``prey`` naming the prey."""
+    base = HuntingConfig.from_scenario(scenario, **(changes or {}))
     rows = []
     for team, prey in product([p for p in pursuers if not p.endswith("@runs")], preys):
         runs = []
         for make, prey_policy in product(pursuers[team], preys[prey]):
-            policy = make(base)
-            cfg = observed_by(policy, base)
+            cfg, policy = fit_policy(make(base), base)
             if prey_policy is None:
                 runs.append(play(cfg.replace(prey_mode=prey), policy, episodes, seed=seed))
             else:
@@ -86,8 +91,9 @@ def markdown(rows: list[dict], scenario: str, episodes: int, seed: int) -> str:
     teams = list(dict.fromkeys(r["policy"] for r in rows))
     cell = {(r["policy"], r["prey"]): r for r in rows}
     lines = [
-        f"Capture rate [95% interval] and mean time to capture, scenario `{scenario}`, "
-        f"{episodes} seeded episodes from {seed}, the same for every pair.",
+        f"Capture rate [95% interval], mean time to capture and clean capture (no contact "
+        f"up to the capture), scenario `{scenario}`, {episodes} seeded episodes from {seed}, "
+        "the same for every pair.",
         "",
         "| pursuers \\ prey | " + " | ".join(preys) + " |",
         "|---|" + "---|" * len(preys),
@@ -99,6 +105,7 @@ def markdown(rows: list[dict], scenario: str, episodes: int, seed: int) -> str:
             time = "–" if r["capture_time"] is None else f"{r['capture_time']:.1f} s"
             entries.append(
                 f"{r['success']:.0%} [{r['success_low']:.0%}, {r['success_high']:.0%}] · {time}"
+                f" · clean {r['clean_success']:.0%}"
             )
         lines.append(f"| {team} | " + " | ".join(entries) + " |")
     return "\n".join(lines) + "\n"
@@ -134,15 +141,27 @@ def heat_map(rows: list[dict], path) -> bool:
 def main(argv: list[str] | None = None) -> int:
     """Command line (``hunting-env evaluate --crossplay ...``); 2 on a user mistake."""
     parser = CommandParser("hunting-env evaluate --crossplay", description=__doc__.split("\n")[0])
-    parser.add_argument("--policy", action="append", default=[], help="a scripted pursuer team")
+    parser.add_argument(
+        "--policy",
+        action="append",
+        default=[],
+        help="a scripted pursuer team; repeat for several (default: cooperative, individual)",
+    )
     parser.add_argument("--learned", action="append", default=[], help="NAME=GLOB of team runs")
-    parser.add_argument("--prey", action="append", default=[], help="a built-in prey by name")
+    parser.add_argument(
+        "--prey",
+        action="append",
+        default=[],
+        help=f"a built-in prey by name (default: every one, {', '.join(SCRIPTED_PREY)})",
+    )
     parser.add_argument(
         "--learned-prey", action="append", default=[], help="NAME=GLOB of prey runs"
     )
     parser.add_argument("--scenario", default="reactive", help="the episodes' scenario")
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per pair")
     parser.add_argument("--seed-base", type=int, default=EVAL_SEED, help="first episode seed")
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                        help="a HuntingConfig field (a YAML value) for the scenario")  # fmt: skip
     parser.add_argument("--out", default="runs/crossplay", help="output folder")
     args = parser.parse_args(argv)
     if args.episodes < 1 or args.seed_base < 0:
@@ -152,13 +171,16 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         parser.error(str(exc))
     try:
-        HuntingConfig.from_scenario(args.scenario)
+        changes = config_changes(args.set)
+        HuntingConfig.from_scenario(args.scenario, **changes)
         pursuers = load_policies(args.policy or ["cooperative", "individual"], args.learned)
         preys = load_preys(args.prey or list(SCRIPTED_PREY), args.learned_prey)
-        rows = crossplay(pursuers, preys, args.scenario, args.episodes, args.seed_base)
+        rows = crossplay(pursuers, preys, args.scenario, args.episodes, args.seed_base, changes)
     except ValueError as exc:
         return fail(parser.prog, exc)
     table = markdown(rows, args.scenario, args.episodes, args.seed_base)
+    if changes:
+        table = f"The scenario with {changes}.\n\n" + table
     write_text(out / "crossplay.md", table)
     write_text(out / "crossplay.json", json.dumps({"args": vars(args), "rows": rows}, indent=2))
     heat_map(rows, out / "crossplay.png")

@@ -40,7 +40,7 @@ from hunting_env import HuntingConfig
 from hunting_env.baselines import make_policy, policy_factory
 from hunting_env.baselines.episodes import HOLD_SECONDS, EpisodeScores, play
 from hunting_env.command_line import CommandParser, fail, output_folder
-from hunting_env.observation import obs_dim, observed_by
+from hunting_env.observation import fit_policy
 from hunting_env.scenarios import WORLD_SCENARIOS
 from hunting_env.training.atomic import save_with, write_text
 from hunting_env.training.curves import learning_curves
@@ -63,7 +63,8 @@ SUITE = (
 WORLD_SUITE = tuple(WORLD_SCENARIOS)
 """The real world's scenarios (``--suite world``): obstacles, an arena, noisy and delayed
 sensing, a ring of neighbours, a mixed team. A learned policy trained without the world's
-observation fields plays them blind: it is given the fields it was trained on, the rest dropped."""
+observation fields plays them blind: it is given the fields it was trained on, by name
+(``observation.fit_policy``), the rest dropped."""
 SUITES = {"default": SUITE, "world": WORLD_SUITE, "all": SUITE + WORLD_SUITE}
 DETERMINISTIC = ("paper_case_a", "paper_case_b", "paper_case_a_unbounded", "paper_case_b_unbounded")
 
@@ -77,15 +78,12 @@ def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
     """
     success = [r.success for r in runs]
     holds = [r.hold[np.isfinite(r.hold)] for r in runs]
+    rate, low, high, per_run = rate_interval(success)
+    clean, clean_low, clean_high, _ = rate_interval([r.clean_success for r in runs])
     if len(runs) == 1:
-        rate = float(success[0].mean())
-        low, high = wilson_interval(int(success[0].sum()), success[0].size)
         hold = float(holds[0].mean()) if holds[0].size else None
         hold_low = hold_high = None
-        per_run = [rate]
     else:
-        per_run = [float(s.mean()) for s in success]
-        rate, low, high = iqm_interval(per_run)
         run_holds = [float(h.mean()) if h.size else 0.0 for h in holds]
         hold, hold_low, hold_high = iqm_interval(run_holds)
     times = np.concatenate([r.capture_time for r in runs])
@@ -104,6 +102,9 @@ def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
         "success_low": low,
         "success_high": high,
         "success_per_instance": per_run,
+        "clean_success": clean,
+        "clean_success_low": clean_low,
+        "clean_success_high": clean_high,
         "hold": hold,
         "hold_low": hold_low,
         "hold_high": hold_high,
@@ -117,6 +118,17 @@ def summarise(policy: str, scenario: str, runs: list[EpisodeScores]) -> dict:
         "capture_time_low": time_low,
         "capture_time_high": time_high,
     }
+
+
+def rate_interval(outcomes: list[np.ndarray]) -> tuple[float, float, float, list[float]]:
+    """A rate over episodes with its 95% interval, and each instance's rate: Wilson's for one
+    instance, else the IQM over instances with rliable's stratified bootstrap."""
+    per_run = [float(o.mean()) for o in outcomes]
+    if len(outcomes) == 1:
+        low, high = wilson_interval(int(outcomes[0].sum()), outcomes[0].size)
+        return per_run[0], low, high, per_run
+    rate, low, high = iqm_interval(per_run)
+    return rate, low, high, per_run
 
 
 def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
@@ -180,9 +192,8 @@ def evaluate(
         count = 1 if label in DETERMINISTIC else episodes
         runs = []
         for make in policies[name]:
-            policy = make(base)
-            cfg = observed_by(policy, base)
-            runs.append(play(cfg, blind_to_the_world(policy, cfg), count, seed=seed))
+            cfg, policy = fit_policy(make(base), base)
+            runs.append(play(cfg, policy, count, seed=seed))
         rows.append(summarise(name, label, runs))
     return rows
 
@@ -200,16 +211,6 @@ def config_changes(settings: list[str]) -> dict:
     return changes
 
 
-def blind_to_the_world(policy, cfg: HuntingConfig):
-    """``policy`` as it plays ``cfg``: a learned one (with an ``obs_size``) trained on fewer
-    fields than ``cfg`` observes is given its own leading fields (the version's), the world's
-    dropped; any other policy as it is."""
-    size = getattr(policy, "obs_size", None)
-    if size is None or size >= obs_dim(cfg):
-        return policy
-    return lambda obs: policy(np.asarray(obs)[..., :size])
-
-
 def _progress(items: list):
     try:
         from tqdm import tqdm
@@ -225,11 +226,12 @@ def markdown(rows: list[dict], episodes: int, seed: int = EVAL_SEED) -> str:
         "Success: capture within the time limit, with a 95% interval (Wilson for one policy "
         "instance; for several training seeds, the IQM over seeds with rliable's stratified "
         f"bootstrap interval). Hold: the fraction of the {HOLD_SECONDS:.0f} s after capture "
-        "with the whole team within the capture tolerances (over captured episodes).",
+        "with the whole team within the capture tolerances (over captured episodes). Clean "
+        "capture: captured with no contact (obstacle, wall or teammate) up to the capture.",
         "",
-        "| scenario | policy | success | 95% interval | hold | capture time (s) "
+        "| scenario | policy | success | 95% interval | clean capture | hold | capture time (s) "
         "| mean formation error | final formation error | effort | collisions |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         time = "–" if r["capture_time"] is None else f"{r['capture_time']:.1f}"
@@ -240,11 +242,20 @@ def markdown(rows: list[dict], episodes: int, seed: int = EVAL_SEED) -> str:
             hold += f" [{r['hold_low']:.0%}, {r['hold_high']:.0%}]"
         lines.append(
             f"| {r['scenario']} | {r['policy']} | {r['success']:.0%} | "
-            f"[{r['success_low']:.0%}, {r['success_high']:.0%}] | {hold} | {time} | "
+            f"[{r['success_low']:.0%}, {r['success_high']:.0%}] | {clean_cell(r)} | {hold} | "
+            f"{time} | "
             f"{r['formation_error']:.3f} | {r['final_error']:.3f} | {r['effort']:.3f} | "
             f"{r['collisions']:.2f} [{r['collisions_low']:.2f}, {r['collisions_high']:.2f}] |"
         )
     return "\n".join(lines) + "\n"
+
+
+def clean_cell(row: dict) -> str:
+    """The clean-capture rate of a row with its interval, for the tables."""
+    return (
+        f"{row['clean_success']:.0%} "
+        f"[{row['clean_success_low']:.0%}, {row['clean_success_high']:.0%}]"
+    )
 
 
 def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
@@ -308,9 +319,19 @@ def main(argv: list[str] | None = None) -> int:
         action="append",
         default=[],
         help="a scripted policy by name, or MODULE:CALLABLE (a factory of a HuntingConfig that "
-        "returns a batched policy); repeat for several",
+        "returns a batched policy); repeat for several (default: cooperative, individual, "
+        "pure_pursuit, random; with --crossplay: cooperative, individual)",
     )
     parser.add_argument("--learned", action="append", default=[], help="NAME=GLOB of training runs")
+    parser.add_argument(
+        "--prey", action="append", default=[], help="with --crossplay: a built-in prey by name"
+    )
+    parser.add_argument(
+        "--learned-prey",
+        action="append",
+        default=[],
+        help="with --crossplay: NAME=GLOB of prey runs",
+    )
     parser.add_argument(
         "--scenario", action="append", default=[], help="a scenario; default: the --suite's"
     )
@@ -339,6 +360,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="a HuntingConfig field (a YAML value) for every scenario")  # fmt: skip
     parser.add_argument("--out", default="runs/eval", help="output folder")
     args = parser.parse_args(argv)
+    if args.prey or args.learned_prey:
+        parser.error("--prey and --learned-prey choose the opponents of --crossplay: add it")
     if args.episodes < 1:
         parser.error("--episodes must be >= 1")
     if args.team_sizes and any(not 2 <= n <= 32 for n in args.team_sizes):

@@ -2,55 +2,44 @@
 
 from __future__ import annotations
 
-import json
 import pickle
 from pathlib import Path
 
 import numpy as np
 
 from hunting_env.baselines.decode import check_observations
+from hunting_env.training.run_record import (
+    CheckpointError,
+    read_record,
+    run_files,
+)
 from hunting_env.validation import batch_actions
 
 INFERENCE_ONLY = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
 """What ``LearnedPolicy`` substitutes for a run's training schedules when it loads the model."""
 
 
-class CheckpointError(ValueError):
-    """A run folder or checkpoint is missing, truncated or not a hunting-env run."""
-
-
-def run_files(run: Path, model: str) -> tuple[Path, Path]:
-    """A run folder's ``run.json`` and its ``model`` file; ``CheckpointError`` where either is
-    missing."""
-    paths = run / "run.json", run / model
-    for path in paths:
-        if not path.is_file():
-            raise CheckpointError(f"{path} does not exist: {run} is not a training run")
-    return paths
-
-
 def load_run(run: str | Path, deterministic: bool = True):
     """A training run's policy, whichever backend wrote it: ``LearnedPolicy`` for SB3's runs,
     ``torchrl_models.TorchRLPolicy`` for MAPPO and IPPO (``train --backend torchrl``)."""
-    record = Path(run) / "run.json"
-    backend = "sb3"
-    if record.is_file():
-        try:
-            backend = json.loads(record.read_text())["args"].get("backend", "sb3")
-        except (json.JSONDecodeError, KeyError, TypeError, AttributeError):
-            pass  # LearnedPolicy names what is wrong with the record
-    if backend == "torchrl":
+    record, _ = run_files(Path(run), "run.json")
+    if read_record(record).backend == "torchrl":
         from hunting_env.training.torchrl_models import TorchRLPolicy
 
         return TorchRLPolicy(run, deterministic)
     return LearnedPolicy(run, deterministic)
 
 
-def observation_settings(config) -> dict:
-    """The fields of a run's configuration (``run.json``'s ``config``) that shape its
-    observation: ``obs_version`` and ``obs_last_actions`` (0 where the run predates it)."""
-    config = config if isinstance(config, dict) else {}
-    return {name: int(config.get(name, 0)) for name in ("obs_version", "obs_last_actions")}
+def check_model_inputs(record, inputs: int) -> None:
+    """``CheckpointError`` where a pursuers' model takes another number of inputs than its
+    record's observation has fields: the record and the model are not of one run."""
+    fields = record.observation_fields
+    if fields is not None and len(fields) != inputs:
+        raise CheckpointError(
+            f"{record.path} describes an observation of {len(fields)} fields "
+            f"({record.observation_settings}), but the run's model takes {inputs} inputs: "
+            "the record and the model are not of one run"
+        )
 
 
 class LearnedPolicy:
@@ -72,14 +61,13 @@ class LearnedPolicy:
 
         self.run = Path(run)
         record_path, model_path = run_files(self.run, "model.zip")
-        try:
-            self.record = json.loads(record_path.read_text())
-            algo = self.record["args"]["algo"]
-        except (json.JSONDecodeError, KeyError, TypeError) as exc:
-            raise CheckpointError(f"{record_path} is not a run record ({exc})") from None
-        algo_class = {"ppo": sb3.PPO, "sac": sb3.SAC}.get(algo)
+        record = read_record(record_path)
+        self.record = record.raw
+        algo_class = {"ppo": sb3.PPO, "sac": sb3.SAC}.get(record.algo)
         if algo_class is None:
-            raise CheckpointError(f"{record_path} names algorithm {algo!r}; allowed: ppo, sac")
+            raise CheckpointError(
+                f"{record_path} names algorithm {record.algo!r}; allowed: ppo, sac"
+            )
         try:
             # Playing needs no schedules: runs saved by other versions pickle them under
             # module names that may not exist here (``training.hyperparams`` before 0.3).
@@ -88,19 +76,17 @@ class LearnedPolicy:
             raise CheckpointError(f"{model_path} cannot be loaded: {exc}") from None
         self.obs_size = int(np.prod(self.model.observation_space.shape))
         self.action_size = int(np.prod(self.model.action_space.shape))
-        self.normalizer = self._load_normalizer()
         self.deterministic = deterministic
-        args = self.record["args"]
-        scenario = args.get("scenario") if isinstance(args, dict) else None
-        if not isinstance(scenario, str):
-            raise CheckpointError(f"{record_path} names scenario {scenario!r}; expected a name")
-        self.name = scenario + "/" + self.run.name
-        self.side = args.get("side", "pursuers")
+        self.name = record.scenario + "/" + self.run.name
+        self.side = record.side
         """Who the run trained: ``pursuers`` or ``prey``."""
-        config = self.record.get("config") or {}
-        self.obs_version = int(config.get("obs_version", 0)) if isinstance(config, dict) else 0
-        self.observation_settings = observation_settings(config)
+        self.obs_version = record.obs_version
+        self.observation_settings = record.observation_settings
         """The run's ``HuntingConfig`` fields that shape the observation, for the tasks it plays."""
+        self.observation_fields = record.observation_fields
+        """The names of the fields the pursuers' policy reads, in order (``None`` for a prey)."""
+        check_model_inputs(record, self.obs_size)
+        self.normalizer = self._load_normalizer()
 
     def _load_normalizer(self):
         """The run's ``VecNormalize`` statistics, checked against the model (every run that

@@ -24,7 +24,8 @@ from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor
 
 from hunting_env.baselines.decode import check_observations
 from hunting_env.torchrl_env import PURSUER_GROUP
-from hunting_env.training.policy import CheckpointError, observation_settings, run_files
+from hunting_env.training.policy import check_model_inputs
+from hunting_env.training.run_record import CheckpointError, read_record, run_files
 
 TORCHRL_ALGOS = ("mappo", "ippo")
 ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
@@ -125,14 +126,15 @@ class TorchRLPolicy:
     def __init__(self, run: str | Path, deterministic: bool = True) -> None:
         self.run = Path(run)
         record_path, model_path = run_files(self.run, "model.pt")
+        record = read_record(record_path)
+        self.record = record.raw
         try:
-            self.record = json.loads(record_path.read_text())
             net = self.record["hyperparams"]["policy_kwargs"]
             self.obs_size = int(self.record["obs_size"])
-            self.algo = self.record["args"]["algo"]
-            scenario = self.record["args"]["scenario"]
-        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError) as exc:
             raise CheckpointError(f"{record_path} is not a TorchRL run record ({exc})") from None
+        self.algo = record.algo
+        check_model_inputs(record, self.obs_size)
         self.network = actor_network(self.obs_size, net)
         try:
             saved = torch.load(model_path, map_location="cpu", weights_only=True)
@@ -141,9 +143,10 @@ class TorchRLPolicy:
             raise CheckpointError(f"{model_path} cannot be loaded: {exc}") from None
         self.network.eval()
         self.deterministic = deterministic
-        self.name = f"{scenario}/{self.run.name}"
-        self.obs_version = int(self.record.get("config", {}).get("obs_version", 0))
-        self.observation_settings = observation_settings(self.record.get("config"))
+        self.name = f"{record.scenario}/{self.run.name}"
+        self.obs_version = record.obs_version
+        self.observation_settings = record.observation_settings
+        self.observation_fields = record.observation_fields
         self._generator = torch.Generator().manual_seed(0)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:

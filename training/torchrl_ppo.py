@@ -38,6 +38,7 @@ from torchrl.objectives import ClipPPOLoss, ValueEstimators
 
 from hunting_env import HuntingConfig
 from hunting_env.baselines.episodes import play
+from hunting_env.observation import obs_fields
 from hunting_env.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
 from hunting_env.training.atomic import write_text
 from hunting_env.training.curriculum import TOLERANCES, ToleranceCurriculum
@@ -283,6 +284,7 @@ class Trainer:
         return {
             "args": dataclasses.asdict(args),
             "config": dataclasses.asdict(self.config),
+            "observation_fields": list(obs_fields(self.config)),
             "hyperparams": self.params,
             "obs_size": int(self.obs_size),
             "timesteps": self.agent_steps,

@@ -45,6 +45,7 @@ from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNorma
 
 from hunting_env import HuntingConfig
 from hunting_env.command_line import CommandParser, add_dataclass_options, fail, output_folder
+from hunting_env.observation import obs_fields
 from hunting_env.training.atomic import save_with, write_text
 from hunting_env.training.callbacks import AtomicCheckpoints, TimedEvalCallback
 from hunting_env.training.curriculum import (
@@ -300,6 +301,7 @@ def train(args: Args) -> Path:
     record = {
         "args": dataclasses.asdict(args),
         "config": dataclasses.asdict(config),
+        "observation_fields": list(obs_fields(config)) if args.side == "pursuers" else None,
         "hyperparams": params,
         "timesteps": int(model.num_timesteps),
         "train_configs": len(train_configs),
