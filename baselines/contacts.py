@@ -11,12 +11,11 @@ obstacle (on an obstacle's rim after the step), a wall (on the arena's edge) and
 
 from __future__ import annotations
 
-import argparse
-
 import numpy as np
 
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines.registry import make_policy
+from hunting_env.command_line import CommandParser
 
 RIM = 1e-6
 """How close to a rim (m) a pursuer in contact must be to count as touching it."""
@@ -47,13 +46,25 @@ def contact_split(cfg: HuntingConfig, policy, episodes: int, seed: int) -> dict[
 
 
 def main(argv: list[str] | None = None) -> dict:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenario", default="obstacles")
-    parser.add_argument("--policy", action="append", default=[])
-    parser.add_argument("--episodes", type=int, default=100)
-    parser.add_argument("--seed", type=int, default=1_000_000)
+    parser = CommandParser(
+        "python -m hunting_env.baselines.contacts", description=__doc__.splitlines()[0]
+    )
+    parser.add_argument("--scenario", default="obstacles", help="scenario name")
+    parser.add_argument(
+        "--policy",
+        action="append",
+        default=[],
+        help="a scripted policy; repeat for several (default: cooperative, safe_cooperative)",
+    )
+    parser.add_argument("--episodes", type=int, default=100, help="seeded episodes")
+    parser.add_argument("--seed", type=int, default=1_000_000, help="first episode seed")
     args = parser.parse_args(argv)
-    cfg = HuntingConfig.from_scenario(args.scenario)
+    if args.episodes < 1 or args.seed < 0:
+        parser.error("--episodes must be >= 1 and --seed >= 0")
+    try:
+        cfg = HuntingConfig.from_scenario(args.scenario)
+    except ValueError as exc:
+        parser.error(str(exc))
     results = {}
     print(f"{args.scenario}: pursuer-steps in contact per episode, over {cfg.max_cycles} steps")
     for name in args.policy or ["cooperative", "safe_cooperative"]:

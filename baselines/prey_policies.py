@@ -21,14 +21,23 @@ from hunting_env.baselines.registry import Pool
 from hunting_env.config import HuntingConfig
 from hunting_env.noise import counter_uniform
 from hunting_env.prey import update_random_turn
-from hunting_env.prey_observation import BEARING_COS, BEARING_SIN, DISTANCE, pursuer_blocks
+from hunting_env.prey_observation import (
+    BEARING_COS,
+    BEARING_SIN,
+    DISTANCE,
+    prey_obs_dim,
+    prey_observes_world,
+    pursuer_blocks,
+    world_threat_vector,
+)
 from hunting_env.relative import R_EPS
 from hunting_env.validation import batch_actions
 
 
 def check_prey_observations(obs: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
-    """``obs`` as float64 ``(B, 2 + 7 n)``; ``ValueError`` naming the shape allowed."""
-    dim = 2 + 7 * cfg.n_pursuers
+    """``obs`` as float64 ``(B, prey_obs_dim(n, world))`` (``2 + 7 n``, and 3 more where the
+    prey observes the world); ``ValueError`` naming the shape allowed."""
+    dim = prey_obs_dim(cfg.n_pursuers, prey_observes_world(cfg))
     raw = np.asarray(obs)
     if raw.ndim != 2 or raw.shape[1] != dim:
         raise ValueError(f"prey observations have shape {raw.shape}; allowed: (B, {dim})")
@@ -47,12 +56,15 @@ def threat_bearing(obs: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
     """Eq. 26's direction ``angle(sum_i r_i / r_i^2)`` relative to the prey's heading, ``(B,)``,
     from prey observations: ``r_i = p_prey - p_i`` is ``-r_i (cos, sin)(b_i)`` in the prey's
     frame, and the distance is rebuilt as ``r = r0 f / (1 - f)``."""
-    blocks = pursuer_blocks(obs)
+    blocks = pursuer_blocks(obs[..., : prey_obs_dim(cfg.n_pursuers)])
     f = blocks[..., DISTANCE]
     r = np.maximum(cfg.r0 * f / np.maximum(1.0 - f, 1e-12), R_EPS)
-    return np.arctan2(
-        -(blocks[..., BEARING_SIN] / r).sum(axis=-1), -(blocks[..., BEARING_COS] / r).sum(axis=-1)
-    )
+    x = -(blocks[..., BEARING_COS] / r).sum(axis=-1)
+    y = -(blocks[..., BEARING_SIN] / r).sum(axis=-1)
+    if prey_observes_world(cfg):  # the obstacles and walls near the prey, as eq. 26 counts them
+        world = world_threat_vector(obs, cfg)
+        x, y = x + world[..., 0], y + world[..., 1]
+    return np.arctan2(y, x)
 
 
 @dataclass

@@ -72,6 +72,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
         parser.error(str(exc))
     rows = sweep(args.episodes, args.seed)
     table = markdown_table(rows)
+    out.mkdir(parents=True, exist_ok=True)
     (out / "sweep.md").write_text(table)
     (out / "sweep.json").write_text(json.dumps({"args": vars(args), "rows": rows}, indent=2))
     print(table)

@@ -30,6 +30,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
 import json  # noqa: E402
 import platform  # noqa: E402
 import statistics  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 import tracemalloc  # noqa: E402
 from collections.abc import Callable  # noqa: E402
@@ -159,6 +160,17 @@ def policy_rate(batch: int, n: int, budget: int, rounds: int) -> float:
     return rate(lambda: policy(obs), calls, rounds, warmup=2) * batch * n
 
 
+def say(text: str) -> None:
+    """One line of progress on stderr as each row is measured (a full run takes minutes)."""
+    print(f"bench: {text}", file=sys.stderr, flush=True)
+
+
+QUICK_NOTE = (
+    "**--quick: tiny sizes, a smoke test of the command. Its figures, and above all its ratios, "
+    "are noise (a few milliseconds per row), not measurements; run without --quick.**"
+)
+
+
 def run(quick: bool) -> dict:
     calls, rounds = (50, 2) if quick else (5000, 5)
     budget = 5_000 if quick else 2_000_000  # env-steps per round, at most 2,000 calls
@@ -172,14 +184,17 @@ def run(quick: bool) -> dict:
         "mpe_simple_tag_v3_steps_per_s": mpe_rate(calls, rounds),
         "parallel_env": [],
         "batched_core_n4": [],
+        "quick": quick,
     }
     mpe = results["mpe_simple_tag_v3_steps_per_s"]
+    say(f"MPE simple_tag_v3 {mpe:,.0f} steps/s" if mpe else "MPE simple_tag_v3 not installed")
     for n in (3, 6):
         for mode in ("straight", "reactive"):
             steps = parallel_env_rate(n, mode, calls, rounds)
             results["parallel_env"].append(
                 {"n": n, "prey": mode, "steps_per_s": steps, "x_mpe": steps / mpe if mpe else None}
             )
+            say(f"ParallelEnv n={n} {mode}: {steps:,.0f} steps/s")
     for backend in ("numpy", "numba"):
         for batch in batches:
             try:
@@ -188,26 +203,34 @@ def run(quick: bool) -> dict:
                 continue
             row["x_mpe_env_steps"] = row["env_steps_per_s"] / mpe if mpe else None
             results["batched_core_n4"].append(row)
+            say(f"batched core {backend} B={batch}: {row['agent_steps_per_s']:,.0f} agent-steps/s")
     vec_sizes = (4, 16) if quick else (64, 1024)
     results["vec_env_n3"] = [vec_env_rate(e, budget, rounds) for e in vec_sizes]
+    say("SB3 HuntingVecEnv done; PPO next (minutes without --quick)")
     ppo_steps = 1 if quick else 2_000_000  # quick: one rollout of the recipe
     unpin(cpus)  # training is not pinned: a second thread or a second run gets a core of its own
     results["ppo"] = ppo_env_share(ppo_steps)
+    say("PPO, one thread done")
     results["ppo_two_threads"] = ppo_env_share(ppo_steps, threads=2)
+    say("PPO, two threads done")
     results["ppo_side_by_side"] = ppo_side_by_side(ppo_steps)
+    say("PPO, two runs side by side done")
     pin_to_one_core()
     results["cooperative_policy_actions_per_s_B4096_n4"] = policy_rate(
         256 if quick else 4096, 4, budget, rounds
     )
     results["torchrl"] = torchrl_rates(quick)  # on the pinned CPU: "one core"
+    say("TorchRL collection done; the world's options next")
     results["world"] = world_rates(quick)
+    say("done")
     return results
 
 
 def markdown(results: dict) -> str:
     mpe = results["mpe_simple_tag_v3_steps_per_s"]
     ratio = lambda x: "n/a" if x is None else f"{x:,.1f}×"  # noqa: E731
-    lines = [
+    lines = [QUICK_NOTE, ""] if results.get("quick") else []
+    lines += [
         f"Machine: {results['machine']}; {results['pinning']}; threads pinned to 1.",
         "",
         "MPE `simple_tag_v3` (continuous actions), `ParallelEnv.step`: "
@@ -329,6 +352,7 @@ def main(argv: list[str] | None = None) -> dict:
         parser.error(str(exc))
     results = run(args.quick)
     table = markdown(results)
+    out.mkdir(parents=True, exist_ok=True)
     (out / "bench.json").write_text(json.dumps(results, indent=2))
     (out / "bench.md").write_text(table)
     plot(results, out / "bench.png")

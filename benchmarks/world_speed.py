@@ -93,15 +93,19 @@ def world_markdown(results: dict) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> dict:
-    import argparse
     import json
     import platform
     from pathlib import Path
 
     from hunting_env.benchmarks.throughput import pin_to_one_core
+    from hunting_env.command_line import CommandParser
 
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="B = 256, a few calls")
+    parser = CommandParser(
+        "python -m hunting_env.benchmarks.world_speed", description=__doc__.splitlines()[0]
+    )
+    parser.add_argument(
+        "--quick", action="store_true", help="B = 256, a few calls: a smoke test, ratios are noise"
+    )
     parser.add_argument("--out", default=None, help="folder for world.json and world.md")
     args = parser.parse_args(argv)
     pinning = pin_to_one_core()

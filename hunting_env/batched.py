@@ -23,7 +23,13 @@ from hunting_env.comm import adjacency
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA, V
 from hunting_env.observation import OBS_DIM, extend, obs_fields, observation_bounds, observe
-from hunting_env.prey import AGENT
+from hunting_env.prey import (
+    AGENT,
+    PREY_MODES,
+    check_behaviours_still_registered,
+    prey_behaviour_names,
+)
+from hunting_env.prey import registry_version as prey_registry_version
 from hunting_env.prey_observation import observe_prey, prey_observation_bounds
 from hunting_env.relative import Relative
 from hunting_env.reward import formation_error, prey_reward, reward
@@ -44,6 +50,7 @@ from hunting_env.validation import (
     check_num_envs,
     check_reconfiguration,
     prey_action_batch,
+    slot_indices,
     slot_seeds,
 )
 from hunting_env.world_observation import has_world_fields, observe_world, sensed_fields
@@ -125,7 +132,10 @@ class BatchedHunting:
         self._configure(cfg)
 
     def _configure(self, cfg: HuntingConfig) -> None:
+        if cfg.prey_mode not in PREY_MODES:  # unregistered since the config was made
+            check_behaviours_still_registered((cfg.prey_mode,))
         self.cfg = cfg
+        self._registry = (prey_registry_version(), prey_behaviour_names())
         self._params = kernels.kernel_params(cfg)
         self._limits = np.array(cfg.pursuer_limits)  # what the compiled step reads
         self._world_fields = has_world_fields(cfg)
@@ -149,13 +159,14 @@ class BatchedHunting:
     def reset(self, indices: np.ndarray | None = None) -> np.ndarray:
         """Start new episodes in the slots ``indices`` (all when ``None``); returns the
         observations ``(B, n, obs_dim(cfg))`` of every slot."""
+        self._check_registry()
         if indices is None or self.state is None:
             indices = np.arange(self.num_envs)
             fresh = draw_initial_state(self.cfg, self._generators, indices)
             self.state = fresh
             self._first_capture[:] = -1
         else:
-            indices = np.asarray(indices, dtype=np.int64).reshape(-1)
+            indices = slot_indices(indices, self.num_envs)
             bad = indices[(indices < 0) | (indices >= self.num_envs)]
             if bad.size:
                 raise ValueError(
@@ -181,7 +192,17 @@ class BatchedHunting:
         if self._sensing is not None:
             self._obs = self._sensing.reset(self._obs, self.state.noise_key, indices)
         self._observe_prey()
-        return self._obs
+        return _read_only(self._obs)
+
+    def _check_registry(self) -> None:
+        """The prey registry still holds the behaviours this batch was configured with, at
+        their codes (a cheap integer test unless the registry changed)."""
+        version, names = self._registry
+        if prey_registry_version() != version:
+            check_behaviours_still_registered(names)
+            if self.cfg.prey_mode not in PREY_MODES:
+                check_behaviours_still_registered((self.cfg.prey_mode,))
+            self._registry = (prey_registry_version(), prey_behaviour_names())
 
     def _observe(self, meas: Measurement) -> np.ndarray:
         """The exact version-0 observation of the current state (numpy)."""
@@ -216,7 +237,9 @@ class BatchedHunting:
         if self.prey_is_agent:
             state, rel, bounds = self.state, self.measurement.rel, self._prey_bounds
             turn = state.controls[:, -1, 1]
-            self._prey_obs = observe_prey(state.bodies, turn, rel, self.cfg, bounds)
+            self._prey_obs = observe_prey(
+                state.bodies, turn, rel, self.cfg, bounds, state.obstacles
+            )
 
     # --- stepping ------------------------------------------------------------------------------
     def step(
@@ -242,6 +265,7 @@ class BatchedHunting:
         """
         if self.state is None:
             raise RuntimeError("step() called before reset(): call reset() first")
+        self._check_registry()
         cfg = self.cfg
         actions = np.asarray(actions)
         expected = (self.num_envs, cfg.n_pursuers, 2)
@@ -278,6 +302,8 @@ class BatchedHunting:
                 prey_obs = self._prey_obs
                 infos = self.infos()
         prey_rewards = prey_reward(rewards) if self.prey_is_agent else None
+        obs = _read_only(obs)  # the core's own buffer: global_state() reads it
+        prey_obs = None if prey_obs is None else _read_only(prey_obs)
         return BatchStep(
             obs, rewards, terminated, truncated, infos, final_obs, final_infos,
             prey_obs, prey_rewards, final_prey_obs,
@@ -362,8 +388,9 @@ class BatchedHunting:
         return self._episode_infos[2]
 
     def observations(self) -> np.ndarray:
-        """The current observations ``(B, n, OBS_DIM)``."""
-        return self._obs
+        """The current observations ``(B, n, obs_dim(cfg))``, a read-only view of the core's
+        own (copy it to change it)."""
+        return _read_only(self._obs)
 
     def prey_observations(self) -> np.ndarray:
         """The prey's current observations ``(B, prey_obs_dim(n))`` (``prey_mode="agent"``)."""
@@ -374,7 +401,7 @@ class BatchedHunting:
             )
         if self._prey_obs is None:
             raise RuntimeError("no prey observation before reset()")
-        return self._prey_obs
+        return _read_only(self._prey_obs)
 
     def prey_observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of :meth:`prey_observations`, ``(prey_obs_dim(n),)`` each."""
@@ -391,6 +418,12 @@ class BatchedHunting:
     def global_state_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of :meth:`global_state`, one ``(state size,)`` array each."""
         return global_state_bounds(self.obs_low, self.obs_high, self.cfg)
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    view = array.view()
+    view.flags.writeable = False
+    return view
 
 
 def _replace_rows(old: np.ndarray, new: np.ndarray, rows: np.ndarray) -> np.ndarray:

@@ -181,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
                 )
             if backend == "rllib":
                 name, rest = "hunting_env.training.rllib_train", without
+            elif "-h" in rest or "--help" in rest:  # the options need no learning library
+                name = "hunting_env.training.train_args"
         try:
             module = importlib.import_module(name)
         except ImportError as exc:

@@ -20,12 +20,13 @@ USER_ERROR = 2
 
 
 class DefaultsHelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
-    """Shows an option's default in ``--help``, except an empty one (``None``, ``[]``): a
-    repeatable option's help says itself what is played when it is not given."""
+    """Shows an option's default in ``--help``; an empty one (``None``, ``""``, ``[]``) reads
+    "none", unless the option's help says itself what happens when it is not given."""
 
     def _get_help_string(self, action: argparse.Action) -> str | None:
-        if action.default is None or (isinstance(action.default, list) and not action.default):
-            return action.help
+        empty = action.default is None or action.default == "" or action.default == []
+        if empty and action.option_strings and action.help is not None:
+            return action.help if "(default:" in action.help else f"{action.help} (default: none)"
         return super()._get_help_string(action)
 
 
@@ -52,19 +53,28 @@ def fail(prog: str, message: object) -> int:
 
 
 def output_folder(path: str | os.PathLike, flag: str = "--out") -> Path:
-    """Create ``path`` (with its parents) and check that a file can be written in it, before
-    any work is done; raises ``ValueError`` naming ``flag``, the path and the reason."""
+    """Check, before any work is done, that ``path`` can be made and written in; raises
+    ``ValueError`` naming ``flag``, the path and the reason. Nothing is created here: the
+    folder is made when the first result is written, so a rejected command leaves none."""
     folder = Path(path)
     if not str(path).strip():
         raise ValueError(f"{flag} is empty: name a folder")
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=folder):
-            pass
-    except OSError as exc:
-        raise ValueError(
-            f"{flag} {str(path)!r}: cannot write there ({exc.strerror or exc})"
-        ) from None
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    reason = None
+    if not existing.is_dir():
+        reason = f"{existing} is a file, not a folder"
+    elif not os.access(existing, os.W_OK | os.X_OK):
+        reason = f"{existing} is not writable"
+    elif existing == folder:
+        try:
+            with tempfile.TemporaryFile(dir=folder):
+                pass
+        except OSError as exc:
+            reason = exc.strerror or str(exc)
+    if reason is not None:
+        raise ValueError(f"{flag} {str(path)!r}: cannot write there ({reason})")
     return folder
 
 

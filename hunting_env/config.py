@@ -22,6 +22,7 @@ from hunting_env.config_checks import (  # noqa: F401  (re-exported)
     MAX_HOLD_TIME,
     MAX_OBSTACLES,
     MAX_RATE,
+    MAX_REWARD_WEIGHT,
     MAX_SPEED,
     MIN_DT,
     check_initial_state,
@@ -226,8 +227,10 @@ class HuntingConfig:
             "reward_precision_weight",
             "reward_control_weight",
             "capture_bonus",
+            "reward_collision_weight",
         ):
-            require_float(self, name, low=0.0)
+            # bounded so that every reward stays finite, whatever else is configured
+            require_float(self, name, low=0.0, high=MAX_REWARD_WEIGHT)
         require_choice(self, "slot_assignment", SLOT_ASSIGNMENTS)
         require_choice(self, "prey_mode", PREY_MODES)
         require_choice(self, "start", START_MODES)

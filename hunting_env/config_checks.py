@@ -13,6 +13,9 @@ import numpy as np
 # capture hold time (s).
 MIN_DT, MAX_SPEED, MAX_RATE, MAX_DISTANCE, MAX_HOLD_TIME = 1e-6, 1e4, 1e6, 1e6, 1e9
 
+MAX_REWARD_WEIGHT = 1e6
+"""The largest reward weight or bonus: beyond it a team's reward could overflow to infinity."""
+
 MAX_OBSTACLES = 64
 COMM_GRAPHS = ("all", "ring", "disk")
 """Who hears whom (``comm_graph``): everyone; pursuers ``i - 1`` and ``i + 1`` (mod ``n``);
@@ -69,6 +72,9 @@ def require_limit(cfg, name: str, low: float, high: float) -> None:
     """A pursuer limit (``a_max``, ``omega_max``, ``v_max``): one number in ``(low, high]``
     for the whole team, or one per pursuer (stored as a tuple of floats)."""
     value = getattr(cfg, name)
+    if isinstance(value, np.ndarray) and value.ndim == 0:  # a numpy scalar is its number
+        value = value.item()
+        object.__setattr__(cfg, name, value)
     if isinstance(value, (list, tuple, np.ndarray)):
         values = tuple(value.tolist() if isinstance(value, np.ndarray) else value)
         allowed = f"allowed: one number in ({low}, {high}], or n_pursuers={cfg.n_pursuers} of them"
@@ -88,13 +94,22 @@ def require_limit(cfg, name: str, low: float, high: float) -> None:
         require_float(cfg, name, low=low, high=high, strict=True)
 
 
+def _number(value: Any) -> float:
+    """A standard deviation as a float; a flag (``True``) is not a number here."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.number)):
+        raise TypeError(value)
+    return float(value)
+
+
 def require_sensing_noise(cfg, fields: tuple[str, ...]) -> None:
-    """``sensing_noise``: pairs ``(field name, sigma)`` (or a mapping) of observed fields
-    ``fields``, each sigma finite and non-negative; stored as a sorted tuple of pairs."""
+    """``sensing_noise``: pairs ``(field name, sigma)`` (or a mapping) of fields ``fields``
+    (those measured in any observation version of ``cfg``: a version-1 field's noise is kept,
+    and applies when the task is observed in version 1), each sigma a finite number >= 0;
+    stored as a sorted tuple of pairs."""
     value = cfg.sensing_noise
     try:
         pairs = value.items() if isinstance(value, dict) else value
-        pairs = tuple(sorted((str(name), float(sigma)) for name, sigma in pairs))
+        pairs = tuple(sorted((str(name), _number(sigma)) for name, sigma in pairs))
     except (TypeError, ValueError):
         raise ValueError(
             f"HuntingConfig.sensing_noise={value!r} is invalid; allowed: a mapping (or pairs) of "
@@ -104,7 +119,8 @@ def require_sensing_noise(cfg, fields: tuple[str, ...]) -> None:
         if name not in fields:
             raise ValueError(
                 f"HuntingConfig.sensing_noise names the field {name!r}, which this "
-                f"configuration does not observe; allowed: {list(fields)}"
+                f"configuration does not observe in any observation version; allowed: "
+                f"{list(fields)}"
             )
         if not math.isfinite(sigma) or sigma < 0.0:
             raise ValueError(
@@ -166,17 +182,19 @@ def check_world(self) -> None:
         require_float(self, name, low=0.0, high=MAX_DISTANCE, strict=True)
     for name in ("arena_half_width", "robot_radius", "prey_avoid_range"):
         require_float(self, name, low=0.0, high=MAX_DISTANCE)
-    require_float(self, "reward_collision_weight", low=0.0)
     require_float(self, "sensing_dropout", low=0.0, high=0.99)
     require_choice(self, "comm_graph", COMM_GRAPHS)
     if self.arena_half_width > 0.0:
         room = self.arena_half_width - self.robot_radius
-        if self.start == "random" and self.start_distance_max >= room:
+        prey = (0.0, 0.0) if self.initial_prey is None else tuple(self.initial_prey[:2])
+        # random starts lie within start_distance_max of the prey's start, in every direction
+        reach = max(abs(prey[0]), abs(prey[1])) + self.start_distance_max
+        if self.start == "random" and reach >= room:
             raise ValueError(
                 f"HuntingConfig.arena_half_width={self.arena_half_width} leaves no room for "
                 f"random starts up to start_distance_max={self.start_distance_max} from the "
-                f"prey at the origin; allowed: arena_half_width > start_distance_max + "
-                f"robot_radius = {self.start_distance_max + self.robot_radius}"
+                f"prey's start {prey}; allowed: arena_half_width > max(|x|, |y|) of the prey's "
+                f"start + start_distance_max + robot_radius = {reach + self.robot_radius}"
             )
         starts = [row[:2] for row in self.initial_pursuers or ()]
         starts += [self.initial_prey[:2]] if self.initial_prey is not None else []
@@ -185,7 +203,6 @@ def check_world(self) -> None:
                 f"HuntingConfig.arena_half_width={self.arena_half_width}: the fixed start "
                 f"positions {starts} must lie inside the arena, |x|, |y| < {room}"
             )
-    from hunting_env.observation import obs_fields  # it imports the configuration
+    from hunting_env.observation import measured_fields  # it imports the configuration
 
-    remembered = 2 * self.obs_last_actions  # the last fields: own actions, never noisy
-    require_sensing_noise(self, obs_fields(self)[: len(obs_fields(self)) - remembered])
+    require_sensing_noise(self, measured_fields(self, every_version=True))

@@ -23,7 +23,12 @@ from hunting_env.batched import INFO_KEYS, BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.observation import OBS_DIM, fit_policy
 from hunting_env.render import EpisodeView
-from hunting_env.validation import batch_actions, check_render_mode, refuse_agent_prey
+from hunting_env.validation import (
+    batch_actions,
+    check_render_mode,
+    check_seed,
+    refuse_agent_prey,
+)
 
 TeammatePolicy = Callable[[np.ndarray], np.ndarray]
 """Maps observations ``(k, OBS_DIM)`` float32 to normalised actions ``(k, 2)``."""
@@ -57,7 +62,7 @@ class _HuntingGymBase(gym.Env):
         self._view = EpisodeView(config, self.render_mode)
 
     def _reset_sim(self, seed: int | None, options: dict | None) -> np.ndarray:
-        super().reset(seed=seed)
+        super().reset(seed=check_seed(seed))
         if options:
             raise ValueError(f"reset options {sorted(options)} are not supported; pass None")
         # One generator: Gymnasium's np_random drives the episode's starting state and noise.

@@ -133,6 +133,15 @@ def obs_fields(cfg: HuntingConfig) -> tuple[str, ...]:
     return base + world_fields(cfg) + tuple(remembered)
 
 
+def measured_fields(cfg: HuntingConfig, every_version: bool = False) -> tuple[str, ...]:
+    """The fields of ``cfg``'s observation that are measured (sensing's noise, delay and
+    dropout act on them): all but the remembered actions. ``every_version``: those of every
+    observation version of ``cfg`` (what ``sensing_noise`` may name)."""
+    if every_version:
+        return OBS_FIELDS_V1 + world_fields(cfg)
+    return obs_fields(cfg)[: obs_dim(cfg) - 2 * cfg.obs_last_actions]
+
+
 def observed_by(policy, cfg: HuntingConfig) -> HuntingConfig:
     """``cfg`` as ``policy`` observes it: a learned policy's ``observation_settings`` (its
     observation version and remembered actions), or an ``obs_version`` attribute alone;

@@ -149,6 +149,12 @@ def register_prey_behaviour(
     for label, law in (("turn_rate", turn_rate), ("turn_rate_one", turn_rate_one)):
         if not callable(law):
             raise TypeError(f"{label} of prey behaviour {name!r} must be callable")
+    if is_compiled_available() and not hasattr(turn_rate_one, "py_func"):
+        # the compiled step calls it from inside numba, which cannot call plain Python
+        raise TypeError(
+            f"turn_rate_one of prey behaviour {name!r} is a plain Python function; decorate it "
+            "with hunting_env.compiled.njit so that the compiled backend can call it"
+        )
     _REGISTRY.append(PreyBehaviour(name, turn_rate, turn_rate_one, bool(random_turns)))
     _changed()
     return len(_REGISTRY) - 1
@@ -171,6 +177,27 @@ _version = [0]
 
 def _changed() -> None:
     _version[0] += 1
+
+
+def check_behaviours_still_registered(known: tuple[str, ...]) -> None:
+    """``RuntimeError`` where the behaviours ``known`` (the names of the registry when an
+    environment was configured, in code order) no longer hold those codes: one was
+    unregistered while the environment ran, so its episodes' codes mean nothing, or another."""
+    names = prey_behaviour_names()
+    if names[: len(known)] != known:
+        gone = [name for name in known if name not in names] or list(known)
+        raise RuntimeError(
+            f"prey behaviour(s) {gone} were unregistered while this environment ran; its "
+            "episodes' behaviour codes no longer name them: register them again, or make a "
+            "new environment"
+        )
+
+
+def is_compiled_available() -> bool:
+    """Whether numba is installed, so that registered scalar laws must be compiled."""
+    from hunting_env.compiled import AVAILABLE
+
+    return AVAILABLE
 
 
 def registry_version() -> int:

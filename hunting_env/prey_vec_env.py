@@ -116,6 +116,9 @@ class PreyVecEnv(SlotMethods, VecEnv):
         """Step every episode with the pursuers' policy; auto-reset those that end."""
         if self._actions is None:
             raise RuntimeError("step_wait() called without step_async()")
+        if self.sims[0].state is None:
+            self._actions = None
+            raise RuntimeError("step_wait() called before reset(): call reset() first")
         actions, self._actions = self._actions, None
         obs, rewards, dones, infos = [], [], [], []
         for g, (sim, team) in enumerate(zip(self.sims, self.pursuers)):

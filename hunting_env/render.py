@@ -115,7 +115,7 @@ class Renderer:
 
     def _legend(self, canvas, colours) -> None:
         """The bodies' names in their colours, down the right-hand edge (the prey last)."""
-        names = [f"pursuer {i + 1}" for i in range(len(colours) - 1)] + ["prey"]
+        names = [f"pursuer_{i}" for i in range(len(colours) - 1)] + ["prey"]  # the agents' names
         if len(names) > 9:  # large teams: the first pursuers, then the prey
             names, colours = names[:8] + ["..."] + names[-1:], colours[:8] + [TEXT] + colours[-1:]
         step = self.font.get_linesize()
@@ -135,10 +135,11 @@ class Renderer:
         )
 
     def close(self) -> None:
-        """Close the window (``human``) and pygame."""
+        """Close the window (``human``). pygame itself stays initialised: other environments
+        of the process may still be drawing with its fonts (``pygame.quit`` would end theirs)."""
         if self.render_mode == "human":
             self.pygame.display.quit()
-        self.pygame.quit()
+        self.font = None
 
 
 __all__ = ["Renderer"]

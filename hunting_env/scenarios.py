@@ -68,8 +68,18 @@ SENSOR_NOISE: dict[str, float] = {
     "HEADING_COS": 0.03,
     "TEAM_ERR_R": 0.02,
     "TEAM_ERR_BETA": 0.01,
+    # version 1's fields, as noisy as the quantities they are made of
+    "PREY_TURN_RATE": 0.02,
+    "PREY_HEADING_SIN": 0.03,
+    "PREY_HEADING_COS": 0.03,
+    "FINE_ERR_R": 0.1,  # tanh(e_r / 2 tol_r) near 0: 0.2 m of e_r over 2 m
+    "FINE_ERR_BETA": 0.15,  # 0.03 rad of e_beta over 2 tol_beta = 0.2 rad
+    "CROSS_VELOCITY": 0.01,
+    "ALONG_VELOCITY": 0.01,
 }
-"""The ``noisy_sensing`` scenario's standard deviations, in each field's normalised units."""
+"""The ``noisy_sensing`` scenario's standard deviations, in each field's normalised units: every
+measured field of both observation versions (a version-0 task observes, and noises, the first
+eleven; ``INV_TEAM_SIZE`` is known, not measured)."""
 
 WORLD_SCENARIOS: dict[str, dict[str, Any]] = {
     "obstacles": {

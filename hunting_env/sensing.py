@@ -47,7 +47,8 @@ class Sensing:
         self.low, self.high = low[:measured], high[:measured]
         self.sigma = np.zeros(measured)
         for name, sigma in cfg.sensing_noise:
-            self.sigma[fields.index(name)] = sigma
+            if name in fields:  # a version-1 field's noise waits for a version-1 task
+                self.sigma[fields.index(name)] = sigma
         self.noisy_fields = np.flatnonzero(self.sigma > 0.0)
         shape = (cfg.sensing_delay + 1, num_envs, cfg.n_pursuers, measured)
         self._line = np.zeros(shape, dtype=np.float32)  # the last delay + 1 noisy observations

@@ -53,7 +53,7 @@ from torchrl.envs import EnvBase
 
 from hunting_env.batched import BatchedHunting
 from hunting_env.config import HuntingConfig, make_config
-from hunting_env.validation import batch_actions
+from hunting_env.validation import batch_actions, check_one_layout, check_seed
 
 PURSUER_GROUP = "pursuer"
 PREY_GROUP = "prey"
@@ -118,14 +118,17 @@ class HuntingTorchRLEnv(EnvBase):
         (``BatchedHunting.reconfigure``), e.g. a curriculum's tolerances."""
         if len(configs) != len(self.cores):
             raise ValueError(f"got {len(configs)} configs for {len(self.cores)} cores")
+        check_one_layout([*self.configs, *configs], "HuntingTorchRLEnv", with_state=True)
         for core, cfg in zip(self.cores, configs):
             core.reconfigure(cfg)
         self.configs = list(configs)
+        self.config = self.configs[0]
 
     def _gather(self, method: str) -> np.ndarray:
-        """A core method's per-episode arrays over the whole batch."""
+        """A core method's per-episode arrays over the whole batch, as a new array (the
+        core's own are read-only, and a tensor must not alias them)."""
         if len(self.cores) == 1:
-            return getattr(self.core, method)()
+            return np.array(getattr(self.core, method)())
         return np.concatenate([getattr(core, method)() for core in self.cores])
 
     # --- specs ---------------------------------------------------------------------------------
@@ -184,6 +187,7 @@ class HuntingTorchRLEnv(EnvBase):
     # --- EnvBase -------------------------------------------------------------------------------
     def _set_seed(self, seed: int | None) -> None:
         """Episode ``b`` of the batch gets the seed ``seed + b`` at its later resets."""
+        seed = check_seed(seed)
         for start, core in zip(self._edges, self.cores):
             core.seed(None if seed is None else seed + int(start))
 
@@ -289,6 +293,7 @@ def _check_same_sizes(cores: list[BatchedHunting]) -> None:
                 "every config of one HuntingTorchRLEnv needs the same n_pursuers, obs_version, "
                 "obs_distance_clip and whether the prey is an agent"
             )
+    check_one_layout([core.cfg for core in cores], "HuntingTorchRLEnv", with_state=True)
 
 
 def _group(batch: torch.Size, agents: int, **specs) -> Composite:

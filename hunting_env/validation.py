@@ -20,6 +20,25 @@ _MEANING = {
 }
 
 
+def slot_indices(indices: Any, num_envs: int) -> np.ndarray:
+    """Slots to reset as ``int64`` indices: integers, or a boolean mask of ``num_envs``
+    (its true slots); ``ValueError`` for anything else (1.7 is no slot)."""
+    array = np.asarray(indices)
+    if array.dtype == bool:
+        if array.shape != (num_envs,):
+            raise ValueError(
+                f"reset(indices=...) got a boolean mask of shape {array.shape}; allowed: a "
+                f"mask of shape ({num_envs},) or slot indices"
+            )
+        return np.flatnonzero(array)
+    if array.size and not np.issubdtype(array.dtype, np.integer):
+        raise ValueError(
+            f"reset(indices=...) got {indices!r}; allowed: integer slot indices 0..{num_envs - 1} "
+            f"or a boolean mask of shape ({num_envs},)"
+        )
+    return array.astype(np.int64).reshape(-1)
+
+
 def check_seed(value: Any, who: str = "seed") -> int | None:
     """A seed as a Python ``int`` (or ``None``); raises ``ValueError`` for anything else
     (floats, strings and booleans are not seeds, even when they look like one)."""
@@ -218,6 +237,28 @@ def check_num_envs(num_envs: Any, largest: int) -> None:
         )
 
 
+def check_one_layout(configs: Sequence, who: str, with_state: bool = False) -> None:
+    """Configurations stepped as one batch observe the same fields in the same places (one
+    policy reads them by position); ``with_state``, their global states have one size too
+    (the communication graph's adjacency is in it unless it is all-to-all)."""
+    from hunting_env.observation import obs_fields  # the observation imports the configuration
+
+    layouts = list(dict.fromkeys(obs_fields(c) for c in configs))
+    if len(layouts) > 1:
+        differ = sorted(set(layouts[0]) ^ set(layouts[1])) or "their order"
+        raise ValueError(
+            f"{who}: the configurations observe different fields ({differ}); configurations of "
+            "one batch need one layout: the same obs_version, obs_obstacles, arena or none, "
+            "mixed team or not, and obs_last_actions"
+        )
+    if with_state and len({c.comm_graph == "all" for c in configs}) > 1:
+        raise ValueError(
+            f"{who}: the configurations' global states differ in size (comm_graph "
+            f"{sorted({c.comm_graph for c in configs})}: the adjacency is in the state unless "
+            "the graph is 'all'); give every configuration all-to-all or none of them"
+        )
+
+
 def check_reconfiguration(old, new) -> None:
     """What ``BatchedHunting.reconfigure`` may not change between configurations ``old`` and
     ``new``: the shapes of its arrays, its observation and whether the prey is an agent."""
@@ -229,10 +270,17 @@ def check_reconfiguration(old, new) -> None:
         or obs_fields(new) != obs_fields(old)
         or (new.prey_mode == AGENT) != (old.prey_mode == AGENT)
         or new.obstacle_count != old.obstacle_count
+        or new.arena_half_width != old.arena_half_width
+        or new.robot_radius != old.robot_radius
         or new.sensing_delay != old.sensing_delay
+        or (new.comm_graph == "all") != (old.comm_graph == "all")
     ):
+        # The world's geometry is fixed for running episodes: a smaller arena or larger
+        # bodies would leave bodies inside a wall or an obstacle placed for the old one.
         raise ValueError(
             "reconfigure() cannot change n_pursuers, obs_distance_clip, the observed fields "
-            "(obs_version, obs_obstacles, the arena, a mixed team), obstacle_count, "
-            "sensing_delay or whether the prey is an agent (prey_mode='agent')"
+            "(obs_version, obs_obstacles, the arena, a mixed team), the world's geometry "
+            "(obstacle_count, arena_half_width, robot_radius), sensing_delay, whether the "
+            "communication graph is all-to-all (the global state's size) or whether the prey is "
+            "an agent (prey_mode='agent'); make a new environment for those"
         )

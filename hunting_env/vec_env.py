@@ -28,7 +28,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 from hunting_env.batched import BatchedHunting
 from hunting_env.config import HuntingConfig, field_names, make_config
 from hunting_env.render import EpisodeView
-from hunting_env.validation import batch_actions, check_seed, refuse_agent_prey
+from hunting_env.validation import batch_actions, check_one_layout, check_seed, refuse_agent_prey
 
 
 class SlotMethods:
@@ -136,6 +136,7 @@ class HuntingVecEnv(SlotMethods, VecEnv):
                 "the configurations have different observation spaces; they must share "
                 "obs_version and obs_distance_clip"
             )
+        check_one_layout(configs, "HuntingVecEnv")
         self.num_episodes = sum(s.num_envs for s in self.sims)
         self._team_sizes = [c.n_pursuers for c in configs]
         # Slot range [start, stop) and first episode index of each group.

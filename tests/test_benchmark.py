@@ -20,6 +20,9 @@ def test_quick_benchmark_writes_its_tables(tmp_path):
         check=True,
     )
     assert "| batched core, n=4" in result.stdout
+    # progress as each row is measured, and the quick run says its ratios are noise
+    assert "bench: batched core numpy B=16:" in result.stderr and "bench: done" in result.stderr
+    assert "ratios, are noise" in result.stdout
     data = json.loads((tmp_path / "bench.json").read_text())
     assert [(row["backend"], row["B"]) for row in data["batched_core_n4"]] == [
         (backend, b) for backend in ("numpy", "numba") for b in (1, 16, 256)

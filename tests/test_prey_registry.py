@@ -136,3 +136,32 @@ def test_built_in_behaviours_cannot_be_removed():
         prey.unregister_prey_behaviour("straight")
     with pytest.raises(ValueError, match="no prey behaviour 'ghost'; registered:"):
         prey.unregister_prey_behaviour("ghost")
+
+
+def test_unregistering_under_a_running_episode_says_so(flee):
+    sim = BatchedHunting(HuntingConfig(prey_mode="flee_nearest"), num_envs=2, seed=0)
+    sim.reset()
+    prey.unregister_prey_behaviour("flee_nearest")
+    try:
+        with pytest.raises(RuntimeError, match=r"\['flee_nearest'\] were unregistered"):
+            sim.step(np.zeros((2, 3, 2)))
+        with pytest.raises(RuntimeError, match="unregistered"):
+            sim.reset()
+    finally:
+        prey.register_prey_behaviour("flee_nearest", flee_nearest, flee_nearest_one)
+    sim.reset()  # registered again at the same code: the batch goes on
+    sim.step(np.zeros((2, 3, 2)))
+
+
+def test_a_scalar_law_that_numba_cannot_call_is_refused_at_registration():
+    from hunting_env.compiled import AVAILABLE
+
+    if not AVAILABLE:
+        pytest.skip("without numba every scalar form is plain Python")
+
+    def plain(bodies, n, k_omega):
+        return 0.0
+
+    with pytest.raises(TypeError, match="decorate it with hunting_env.compiled.njit"):
+        prey.register_prey_behaviour("plain_law", flee_nearest, plain)
+    assert "plain_law" not in PREY_MODES

@@ -65,15 +65,17 @@ def test_a_prey_run_is_complete_and_acts_like_its_model(runs, name):
         policy(np.zeros((1, 19)))
 
 
-def test_the_side_and_the_team_are_checked():
-    result = run("--side", "cat", check=False)
+def test_the_side_and_the_team_are_checked(tmp_path):
+    out = ("--out", str(tmp_path / "runs"))
+    result = run("--side", "cat", *out, check=False)
     assert result.returncode == 2 and "--side 'cat'; allowed: pursuers, prey" in result.stderr
-    result = run("--side", "prey", "--pursuers", "nobody", *TINY, check=False)
+    result = run("--side", "prey", "--pursuers", "nobody", *TINY, *out, check=False)
     assert result.returncode == 2 and "unknown policy 'nobody'" in result.stderr
-    result = run("--side", "prey", "--prey", "reactive", check=False)
+    result = run("--side", "prey", "--prey", "reactive", *out, check=False)
     assert result.returncode == 2 and "use it with --side pursuers" in result.stderr
-    result = run("--prey", "cat", *TINY, check=False)
+    result = run("--prey", "cat", *TINY, *out, check=False)
     assert result.returncode == 2 and "prey='cat' is invalid" in result.stderr
+    assert not (tmp_path / "runs").exists()  # a rejected command leaves no run folder
 
 
 def test_crossplay_plays_every_team_against_every_prey(runs, tmp_path):

@@ -168,3 +168,17 @@ def test_init_refuses_a_run_of_the_other_side_or_another_network(tmp_path):
         text=True,
     )
     assert both.returncode == 2 and "give one of them" in both.stderr
+
+
+def test_self_play_checks_both_starting_points_before_training(tmp_path):
+    from hunting_env.training import SHIPPED_POLICY, SHIPPED_PREY
+    from hunting_env.training.train import main
+
+    out = tmp_path / "runs"
+    args = ["--side", "both", "--out", str(out), "--round-timesteps", "1000"]
+    assert main([*args, "--init-prey", str(SHIPPED_POLICY)]) == 2
+    assert main([*args, "--init", str(SHIPPED_PREY)]) == 2
+    assert not list(out.rglob("model.zip"))  # no round of either side was trained
+    with pytest.raises(SystemExit) as refused:
+        main([*args, "--hyperparams", "mine.yml"])
+    assert refused.value.code == 2

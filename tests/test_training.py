@@ -184,7 +184,7 @@ def test_damaged_run_folders_fail_at_load_time(tiny_run, tmp_path):
     (nameless / "run.json").write_text(
         json.dumps({**record, "args": {"algo": "ppo", "scenario": None}})
     )
-    with pytest.raises(CheckpointError, match="names scenario None"):
+    with pytest.raises(CheckpointError, match="args.scenario is None"):
         LearnedPolicy(nameless)
     foreign = _damaged_copy(tiny_run, tmp_path / "foreign")
     (foreign / "vecnormalize.pkl").write_bytes(pickle.dumps(7))
@@ -257,11 +257,22 @@ def test_checkpoints_are_whole_and_a_run_resumes(tmp_path):
     # the validation log goes on from where it was, it is not started afresh
     resumed_log = np.load(folder / "eval" / "evaluations.npz")["timesteps"]
     assert np.array_equal(resumed_log[:3], logged[:3]) and resumed_log.max() > logged.max()
-    assert record["timesteps"] >= 20000 > first
+    # whole rollouts up to the count asked for, never past it (the recipe's, of 448)
+    assert 20000 - 448 < record["timesteps"] <= 20000 and record["timesteps"] > first
+    assert first <= 3000 and (record["timesteps"] - first) % 448 == 0
     # the wall-clock of a resumed run counts the time before the resume too
     assert record["train_seconds"] > first_seconds
     with pytest.raises(subprocess.CalledProcessError):
         run("hunting_env.training.train", "--timesteps", "6000", "--resume", "--seed", "5", *common)
+
+
+def test_a_run_stops_at_whole_rollouts_below_the_count_asked_for():
+    from hunting_env.training.hyperparams import whole_rollouts
+
+    assert whole_rollouts(300_000, 73_728) == 294_912  # not 368,640
+    assert whole_rollouts(1_000, 73_728) == 73_728  # one rollout at least
+    assert whole_rollouts(74_728, 73_728, done=73_728) == 147_456  # what remains, resumed
+    assert whole_rollouts(50_000, 73_728, done=73_728) == 73_728  # nothing remains
 
 
 def test_stages_end_where_the_file_says():
@@ -362,3 +373,34 @@ def test_evaluate_checks_its_output_folder_before_the_work(tmp_path):
     )
     assert result.returncode == 2 and "cannot write there" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"config": {"obs_version": None}}, "config.obs_version is None"),
+        ({"config": {"obs_version": "one"}}, "config.obs_version is 'one'"),
+        ({"config": {"obs_last_actions": None}}, "config.obs_last_actions is None"),
+        ({"config": None}, "'config' is None"),
+        ({"args": {"side": 7}}, "args.side is 7"),
+        ({"config": {"obs_version": 0}}, "describes an observation of 12 fields"),
+    ],
+)
+def test_damaged_run_records_name_the_field(tiny_run, tmp_path, change, message):
+    from hunting_env.training.evaluate import main
+
+    record = json.loads((tiny_run / "run.json").read_text())
+    for section, values in change.items():
+        if values is None:
+            record[section] = None
+        else:
+            record[section] = {**record[section], **values}
+    record.pop("observation_fields", None)  # as records written before 0.4
+    damaged = _damaged_copy(tiny_run, tmp_path / "damaged")
+    (damaged / "run.json").write_text(json.dumps(record))
+    with pytest.raises(CheckpointError, match=message):
+        LearnedPolicy(damaged)
+    out = tmp_path / "eval"
+    args = ["--learned", f"x={damaged}", "--scenario", "reactive", "--episodes", "1"]
+    assert main([*args, "--out", str(out)]) == 2  # one line, no traceback
+    assert not out.exists()  # nothing written for a rejected command

@@ -131,3 +131,176 @@ def test_a_parallel_env_still_plays_the_shipped_team_on_the_open_plane():
     obs, _ = env.reset(seed=0)
     obs, *_ = env.step(policy(obs))
     assert set(obs) == set(env.agents)
+
+
+@pytest.mark.parametrize("name", ["obstacles", "arena", "delayed", "ring_comm", "mixed_team"])
+def test_the_scripted_reactive_prey_policy_is_the_built_in_prey_in_the_world(name):
+    from hunting_env.baselines import CooperativeLyapunovPolicy
+    from hunting_env.baselines.prey_policies import ReactivePrey
+
+    base = HuntingConfig.from_scenario(name, terminate_on_capture=False)
+    assert base.prey_mode == "reactive"
+
+    def path(cfg, prey=None):
+        sim = BatchedHunting(cfg, num_envs=4, seed=11, backend="numpy")
+        obs, law, bodies = sim.reset(), CooperativeLyapunovPolicy(cfg), []
+        for _ in range(300):
+            actions = None if prey is None else prey(sim.prey_observations())
+            obs = sim.step(law(obs), prey_actions=actions).obs
+            bodies.append(sim.state.bodies[:, -1, :2].copy())
+        return np.array(bodies)
+
+    built_in = path(base)
+    agent = path(base.replace(prey_mode="agent"), ReactivePrey(base))
+    assert np.abs(built_in - agent).max() < 1e-2
+
+
+def test_the_prey_observes_the_world_it_avoids():
+    from hunting_env.prey_observation import WORLD_THREAT_FIELDS, prey_obs_fields
+
+    cfg = HuntingConfig.from_scenario("obstacles", prey_mode="agent")
+    env = hunting_env.parallel_env(config=cfg)
+    obs, _ = env.reset(seed=0)
+    assert obs["prey_0"].shape == (len(prey_obs_fields(3, world=True)),)
+    assert prey_obs_fields(3, world=True)[-3:] == WORLD_THREAT_FIELDS
+    assert env.observation_space("prey_0").contains(obs["prey_0"])
+    plain = hunting_env.parallel_env(prey_mode="agent")
+    assert plain.observation_space("prey_0").shape == (23,)
+
+
+def test_closing_one_environment_leaves_another_one_drawing():
+    pytest.importorskip("pygame")
+    first = hunting_env.parallel_env(render_mode="rgb_array", render_size=64)
+    second = hunting_env.parallel_env(render_mode="rgb_array", render_size=64)
+    first.reset(seed=0)
+    second.reset(seed=0)
+    first.render()
+    second.render()
+    first.close()
+    frame = second.render()
+    assert frame.shape == (64, 64, 3) and frame.std() > 0
+
+
+def test_a_boolean_mask_resets_its_true_slots_and_fractions_are_refused():
+    sim = BatchedHunting(HuntingConfig(), 3, seed=0)
+    sim.reset()
+    for _ in range(5):
+        sim.step(np.zeros((3, 3, 2)))
+    sim.reset(np.array([False, False, True]))
+    assert sim.state.step.tolist() == [5, 5, 0]
+    with pytest.raises(ValueError, match="integer slot indices"):
+        sim.reset([1.7])
+    with pytest.raises(ValueError, match=r"mask of shape \(3,\)"):
+        sim.reset(np.array([True, False]))
+
+
+def test_the_arena_start_check_counts_the_prey_where_it_starts():
+    with pytest.raises(ValueError, match="prey's start"):
+        HuntingConfig(arena_half_width=100, robot_radius=0.5, initial_prey=(90, 90, 0))
+    HuntingConfig(arena_half_width=100, robot_radius=0.5, initial_prey=(20, -20, 0))
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_the_worlds_geometry_cannot_change_under_running_episodes(backend):
+    cfg = HuntingConfig.from_scenario("arena", obstacle_count=4)
+    sim = BatchedHunting(cfg, 2, seed=0, backend=backend)
+    sim.reset()
+    for change in ({"arena_half_width": 80.0}, {"robot_radius": 2.0}):
+        with pytest.raises(ValueError, match="the world's geometry"):
+            sim.reconfigure(cfg.replace(**change))
+    sim.reconfigure(cfg.replace(capture_tol_r=2.0))  # what a curriculum changes still goes
+
+
+def test_torchrl_refuses_batches_and_reconfigurations_of_two_layouts():
+    pytest.importorskip("torchrl")
+    from hunting_env.torchrl_env import HuntingTorchRLEnv
+
+    env = HuntingTorchRLEnv(num_envs=2, seed=0)
+    with pytest.raises(ValueError, match="global state"):
+        env.reconfigure([HuntingConfig(comm_graph="ring")])
+    with pytest.raises(ValueError, match="global states differ"):
+        HuntingTorchRLEnv([HuntingConfig(), HuntingConfig(comm_graph="ring")], num_envs=2)
+    walls = HuntingConfig.from_scenario("arena")
+    rocks = HuntingConfig.from_scenario("obstacles", obs_obstacles=1)
+    with pytest.raises(ValueError, match="observe different fields"):
+        HuntingTorchRLEnv([walls, rocks], num_envs=2)
+    from hunting_env.vec_env import HuntingVecEnv
+
+    with pytest.raises(ValueError, match="observe different fields"):
+        HuntingVecEnv([walls, rocks], num_episodes=2)
+
+
+@pytest.mark.parametrize("seed", [True, "3", 3.0])
+def test_every_face_refuses_seeds_that_are_not_integers_alike(seed):
+    pytest.importorskip("torchrl")
+    from hunting_env.torchrl_env import HuntingTorchRLEnv
+
+    with pytest.raises(ValueError, match="seed="):
+        HuntingTorchRLEnv(num_envs=1, seed=seed)
+    with pytest.raises(ValueError, match="seed="):
+        HuntingTorchRLEnv(num_envs=1).set_seed(seed)
+    for name in ("HuntingCentralized-v1", "HuntingSinglePursuer-v0", "HuntingPrey-v0"):
+        with pytest.raises(ValueError, match="seed="):
+            gym.make(f"hunting_env/{name}").unwrapped.reset(seed=seed)
+
+
+def test_prey_vec_env_stepped_before_reset_says_so():
+    from hunting_env.prey_vec_env import PreyVecEnv
+
+    venv = PreyVecEnv(num_episodes=2)
+    venv.step_async(np.zeros((2, 1)))
+    with pytest.raises(RuntimeError, match=r"call reset\(\) first"):
+        venv.step_wait()
+
+
+def test_config_values_that_look_like_numbers_are_named():
+    assert HuntingConfig(a_max=np.array(5.0)).a_max == 5.0
+    with pytest.raises(ValueError, match="sensing_noise"):
+        HuntingConfig(sensing_noise={"ERR_R": True})
+    for name in ("reward_collision_weight", "reward_error_weight", "capture_bonus"):
+        with pytest.raises(ValueError, match=name):
+            HuntingConfig(**{name: 1e308})
+
+
+def test_rewards_stay_finite_at_the_largest_weights():
+    from hunting_env.config import MAX_REWARD_WEIGHT
+
+    heavy = {name: MAX_REWARD_WEIGHT for name in (
+        "reward_collision_weight", "reward_error_weight", "reward_precision_weight",
+        "reward_control_weight", "capture_bonus")}  # fmt: skip
+    cfg = HuntingConfig.from_scenario("obstacles", n_pursuers=8, obstacle_count=32, **heavy)
+    sim = BatchedHunting(cfg, 8, seed=0)
+    sim.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        out = sim.step(rng.uniform(-1, 1, (8, 8, 2)))
+        assert np.isfinite(out.rewards).all()
+
+
+def test_the_cores_observations_cannot_be_written_through():
+    sim = BatchedHunting(HuntingConfig(prey_mode="agent"), 2, seed=0)
+    sim.reset()
+    out = sim.step(np.zeros((2, 3, 2)), prey_actions=np.zeros(2))
+    before = sim.global_state().copy()
+    for array in (out.obs, sim.observations(), out.prey_obs, sim.prey_observations()):
+        with pytest.raises(ValueError, match="read-only"):
+            array[...] = 7.0
+    assert np.array_equal(sim.global_state(), before)
+
+
+def test_version_1_tasks_noise_every_measured_field():
+    from hunting_env.observation import measured_fields
+    from hunting_env.scenarios import SENSOR_NOISE
+
+    cfg = HuntingConfig.from_scenario("noisy_sensing", obs_version=1)
+    noisy = {name for name, sigma in cfg.sensing_noise if sigma > 0}
+    assert noisy == set(measured_fields(cfg)) - {"INV_TEAM_SIZE"} == set(SENSOR_NOISE)
+    exact = HuntingConfig(obs_version=1, prey_mode="reactive")
+    a = BatchedHunting(cfg, 64, seed=3).reset()
+    b = BatchedHunting(exact, 64, seed=3).reset()
+    fields = measured_fields(cfg)
+    for name in ("FINE_ERR_R", "PREY_HEADING_SIN", "ALONG_VELOCITY"):
+        k = fields.index(name)
+        assert np.abs(a[..., k] - b[..., k]).max() > 0.0, name
+    # a version-0 task of the same scenario noises its eleven fields, as before
+    assert BatchedHunting(HuntingConfig.from_scenario("noisy_sensing"), 2).reset().shape[-1] == 12

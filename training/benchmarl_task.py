@@ -211,7 +211,7 @@ def batched_policy(policy):
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
     def act(obs: np.ndarray) -> np.ndarray:
-        obs = torch.as_tensor(np.asarray(obs, dtype=np.float32))
+        obs = torch.as_tensor(np.array(obs, dtype=np.float32))  # a copy: obs may be read-only
         td = TensorDict({PURSUER_GROUP: {"observation": obs}}, batch_size=obs.shape[:1])
         with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
             actions = policy(td).get((PURSUER_GROUP, "action"))

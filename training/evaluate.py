@@ -286,7 +286,12 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
         )
         ax.bar(x, y, width, yerr=err, capsize=2, label=name)
     ax.set_xticks(np.arange(len(scenarios)) + 0.4 - width / 2, scenarios, rotation=25, fontsize=8)
-    ax.set(ylabel="success rate", ylim=(0, 1.05))
+    ax.set(
+        xlabel="scenario",
+        ylabel="success rate",
+        ylim=(0, 1.05),
+        title="capture within the time limit (95% intervals)",
+    )
     ax.legend(fontsize=7)
     fig.tight_layout()
     save_with(lambda p: fig.savefig(p, dpi=80, format="png"), out / "success.png")
@@ -333,7 +338,10 @@ def main(argv: list[str] | None = None) -> int:
         help="with --crossplay: NAME=GLOB of prey runs",
     )
     parser.add_argument(
-        "--scenario", action="append", default=[], help="a scenario; default: the --suite's"
+        "--scenario",
+        action="append",
+        default=[],
+        help="a scenario; repeat for several (default: the --suite's)",
     )
     parser.add_argument(
         "--suite",

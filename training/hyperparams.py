@@ -146,3 +146,12 @@ def policy_kwargs(raw: dict[str, Any]) -> dict[str, Any]:
     if "activation_fn" in out:
         out["activation_fn"] = classes[out["activation_fn"]]
     return out
+
+
+def whole_rollouts(steps: int, rollout: int, done: int = 0) -> int:
+    """The agent-step count a run that has trained ``done`` stops at when asked for ``steps``:
+    what remains, rounded down to whole rollouts of ``rollout`` agent-steps (one at least), so
+    that the run stops exactly there rather than past ``steps``; ``done`` if nothing remains."""
+    if steps <= done:
+        return done
+    return done + max(rollout, (steps - done) // rollout * rollout)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env.baselines.decode import check_observations
+from hunting_env.prey_observation import WORLD_THREAT_FIELDS
 from hunting_env.training.run_record import (
     CheckpointError,
     read_record,
@@ -120,6 +121,9 @@ class LearnedPolicy:
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         if self.side == "prey":
             obs = batch_actions(obs, np.shape(obs), "prey observations").astype(np.float32)
+            if obs.shape[-1] == self.obs_size + len(WORLD_THREAT_FIELDS):
+                # a prey trained without the world's fields plays it blind: they come last
+                obs = obs[..., : self.obs_size]
         else:
             obs = check_observations(obs, sizes={self.obs_size}).astype(np.float32)
         if obs.shape[-1] != self.obs_size and self.side == "prey":

@@ -24,8 +24,19 @@ import sys
 import time
 
 import numpy as np
-from ray.rllib.core.columns import Columns
-from ray.rllib.core.rl_module.rl_module import RLModule
+
+try:
+    from ray.rllib.core.columns import Columns
+    from ray.rllib.core.rl_module.rl_module import RLModule
+except ImportError as exc:  # run as a script without the extra: one line, not a traceback
+    if __name__ != "__main__":
+        raise
+    print(
+        f"python -m hunting_env.training.rllib_train: error: {exc.name} is not installed; "
+        "install the 'rllib' extra in a virtual environment of its own (README, 'RLlib')",
+        file=sys.stderr,
+    )
+    sys.exit(2)
 
 from hunting_env.command_line import CommandParser, fail, output_folder
 
@@ -196,6 +207,7 @@ def main(argv: list[str] | None = None) -> int:
         out = output_folder(args.out)
     except ValueError as exc:
         parser.error(str(exc))
+    out.mkdir(parents=True, exist_ok=True)  # everything is checked; RLlib writes inside
     import ray
     from ray.tune.registry import register_env
 

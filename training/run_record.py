@@ -68,11 +68,7 @@ def read_record(path: Path) -> RunRecord:
     if not isinstance(raw, dict):
         raise CheckpointError(f"{path} is not a run record: expected a JSON object")
     args = _section(raw, "args", path)
-    config = raw.get("config")
-    if config is None:
-        config = {}
-    if not isinstance(config, dict):
-        raise CheckpointError(f"{path}: 'config' is {config!r}; expected an object or absent")
+    config = _section(raw, "config", path)
     side = args.get("side", "pursuers")
     if side not in SIDES:
         raise CheckpointError(f"{path}: args.side is {side!r}; allowed: {', '.join(SIDES)}")

@@ -3,8 +3,8 @@ past rounds (``hunting-env train --side both``).
 
     hunting-env train --side both --scenario reactive --rounds 4 --round-timesteps 1000000
 
-Round ``k`` trains the pursuers for ``--round-timesteps`` agent-steps (at least; PPO counts
-in whole rollouts) against a pool of the
+Round ``k`` trains the pursuers for ``--round-timesteps`` agent-steps (rounded down to whole
+rollouts, one at least) against a pool of the
 prey's snapshots of rounds ``1 .. k-1`` and the scripted reactive prey (eq. 26), then the prey
 for as many against a pool of the team's snapshots of rounds ``1 .. k`` and the cooperative
 law, so that neither side fits only the other's latest policy (``baselines.registry.Pool``:
@@ -36,6 +36,7 @@ import yaml
 from hunting_env import HuntingConfig
 from hunting_env.training.atomic import write_text
 from hunting_env.training.hyperparams import HYPERPARAMS_DIR
+from hunting_env.training.starting_points import check_starting_point
 from hunting_env.training.train import Args, run_dir, train
 
 SCRIPTED_OPPONENTS = {"pursuers": "cooperative", "prey": "reactive"}
@@ -91,6 +92,12 @@ def snapshot(run: Path, target: Path) -> None:
 def self_play(args: Args) -> Path:
     """Run (or resume) the rounds of ``args``; returns the self-play folder."""
     folder = run_dir(args)
+    for flag, run, side in (
+        ("--init", args.init, "pursuers"),
+        ("--init-prey", args.init_prey, "prey"),
+    ):
+        if run:  # before round 1 trains anything
+            check_starting_point(Path(run), side, flag)
     state_path = folder / "selfplay.json"
     if args.resume and not state_path.is_file():
         raise ValueError(f"--resume: no self-play record {state_path}")

@@ -12,7 +12,6 @@ alike). They differ in the critic:
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -106,7 +105,7 @@ def make_critic(
 def mean_actions(network: nn.Module, obs: np.ndarray) -> np.ndarray:
     """The actor network's mean action for observations ``(..., d)``, clipped to ``[-1, 1]``."""
     with torch.no_grad():
-        loc, _ = network(torch.from_numpy(np.asarray(obs, dtype=np.float32)))
+        loc, _ = network(torch.from_numpy(np.array(obs, dtype=np.float32)))
     return loc.clamp(-1.0, 1.0).numpy()
 
 

@@ -42,7 +42,13 @@ from hunting_env.observation import obs_fields
 from hunting_env.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
 from hunting_env.training.atomic import write_text
 from hunting_env.training.curriculum import TOLERANCES, ToleranceCurriculum
-from hunting_env.training.hyperparams import HyperparamError, load_hyperparams, mixture_configs
+from hunting_env.training.hyperparams import (
+    HyperparamError,
+    load_hyperparams,
+    mixture_configs,
+    whole_rollouts,
+)
+from hunting_env.training.run_record import CheckpointError
 from hunting_env.training.torchrl_files import last_checkpoint, save_checkpoint, save_evaluations
 from hunting_env.training.torchrl_models import make_actor, make_critic, mean_actions
 
@@ -308,16 +314,22 @@ def train(args) -> Path:
     params = load_settings(args.algo, args.scenario, args.hyperparams)
     torch.set_num_threads(args.threads)
     out = run_dir(args)
-    out.mkdir(parents=True, exist_ok=True)
     trainer = Trainer(args, params)
+    out.mkdir(parents=True, exist_ok=True)  # once everything is checked
     if args.resume:
         checkpoint = last_checkpoint(out)
         if checkpoint is None:
             raise ValueError(f"--resume: no checkpoint in {out / 'checkpoints'}")
-        trainer.load_state_dict(torch.load(checkpoint, map_location="cpu", weights_only=False))
+        try:
+            saved = torch.load(checkpoint, map_location="cpu", weights_only=False)
+            trainer.load_state_dict(saved)
+        except Exception as exc:  # truncated or foreign: torch fails in many ways
+            raise CheckpointError(f"--resume: {checkpoint} cannot be loaded ({exc})") from None
         print(f"resuming from {checkpoint} at {trainer.agent_steps} agent-steps")
-    total = args.timesteps or params["n_timesteps"]
     per_iteration = trainer.env.batch_size[0] * params["n_steps"] * trainer.n
+    total = whole_rollouts(
+        args.timesteps or params["n_timesteps"], per_iteration, trainer.agent_steps
+    )
     eval_every = max(args.eval_freq or total // 20, per_iteration)
     save_every = max(total // max(args.checkpoints, 1), per_iteration)
     scenarios = params["validation"] or [args.scenario]

@@ -35,7 +35,6 @@ import json
 import platform
 import sys
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -44,7 +43,7 @@ import torch
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from hunting_env import HuntingConfig
-from hunting_env.command_line import CommandParser, add_dataclass_options, fail, output_folder
+from hunting_env.command_line import fail
 from hunting_env.observation import obs_fields
 from hunting_env.training.atomic import save_with, write_text
 from hunting_env.training.callbacks import AtomicCheckpoints, TimedEvalCallback
@@ -61,73 +60,19 @@ from hunting_env.training.hyperparams import (
     mixture_configs,
     policy_kwargs,
     split,
+    whole_rollouts,
 )
 from hunting_env.training.starting_points import last_checkpoint, start_from
+from hunting_env.training.train_args import (  # noqa: F401  (re-exported)
+    ALGOS_OF_BACKEND,
+    BACKENDS,
+    EVAL_SEED,
+    SIDES,
+    VALIDATION_SEED,
+    Args,
+    parse_args,
+)
 from hunting_env.vec_env import HuntingVecEnv
-
-EVAL_SEED = 1_000_000
-"""The evaluation suite's episodes are seeded from here on: disjoint from training seeds."""
-BACKENDS = ("sb3", "rllib", "torchrl")
-ALGOS_OF_BACKEND = {"sb3": ("ppo", "sac"), "rllib": ("ppo",), "torchrl": ("mappo", "ippo")}
-SIDES = ("pursuers", "prey", "both")
-"""Who learns: the pursuer team (one shared policy), or the prey against a given team."""
-VALIDATION_SEED = 2_000_000
-"""Periodic evaluation during training plays episodes seeded from here on."""
-
-
-@dataclass
-class Args:
-    algo: str = "ppo"
-    """Algorithm: ppo or sac (--backend sb3); mappo or ippo (--backend torchrl)."""
-    scenario: str = "mixed"
-    """Scenario name (hunting_env.HuntingConfig.from_scenario)."""
-    seed: int = 0
-    """Seed of the run (model, environments, sampling); below 1,000,000."""
-    seeds: list[int] = field(default_factory=list)
-    """Several seeds, trained side by side in processes of their own (see --jobs)."""
-    jobs: int = 0
-    """With --seeds: runs at once; 0 for one per core."""
-    timesteps: int = 0
-    """Agent-steps to train for; 0 takes n_timesteps from the hyperparameter file."""
-    hyperparams: str = ""
-    """Hyperparameter file; empty for training/hyperparams/<algo>.yml."""
-    out: str = "runs/train"
-    """Root folder of the runs."""
-    eval_freq: int = 0
-    """Agent-steps between evaluations; 0 for a tenth of the run."""
-    eval_episodes: int = 16
-    """Episodes per validation scenario in each periodic evaluation."""
-    checkpoints: int = 5
-    """How many checkpoints to keep over the run."""
-    progress_bar: bool = True
-    """Show a progress bar (tqdm and rich)."""
-    threads: int = 1
-    """Torch threads."""
-    resume: bool = False
-    """Continue the run in the output folder from its last checkpoint, up to --timesteps."""
-    backend: str = "sb3"
-    """sb3 (this module), torchrl (MAPPO and IPPO, training/torchrl_ppo.py) or rllib
-    (training/rllib_train.py, in its own virtual environment)."""
-    side: str = "pursuers"
-    """Who learns: pursuers (one shared policy), prey (against --pursuers), or both (self-play
-    in rounds, each side against a pool of the other's past rounds)."""
-    rounds: int = 4
-    """With --side both: self-play rounds."""
-    round_timesteps: int = 1_000_000
-    """With --side both: agent-steps each side trains per round."""
-    pool_size: int = 0
-    """With --side both: how many of the other side's latest rounds each pool keeps (beside the
-    scripted opponent); 0 for every past round."""
-    pursuers: str = "cooperative"
-    """With --side prey: the pursuer team, a policy name or a trained run's folder."""
-    prey: str = ""
-    """With --side pursuers: train against this prey as the agent prey_0 (straight, reactive,
-    reactive_noisy, random, or a prey's run folder); empty for the scenario's own prey."""
-    init: str = ""
-    """Start from this trained run's policy (a run folder or a shipped policy of the same side
-    and sizes), then train it with this run's recipe; with --side both, the team's start."""
-    init_prey: str = ""
-    """With --side both: the prey's start, a trained prey's run folder (see --init)."""
 
 
 class FixedSeedReset(VecEnvWrapper):
@@ -203,7 +148,6 @@ def train(args: Args) -> Path:
     torch.set_num_threads(args.threads)
 
     out = run_dir(args)
-    out.mkdir(parents=True, exist_ok=True)
     env = make_vec_env(
         train_configs, run["n_envs"], run["normalize"], prey_against=against, prey=args.prey or None
     )
@@ -241,8 +185,16 @@ def train(args: Args) -> Path:
             start_from(model, Path(args.init), args.side)
             print(f"starting from the policy of {args.init}")
 
-    eval_freq = args.eval_freq or max(total // 20, 1)
+    # everything is checked: now the run's folder may be made
+    out.mkdir(parents=True, exist_ok=True)
     per_call = env.num_envs
+    rollout = per_call * int(algo_kwargs.get("n_steps", 1))
+    requested, total = total, whole_rollouts(total, rollout, model.num_timesteps)
+    if total != requested:
+        print(
+            f"training {total} agent-steps: {requested} rounded down to whole rollouts of {rollout}"
+        )
+    eval_freq = args.eval_freq or max(total // 20, 1)
     # No more often than once a rollout: a short run must not evaluate or save at every step.
     rollout_calls = int(algo_kwargs.get("n_steps", 1))
     record_path = out / "run.json"
@@ -278,7 +230,8 @@ def train(args: Args) -> Path:
     if resumed is not None:
         callbacks[0].continue_log(model.num_timesteps)
     start, start_steps = time.perf_counter(), model.num_timesteps
-    for stage_end in stage_ends(run["stages"], total):
+    ends = {whole_rollouts(end, rollout, start_steps) for end in stage_ends(run["stages"], total)}
+    for stage_end in sorted(ends):
         if model.num_timesteps >= stage_end:
             continue
         # Each stage runs the learning-rate schedule over the horizon up to its own end, from
@@ -316,44 +269,6 @@ def train(args: Args) -> Path:
         f"({record['agent_steps_per_s']:,.0f}/s); wrote {out}"
     )
     return out
-
-
-def parse_args(argv: list[str] | None = None) -> Args:
-    """``Args`` from the command line, checked."""
-    parser = CommandParser("hunting-env train", description=__doc__.split("\n")[0])
-    add_dataclass_options(parser, Args)
-    args = Args(**vars(parser.parse_args(argv)))
-    if args.backend not in BACKENDS:
-        parser.error(f"--backend {args.backend!r}; allowed: {', '.join(BACKENDS)}")
-    allowed = ALGOS_OF_BACKEND[args.backend]
-    if args.algo not in allowed:
-        parser.error(
-            f"--algo {args.algo!r} with --backend {args.backend}: allowed {', '.join(allowed)}"
-        )
-    if args.backend == "torchrl" and (args.side != "pursuers" or args.init or args.prey):
-        parser.error("--backend torchrl trains the pursuers (no --side, --init or --prey)")
-    if args.side not in SIDES:
-        parser.error(f"--side {args.side!r}; allowed: {', '.join(SIDES)}")
-    if args.rounds < 1 or args.round_timesteps < 1 or args.pool_size < 0:
-        parser.error("--rounds and --round-timesteps must be >= 1, --pool-size >= 0")
-    if args.init and args.resume and args.side != "both":
-        parser.error("--init starts a new run and --resume goes on with one: give one of them")
-    if args.init_prey and args.side != "both":
-        parser.error("--init-prey is the prey's start in self-play: use it with --side both")
-    if args.prey and args.side != "pursuers":
-        parser.error("--prey names the pursuers' opponent: use it with --side pursuers")
-    for seed in [args.seed, *args.seeds]:
-        if not 0 <= seed < EVAL_SEED:
-            parser.error(f"--seed {seed}: allowed 0 <= seed < {EVAL_SEED}")
-    if args.jobs < 0:
-        parser.error(f"--jobs {args.jobs}: allowed an integer >= 0 (0: one per core)")
-    if args.timesteps < 0 or args.eval_freq < 0 or args.eval_episodes < 1 or args.threads < 1:
-        parser.error("--timesteps and --eval-freq must be >= 0, --eval-episodes and --threads >= 1")
-    try:
-        output_folder(args.out)
-    except ValueError as exc:
-        parser.error(str(exc))
-    return args
 
 
 def main(argv: list[str] | None = None) -> int:
