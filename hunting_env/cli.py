@@ -189,7 +189,7 @@ def main(argv: list[str] | None = None) -> int:
             extra = "rllib" if name.endswith("rllib_train") else "train"
             return fail(
                 f"hunting-env {argv[0]}",
-                f"{exc.name} is not installed; install the '{extra}' extra (see the README)",
+                f"{exc.name} is not installed; install the '{extra}' extra (docs/install.md)",
             )
         result = module.main(rest)
         return 0 if result is None or isinstance(result, (dict, list)) else int(result)

@@ -4,7 +4,7 @@
     python -m hunting_env.training.benchmarl_task --algo masac maddpg --frames 600 --quick
 
 BenchMARL 1.5.2 resolves only with torchrl 0.11.1 and tensordict 0.11.0, so it lives in a
-virtual environment of its own (the README's "BenchMARL" section). The task is
+virtual environment of its own (docs/marl.md, "BenchMARL"). The task is
 :class:`HuntingTask`, one member per randomised scenario; ``HuntingTask.MIXED.get_task(config)``
 takes ``HuntingConfig`` fields, and ``reward_scale`` (a factor on the pursuers' rewards, TorchRL's
 ``RewardScaling``; ``--reward-scale``). Its environment is the native batched

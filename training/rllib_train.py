@@ -33,7 +33,7 @@ except ImportError as exc:  # run as a script without the extra: one line, not a
         raise
     print(
         f"python -m hunting_env.training.rllib_train: error: {exc.name} is not installed; "
-        "install the 'rllib' extra in a virtual environment of its own (README, 'RLlib')",
+        "install the 'rllib' extra in a virtual environment of its own (docs/marl.md)",
         file=sys.stderr,
     )
     sys.exit(2)
@@ -179,7 +179,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--num-learners", type=int, default=0, help="remote learners (0: learn in the driver)"
     )
-    parser.add_argument("--batch-size", type=int, default=4000, help="agent-steps per iteration")
+    parser.add_argument(
+        "--batch-size",
+        type=int,
+        default=4000,
+        help="env-steps sampled per iteration (each is one agent-step per pursuer)",
+    )
     parser.add_argument("--epochs", type=int, default=10, help="PPO epochs per iteration")
     parser.add_argument("--max-cycles", type=int, default=500, help="steps per episode")
     parser.add_argument("--eval-episodes", type=int, default=5, help="episodes per evaluation")

@@ -75,7 +75,7 @@ class Args:
 
 
 RLLIB_EPILOG = (
-    "With --backend rllib (in the RLlib environment, README 'RLlib') the command takes the "
+    "With --backend rllib (in the RLlib environment, docs/marl.md) the command takes the "
     "options of python -m hunting_env.training.rllib_train instead: --scenario, --iterations, "
     "--address, --num-env-runners, --num-learners, --batch-size, --epochs, --max-cycles, "
     "--eval-episodes, --seed, --compare, --prey-agent, --out (hunting-env train --backend "
