@@ -37,6 +37,11 @@ def _import_pygame():
     return pygame
 
 
+def legend_names(n_pursuers: int) -> list[str]:
+    """The bodies' names in the legend: the agents' own (``pursuer_0`` …), then the prey."""
+    return [f"pursuer_{i}" for i in range(n_pursuers)] + ["prey"]
+
+
 class Renderer:
     """Draws one episode's state; ``rgb_array`` returns frames, ``human`` shows a window."""
 
@@ -115,7 +120,7 @@ class Renderer:
 
     def _legend(self, canvas, colours) -> None:
         """The bodies' names in their colours, down the right-hand edge (the prey last)."""
-        names = [f"pursuer_{i}" for i in range(len(colours) - 1)] + ["prey"]  # the agents' names
+        names = legend_names(len(colours) - 1)
         if len(names) > 9:  # large teams: the first pursuers, then the prey
             names, colours = names[:8] + ["..."] + names[-1:], colours[:8] + [TEXT] + colours[-1:]
         step = self.font.get_linesize()
@@ -142,7 +147,7 @@ class Renderer:
         self.font = None
 
 
-__all__ = ["Renderer"]
+__all__ = ["Renderer", "legend_names"]
 
 
 class EpisodeView:

@@ -54,7 +54,8 @@ def test_quick_benchmark_writes_its_tables(tmp_path):
     assert [r["x_open_plane"] for r in anchors] == [1.0, 1.0]
     assert all(r["agent_steps_per_s"] > 0 for r in world["rows"])
     assert "| 8 obstacles | numba |" in result.stdout
-    assert (tmp_path / "bench.md").read_text().startswith("Machine:")
+    written = (tmp_path / "bench.md").read_text()
+    assert written.startswith("**--quick: tiny sizes") and "\nMachine:" in written
     assert (tmp_path / "bench.png").stat().st_size > 1000
 
 

@@ -155,6 +155,9 @@ def test_a_damaged_run_is_refused_with_its_path(tmp_path):
     (run / "model.pt").write_bytes(b"not a model")
     with pytest.raises(CheckpointError, match="model.pt cannot be loaded"):
         TorchRLPolicy(run)
+    for checkpoint in (run / "checkpoints").glob("*.pt"):  # truncated: --resume says so
+        checkpoint.write_bytes(checkpoint.read_bytes()[:300])
+    assert train(tmp_path, "ippo", "--timesteps", str(2 * PER_ITERATION), "--resume") == 2
 
 
 def test_the_return_normaliser_divides_by_the_running_return_std_as_vecnormalize():

@@ -304,3 +304,61 @@ def test_version_1_tasks_noise_every_measured_field():
         assert np.abs(a[..., k] - b[..., k]).max() > 0.0, name
     # a version-0 task of the same scenario noises its eleven fields, as before
     assert BatchedHunting(HuntingConfig.from_scenario("noisy_sensing"), 2).reset().shape[-1] == 12
+
+
+def test_the_success_figure_names_its_axes_and_its_title():
+    from hunting_env.training.evaluate import evaluate, success_figure
+
+    rows = evaluate({"cooperative": [lambda cfg: __import__("hunting_env").baselines.POLICIES[
+        "cooperative"](cfg)]}, ["straight"], episodes=2)  # fmt: skip
+    axes = success_figure(rows).axes[0]
+    assert axes.get_xlabel() == "scenario" and axes.get_ylabel() == "success rate"
+    assert "95% intervals" in axes.get_title()
+
+
+def test_the_renderers_legend_names_the_agents():
+    from hunting_env.render import legend_names
+
+    env = hunting_env.parallel_env(n_pursuers=4)
+    assert legend_names(4) == [*env.possible_agents, "prey"]
+
+
+@pytest.mark.parametrize(
+    "module", ["hunting_env.benchmarks.world_speed", "hunting_env.baselines.contacts"]
+)
+def test_scripts_name_themselves_in_their_usage(module):
+    import subprocess
+    import sys
+
+    result = subprocess.run(
+        [sys.executable, "-m", module, "--help"], capture_output=True, text=True, check=True
+    )
+    assert result.stdout.startswith(f"usage: python -m {module}")
+
+
+def test_train_help_needs_no_learning_library_and_lists_rllibs_options():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; sys.modules['stable_baselines3'] = None; sys.modules['torch'] = None\n"
+        "from hunting_env.cli import main; main(['train', '--help'])"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "--round-timesteps" in result.stdout and "--prey-agent" in result.stdout
+    assert "--iterations" in result.stdout and "whole rollouts" in result.stdout
+
+
+def test_the_rllib_script_without_ray_is_one_line():
+    import importlib.util
+    import subprocess
+    import sys
+
+    if importlib.util.find_spec("ray") is not None:
+        pytest.skip("ray is installed here; tests_rllib covers the script")
+    result = subprocess.run(
+        [sys.executable, "-m", "hunting_env.training.rllib_train"], capture_output=True, text=True
+    )
+    assert result.returncode == 2 and "ray is not installed" in result.stderr
+    assert "Traceback" not in result.stderr

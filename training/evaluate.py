@@ -258,16 +258,16 @@ def clean_cell(row: dict) -> str:
     )
 
 
-def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
-    """Success rates with intervals, and learning curves of the learned policies' runs."""
+def success_figure(rows: list[dict]):
+    """The success rate of every policy on every scenario, with its interval, as bars (a
+    matplotlib figure; ``None`` without matplotlib)."""
     try:
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        return []
-    written = []
+        return None
     scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
     names = list(dict.fromkeys(r["policy"] for r in rows))
     fig, ax = plt.subplots(figsize=(max(6, 1.1 * len(scenarios)), 3.8))
@@ -294,8 +294,19 @@ def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
     )
     ax.legend(fontsize=7)
     fig.tight_layout()
-    save_with(lambda p: fig.savefig(p, dpi=80, format="png"), out / "success.png")
-    written.append(out / "success.png")
+    return fig
+
+
+def plot(rows: list[dict], policies: dict[str, list], out: Path) -> list[Path]:
+    """Success rates with intervals, and learning curves of the learned policies' runs."""
+    figure = success_figure(rows)
+    if figure is None:
+        return []
+    save_with(lambda p: figure.savefig(p, dpi=80, format="png"), out / "success.png")
+    import matplotlib.pyplot as plt
+
+    plt.close(figure)
+    written = [out / "success.png"]
 
     curves = {k[: -len("@runs")]: v for k, v in policies.items() if k.endswith("@runs")}
     figure = learning_curves(curves, out / "learning_curves.png")
