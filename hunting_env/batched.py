@@ -421,9 +421,10 @@ class BatchedHunting:
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
-    view = array.view()
-    view.flags.writeable = False
-    return view
+    """``array``, made read-only in place: the core never writes an observation once made
+    (every step makes new ones), so no view is needed to protect it."""
+    array.flags.writeable = False
+    return array
 
 
 def _replace_rows(old: np.ndarray, new: np.ndarray, rows: np.ndarray) -> np.ndarray:
