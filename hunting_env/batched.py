@@ -388,8 +388,8 @@ class BatchedHunting:
         return self._episode_infos[2]
 
     def observations(self) -> np.ndarray:
-        """The current observations ``(B, n, obs_dim(cfg))``, a read-only view of the core's
-        own (copy it to change it)."""
+        """The current observations ``(B, n, obs_dim(cfg))``: the core's own array, read-only
+        (copy it to change it)."""
         return _read_only(self._obs)
 
     def prey_observations(self) -> np.ndarray:
