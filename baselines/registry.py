@@ -97,15 +97,16 @@ def _pool(specs: list[str], config: HuntingConfig) -> Pool:
     """A :class:`Pool` of the teams ``specs``, each fed the fields it reads of one task: the
     task observes as the pool's trained runs do (which must agree), and the scripted members
     are made for that task."""
-    runs = [team_policy(spec, config) for spec in specs if Path(spec).is_dir()]
-    settings = [getattr(run, "observation_settings", None) for run in runs]
+    runs = {spec: team_policy(spec, config) for spec in specs if Path(spec).is_dir()}
+    settings = [getattr(run, "observation_settings", None) for run in runs.values()]
     if any(s != settings[0] for s in settings):
         raise ValueError(
             f"the pool's runs observe differently ({settings}); a pool plays one task, so its "
             "runs need one observation version and one number of remembered actions"
         )
-    task = observed_by(runs[0], config) if runs else config
-    pool = Pool([fit_policy(team_policy(spec, task), task)[1] for spec in specs])
+    task = observed_by(next(iter(runs.values())), config) if runs else config
+    members = [runs[spec] if spec in runs else team_policy(spec, task) for spec in specs]
+    pool = Pool([fit_policy(member, task)[1] for member in members])
     pool.observation_settings = settings[0] if runs else None
     return pool
 

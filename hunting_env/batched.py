@@ -23,13 +23,7 @@ from hunting_env.comm import adjacency
 from hunting_env.config import HuntingConfig
 from hunting_env.dynamics import THETA, V
 from hunting_env.observation import OBS_DIM, extend, obs_fields, observation_bounds, observe
-from hunting_env.prey import (
-    AGENT,
-    PREY_MODES,
-    check_behaviours_still_registered,
-    prey_behaviour_names,
-)
-from hunting_env.prey import registry_version as prey_registry_version
+from hunting_env.prey import AGENT, RegistryWatch
 from hunting_env.prey_observation import observe_prey, prey_observation_bounds
 from hunting_env.relative import Relative
 from hunting_env.reward import formation_error, prey_reward, reward
@@ -132,10 +126,8 @@ class BatchedHunting:
         self._configure(cfg)
 
     def _configure(self, cfg: HuntingConfig) -> None:
-        if cfg.prey_mode not in PREY_MODES:  # unregistered since the config was made
-            check_behaviours_still_registered((cfg.prey_mode,))
+        self._registry = RegistryWatch(cfg.prey_mode)  # the behaviours its codes name
         self.cfg = cfg
-        self._registry = (prey_registry_version(), prey_behaviour_names())
         self._params = kernels.kernel_params(cfg)
         self._limits = np.array(cfg.pursuer_limits)  # what the compiled step reads
         self._world_fields = has_world_fields(cfg)
@@ -159,7 +151,7 @@ class BatchedHunting:
     def reset(self, indices: np.ndarray | None = None) -> np.ndarray:
         """Start new episodes in the slots ``indices`` (all when ``None``); returns the
         observations ``(B, n, obs_dim(cfg))`` of every slot."""
-        self._check_registry()
+        self._registry.check()
         if indices is None or self.state is None:
             indices = np.arange(self.num_envs)
             fresh = draw_initial_state(self.cfg, self._generators, indices)
@@ -193,16 +185,6 @@ class BatchedHunting:
             self._obs = self._sensing.reset(self._obs, self.state.noise_key, indices)
         self._observe_prey()
         return _read_only(self._obs)
-
-    def _check_registry(self) -> None:
-        """The prey registry still holds the behaviours this batch was configured with, at
-        their codes (a cheap integer test unless the registry changed)."""
-        version, names = self._registry
-        if prey_registry_version() != version:
-            check_behaviours_still_registered(names)
-            if self.cfg.prey_mode not in PREY_MODES:
-                check_behaviours_still_registered((self.cfg.prey_mode,))
-            self._registry = (prey_registry_version(), prey_behaviour_names())
 
     def _observe(self, meas: Measurement) -> np.ndarray:
         """The exact version-0 observation of the current state (numpy)."""
@@ -265,7 +247,7 @@ class BatchedHunting:
         """
         if self.state is None:
             raise RuntimeError("step() called before reset(): call reset() first")
-        self._check_registry()
+        self._registry.check()
         cfg = self.cfg
         actions = np.asarray(actions)
         expected = (self.num_envs, cfg.n_pursuers, 2)
@@ -312,38 +294,12 @@ class BatchedHunting:
     def _step_compiled(
         self, actions: np.ndarray, prey_actions: np.ndarray | None
     ) -> tuple[np.ndarray, ...]:
-        s = self.state
-        out = kernels.StepOutputs.allocate(self.num_envs, self.cfg.n_pursuers, self._sensed)
-        kernels.step_kernel_for_registry()(
-            s.bodies,
-            s.slots,
-            s.prey_mode,
-            s.prey_random_turn,
-            s.noise_key,
-            s.step,
-            s.hold_steps,
-            self._first_capture,
-            s.obstacles,
-            self._limits,
-            np.ascontiguousarray(actions, dtype=np.float64),
-            self._no_prey_actions if prey_actions is None else prey_actions,
-            self._params,
-            self._obs_low_v0,
-            self._obs_high_v0,
-            tuple(out),
-        )
-        self.state = HuntingState(
-            out.bodies,
-            out.controls,
-            s.slots,
-            s.prey_mode,
-            out.random_turn,
-            s.noise_key,
-            out.step,
-            out.hold_steps,
-            s.obstacles,
-            out.contacts,
-        )
+        no_prey = self._no_prey_actions if prey_actions is None else prey_actions
+        bounds = (self._obs_low_v0, self._obs_high_v0)
+        self.state, out = kernels.compiled_step(
+            self.state, self._first_capture, self._limits, actions, no_prey, self._params,
+            bounds, self._sensed,
+        )  # fmt: skip
         self._meas = None  # built from these when read (most steps never read it)
         self._rel, self._err = out.rel, out.err
         self._episode_infos = (out.formation_error, out.captured, out.success, out.time)

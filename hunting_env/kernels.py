@@ -27,7 +27,7 @@ from hunting_env.observation import OBS_DIM, observation_params, observe_one
 from hunting_env.prey import prey_turn_rate_one, random_turn_one
 from hunting_env.relative import formation_errors_one, relative_kinematics_one
 from hunting_env.reward import REWARD_PARAMS, reward_one, reward_params
-from hunting_env.sim import episode_end_one, episode_time_one, in_tolerance_one
+from hunting_env.sim import HuntingState, episode_end_one, episode_time_one, in_tolerance_one
 from hunting_env.world import resolve_contacts_one, threat_count_one, threat_points_one
 from hunting_env.world_observation import observe_world_one
 
@@ -345,6 +345,54 @@ def step_kernel_for_registry():
         _built.clear()
         _built[version] = kernel
     return kernel
+
+
+def compiled_step(
+    state: HuntingState,
+    first_capture: np.ndarray,
+    limits: np.ndarray,
+    actions: np.ndarray,
+    prey_actions: np.ndarray,
+    params: np.ndarray,
+    bounds: tuple[np.ndarray, np.ndarray],
+    sensed: int,
+) -> tuple[HuntingState, StepOutputs]:
+    """One step of every episode of ``state`` through :func:`step_kernel_for_registry`: the
+    new state and the step's outputs (``first_capture`` is updated in place).
+
+    ``limits (n, 3)`` are the pursuers' limits, ``params`` :func:`kernel_params`, ``bounds`` the
+    version-0 observation's, ``sensed`` how many world fields the step computes."""
+    out = StepOutputs.allocate(len(state.step), state.bodies.shape[1] - 1, sensed)
+    step_kernel_for_registry()(
+        state.bodies,
+        state.slots,
+        state.prey_mode,
+        state.prey_random_turn,
+        state.noise_key,
+        state.step,
+        state.hold_steps,
+        first_capture,
+        state.obstacles,
+        limits,
+        np.ascontiguousarray(actions, dtype=np.float64),
+        prey_actions,
+        params,
+        *bounds,
+        tuple(out),
+    )
+    new_state = HuntingState(  # not _replace: this runs every step
+        out.bodies,
+        out.controls,
+        state.slots,
+        state.prey_mode,
+        out.random_turn,
+        state.noise_key,
+        out.step,
+        out.hold_steps,
+        state.obstacles,
+        out.contacts,
+    )
+    return new_state, out
 
 
 if not AVAILABLE:

@@ -193,6 +193,28 @@ def check_behaviours_still_registered(known: tuple[str, ...]) -> None:
         )
 
 
+class RegistryWatch:
+    """The registry's behaviour names when a batch of ``prey_mode`` was configured, checked
+    again (:meth:`check`, a cheap integer test while the registry is unchanged) before the
+    batch steps or resets: its episodes' codes must still name the same behaviours."""
+
+    def __init__(self, prey_mode: str) -> None:
+        self.prey_mode = prey_mode
+        self.names: tuple[str, ...] = ()
+        self._check_now()
+
+    def check(self) -> None:
+        """``RuntimeError`` where a behaviour the batch uses was unregistered since."""
+        if _version[0] != self.version:
+            self._check_now()
+
+    def _check_now(self) -> None:
+        if self.prey_mode not in PREY_MODES:  # unregistered since the config was made
+            check_behaviours_still_registered((self.prey_mode,))
+        check_behaviours_still_registered(self.names)
+        self.version, self.names = _version[0], prey_behaviour_names()
+
+
 def is_compiled_available() -> bool:
     """Whether numba is installed, so that registered scalar laws must be compiled."""
     from hunting_env.compiled import AVAILABLE

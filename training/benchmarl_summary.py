@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env.baselines.episodes import EpisodeScores
-from hunting_env.training.evaluate import markdown, summarise
+from hunting_env.training.eval_report import markdown
+from hunting_env.training.evaluate import summarise
 
 SCORE_FIELDS = tuple(EpisodeScores.__dataclass_fields__)
 
