@@ -6,9 +6,9 @@ Gymnasium benchmark, with the Lyapunov cooperative controller of the source pape
 >>> observations, infos = env.reset(seed=0)
 """
 
-from hunting_env.batched import INFO_KEYS, BatchedHunting, BatchStep
 from hunting_env.config import PREY_MODES, SCENARIOS, HuntingConfig
-from hunting_env.envs import (
+from hunting_env.core.batched import INFO_KEYS, BatchedHunting, BatchStep
+from hunting_env.envs.constructors import (
     PETTINGZOO_ID,
     PETTINGZOO_ID_V1,
     env,
@@ -16,14 +16,14 @@ from hunting_env.envs import (
     raw_env,
     register_pettingzoo,
 )
-from hunting_env.gym_views import (
+from hunting_env.envs.gym_envs import (
     CentralizedHuntingEnv,
     PreyHuntingEnv,
     SinglePursuerHuntingEnv,
     register_envs,
 )
-from hunting_env.observation import OBS_DIM, OBS_DIM_V1, OBS_FIELDS, OBS_FIELDS_V1
-from hunting_env.parallel_env import PREY_AGENT, HuntingParallelEnv
+from hunting_env.envs.parallel_env import PREY_AGENT, HuntingParallelEnv
+from hunting_env.observe.observation import OBS_DIM, OBS_DIM_V1, OBS_FIELDS, OBS_FIELDS_V1
 
 __version__ = "0.3.0"
 

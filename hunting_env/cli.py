@@ -21,11 +21,11 @@ import argparse
 import sys
 from pathlib import Path
 
-from hunting_env.command_line import CommandParser, fail, output_folder
+from hunting_env.config.command_line import CommandParser, fail, output_folder
 
 FORWARDED = {
     "reproduce": (
-        "hunting_env.baselines.reproduce_paper",
+        "hunting_env.paper.reproduce",
         "the paper's figures 3-8, V(t) and metrics table",
     ),
     "train": (
@@ -50,7 +50,7 @@ def _policy(name: str | None, checkpoint: str | None, config):
 def render_command(args: argparse.Namespace) -> list[Path]:
     """Render one episode of a policy or checkpoint on a scenario to a GIF or MP4 file."""
     from hunting_env.config import HuntingConfig
-    from hunting_env.video import episode_frames, write_video
+    from hunting_env.envs.video import episode_frames, write_video
 
     config = HuntingConfig.from_scenario(args.scenario)
     policy = _policy(args.policy, args.checkpoint, config)
@@ -69,10 +69,11 @@ def render_command(args: argparse.Namespace) -> list[Path]:
 
 def demo_command(args: argparse.Namespace) -> list[Path]:
     """The main job on its defaults: the paper's case A with the cooperative law."""
-    from hunting_env.baselines import CooperativeLyapunovPolicy, paper_figures
-    from hunting_env.baselines.episodes import record_episode
+    from hunting_env.baselines import CooperativeLyapunovPolicy
     from hunting_env.config import HuntingConfig
-    from hunting_env.video import episode_frames, write_video
+    from hunting_env.envs.video import episode_frames, write_video
+    from hunting_env.paper import figures as paper_figures
+    from hunting_env.paper.episodes import record_episode
 
     out = Path(args.out)
     config = HuntingConfig.paper_case_a()
@@ -133,7 +134,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo = commands.add_parser(
         "demo", help="the paper's case A with the cooperative law: video and figures"
     )
-    demo.add_argument("--out", default="runs/demo", help="output folder")
+    demo.add_output_folder("--out", default="runs/demo", help="output folder")
     demo.add_argument("--format", choices=("gif", "mp4"), default="gif", help="video format")
     demo.add_argument("--seed", type=int, default=0, help="episode seed")
     demo.add_argument("--size", type=int, default=480, help="frame size in pixels")
@@ -171,9 +172,10 @@ def main(argv: list[str] | None = None) -> int:
 
         name, rest = FORWARDED[argv[0]][0], argv[1:]
         if argv[0] == "train":
-            # --backend sb3 (the default, training/train.py), torchrl (training/torchrl_ppo.py,
-            # through train.py) or rllib (training/rllib_train.py, which needs no
-            # stable-baselines3: the RLlib environment has none)
+            # --backend sb3 (the default, hunting_env/training/train.py), torchrl
+            # (hunting_env/training/torchrl_ppo.py, through train.py) or rllib
+            # (hunting_env/training/rllib_train.py, which needs no stable-baselines3: the RLlib
+            # environment has none)
             backend, without = backend_option(rest)
             if backend not in ("sb3", "torchrl", "rllib"):
                 return fail(
@@ -204,7 +206,6 @@ def main(argv: list[str] | None = None) -> int:
         return fail(prog, "--checkpoint is empty: name a training-run folder")
     try:
         if args.command == "demo":
-            output_folder(args.out)
             demo_command(args)
         else:
             if args.out is not None:

@@ -5,6 +5,6 @@ alters the dynamics, observations or rewards gets a new module (``hunting_v1``),
 stay comparable.
 """
 
-from hunting_env.envs import env, parallel_env, raw_env
+from hunting_env.envs.constructors import env, parallel_env, raw_env
 
 __all__ = ["env", "parallel_env", "raw_env"]

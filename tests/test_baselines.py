@@ -15,7 +15,7 @@ from hunting_env.baselines import (
     PurePursuitPolicy,
     RandomPolicy,
 )
-from hunting_env.observation import ERR_R, INV_TEAM_SIZE, OBS_DIM, SPEED
+from hunting_env.observe.observation import ERR_R, INV_TEAM_SIZE, OBS_DIM, SPEED
 
 
 def run_episode(cfg, policy, seed=0):

@@ -1,4 +1,5 @@
-"""BenchMARL's suite files tabulated in the main environment (training/benchmarl_summary.py)."""
+"""BenchMARL's suite files tabulated in the main environment
+(hunting_env/training/benchmarl_summary.py)."""
 
 import dataclasses
 import json
@@ -8,7 +9,7 @@ import pytest
 
 from hunting_env import HuntingConfig
 from hunting_env.baselines import make_policy
-from hunting_env.baselines.episodes import play
+from hunting_env.paper.episodes import play
 from hunting_env.training.benchmarl_summary import main, summary
 
 

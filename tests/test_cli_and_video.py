@@ -9,7 +9,7 @@ import pytest
 
 from hunting_env import HuntingConfig
 from hunting_env.baselines import CooperativeLyapunovPolicy
-from hunting_env.video import episode_frames, write_video
+from hunting_env.envs.video import episode_frames, write_video
 
 CLI = [sys.executable, "-m", "hunting_env.cli"]
 

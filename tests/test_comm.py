@@ -1,5 +1,5 @@
-"""Communication graphs (``hunting_env.comm``): the team terms sum what each pursuer hears, the
-law uses nothing it has not heard, and the graph is in the global state."""
+"""Communication graphs (``hunting_env.model.comm``): the team terms sum what each pursuer hears,
+the law uses nothing it has not heard, and the graph is in the global state."""
 
 import numpy as np
 import pytest
@@ -8,8 +8,8 @@ from pettingzoo.test import parallel_api_test
 import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines import POLICIES
-from hunting_env.comm import adjacency
-from hunting_env.observation import TEAM_ERR_BETA, TEAM_ERR_R
+from hunting_env.model.comm import adjacency
+from hunting_env.observe.observation import TEAM_ERR_BETA, TEAM_ERR_R
 
 BACKENDS = ["numpy", "numba"]
 

@@ -12,7 +12,7 @@ from hunting_env import (
     HuntingConfig,
     SinglePursuerHuntingEnv,
 )
-from hunting_env.vec_env import HuntingVecEnv
+from hunting_env.envs.vec_env import HuntingVecEnv
 
 CFG = HuntingConfig(prey_mode="reactive_noisy", max_cycles=60)
 SEED = 21

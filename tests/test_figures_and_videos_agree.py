@@ -5,9 +5,11 @@ import numpy as np
 from matplotlib.colors import to_rgb
 
 import hunting_env
-from hunting_env import HuntingConfig, palette
-from hunting_env.baselines import CooperativeLyapunovPolicy, paper_figures
-from hunting_env.baselines.episodes import record_episode
+from hunting_env import HuntingConfig
+from hunting_env.baselines import CooperativeLyapunovPolicy
+from hunting_env.envs import palette
+from hunting_env.paper import figures as paper_figures
+from hunting_env.paper.episodes import record_episode
 
 
 def test_trajectory_figure_shows_the_plane_and_the_prey_frame_in_the_video_colours():

@@ -8,7 +8,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import hunting_env
 from hunting_env import CentralizedHuntingEnv, SinglePursuerHuntingEnv
-from hunting_env.observation import OBS_DIM
+from hunting_env.observe.observation import OBS_DIM
 
 IDS = ["hunting_env/HuntingCentralized-v0", "hunting_env/HuntingSinglePursuer-v0"]
 

@@ -13,17 +13,19 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_every_installed_package_is_under_hunting_env():
+    from setuptools import find_packages
+
     text = (ROOT / "pyproject.toml").read_text()
-    packages = re.findall(r'"([\w.]+)"', re.search(r"^packages = \[(.*)\]$", text, re.M).group(1))
-    package_dir = dict(re.findall(r'^"(hunting_env\.\w+)" = "(\w+)"$', text, re.M))
+    include = re.search(r"^include = \[(.*)\]$", text, re.M).group(1)
+    packages = find_packages(str(ROOT), include=re.findall(r'"([\w.*]+)"', include))
     assert {p.split(".")[0] for p in packages} == {"hunting_env"}
     assert {"hunting_env.baselines", "hunting_env.training", "hunting_env.benchmarks"} <= set(
         packages
     )
-    # the repository keeps its top-level folders
-    assert set(package_dir) == set(packages) - {"hunting_env"}
-    for package, folder in package_dir.items():
-        assert (ROOT / folder / "__init__.py").is_file(), (package, folder)
+    # a plain package: the folders are the subpackages, none mounted from elsewhere
+    assert "package-dir" not in text
+    for package in packages:
+        assert (ROOT / package.replace(".", "/") / "__init__.py").is_file(), package
 
 
 @pytest.mark.parametrize(

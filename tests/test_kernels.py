@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 import hunting_env
-from hunting_env import BatchedHunting, HuntingConfig, kernels
-from hunting_env.batched import BACKENDS
+from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.core import compiled_step as kernels
+from hunting_env.core.batched import BACKENDS
 
 CONFIGS = [
     HuntingConfig(),
@@ -70,7 +71,7 @@ def test_backend_choice():
 
 def test_every_entry_point_takes_the_backend():
     import hunting_env
-    from hunting_env.vec_env import HuntingVecEnv
+    from hunting_env.envs.vec_env import HuntingVecEnv
 
     assert hunting_env.parallel_env(backend="numpy").sim.backend == "numpy"
     assert hunting_env.CentralizedHuntingEnv(backend="numpy").sim.backend == "numpy"
@@ -112,10 +113,10 @@ def test_both_paths_end_episodes_and_report_them_alike(terminate_on_capture):
 
 
 def test_the_cache_follows_every_module_of_the_package(tmp_path, monkeypatch):
-    from hunting_env import compiled
+    from hunting_env.model import compiled
 
     # the compiled step and the scalar forms it calls are cached in the package's folder ...
-    for function in (kernels.step_kernel, hunting_env.reward.reward_one):
+    for function in (kernels.step_kernel, hunting_env.model.reward.reward_one):
         assert function._cache._cache_path.startswith(str(compiled.cache_dir()))
     # ... whose name changes with any module's source, not only with the kernel's own file
     for source in compiled.PACKAGE_DIR.glob("*.py"):

@@ -6,7 +6,7 @@ import pytest
 from hunting_env import BatchedHunting, HuntingConfig, SinglePursuerHuntingEnv
 from hunting_env.baselines import POLICIES
 from hunting_env.baselines.decode import action_limits
-from hunting_env.observation import obs_fields
+from hunting_env.observe.observation import obs_fields
 
 BACKENDS = ["numpy", "numba"]
 MIXED = dict(

@@ -14,8 +14,8 @@ from pettingzoo.test import parallel_api_test
 import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig, hunting_v1
 from hunting_env.baselines import POLICIES
-from hunting_env.dynamics import THETA, X, Y
-from hunting_env.observation import (
+from hunting_env.model.dynamics import THETA, X, Y
+from hunting_env.observe.observation import (
     ALONG_VELOCITY,
     CROSS_VELOCITY,
     FINE_ERR_BETA,

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from hunting_env import BatchedHunting, HuntingConfig
-from hunting_env.baselines.episodes import record_episode
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy
+from hunting_env.paper.episodes import record_episode
 
 LAMBDA1, LAMBDA2, LAMBDA3 = np.array([0.1, 0.13]), np.array([0.5, 1.0]), np.array([0.003, 0.001])
 PURSUERS = [(-30.0, 40.0, 0.0, 0.0), (0.0, 50.0, 0.0, 0.0), (50.0, 0.0, math.pi, 0.0)]

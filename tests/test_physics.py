@@ -5,9 +5,9 @@ import itertools
 import numpy as np
 import pytest
 
-from hunting_env.dynamics import integrate_unicycle, wrap_angle
-from hunting_env.formation import assign_slots, slot_angles
-from hunting_env.relative import (
+from hunting_env.model.dynamics import integrate_unicycle, wrap_angle
+from hunting_env.model.formation import assign_slots, slot_angles
+from hunting_env.model.relative import (
     dynamics_terms,
     formation_errors,
     input_matrix_inverse,

@@ -15,7 +15,8 @@ from hunting_env.baselines.prey_policies import (
     ReactivePrey,
     StraightPrey,
 )
-from hunting_env.prey_observation import (
+from hunting_env.model.sim import measure
+from hunting_env.observe.prey_observation import (
     BEARING_COS,
     BEARING_SIN,
     DISTANCE,
@@ -30,7 +31,6 @@ from hunting_env.prey_observation import (
     prey_obs_fields,
     pursuer_blocks,
 )
-from hunting_env.sim import measure
 
 AGENT = HuntingConfig(prey_mode="agent", n_pursuers=4)
 

@@ -9,8 +9,8 @@ from torchrl.envs.utils import check_env_specs
 
 import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
-from hunting_env.prey_observation import TURN_RATE
-from hunting_env.vec_env import HuntingVecEnv
+from hunting_env.envs.vec_env import HuntingVecEnv
+from hunting_env.observe.prey_observation import TURN_RATE
 
 AGENT = HuntingConfig(prey_mode="agent")
 

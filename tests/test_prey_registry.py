@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 
 import hunting_env
-from hunting_env import PREY_MODES, BatchedHunting, HuntingConfig, prey
-from hunting_env.compiled import njit
-from hunting_env.dynamics import THETA, X, Y, wrap_angle, wrap_angle_one
-from hunting_env.vec_env import HuntingVecEnv
+from hunting_env import PREY_MODES, BatchedHunting, HuntingConfig
+from hunting_env.envs.vec_env import HuntingVecEnv
+from hunting_env.model import prey
+from hunting_env.model.compiled import njit
+from hunting_env.model.dynamics import THETA, X, Y, wrap_angle, wrap_angle_one
 
 
 def flee_nearest(pursuers, prey_state, k_omega):
@@ -87,7 +88,7 @@ def test_every_entry_point_accepts_the_new_behaviour(flee):
     parallel.step({agent: np.zeros(2, dtype=np.float32) for agent in parallel.agents})
     assert (parallel.sim.state.prey_mode == flee).all()
 
-    hunting_env.gym_views.register_envs()
+    hunting_env.envs.gym_envs.register_envs()
     view = gym.make("hunting_env/HuntingCentralized-v1", prey_mode="flee_nearest")
     view.reset(seed=0)
     view.step(view.action_space.sample())
@@ -103,7 +104,7 @@ def test_every_entry_point_accepts_the_new_behaviour(flee):
 
 
 def test_unregistering_restores_the_built_in_step(flee):
-    from hunting_env import kernels
+    from hunting_env.core import compiled_step as kernels
 
     BatchedHunting(HuntingConfig(prey_mode="mixed"), num_envs=2, backend="numba").reset()
     assert kernels.step_kernel_for_registry() is not kernels.step_kernel
@@ -154,7 +155,7 @@ def test_unregistering_under_a_running_episode_says_so(flee):
 
 
 def test_a_scalar_law_that_numba_cannot_call_is_refused_at_registration():
-    from hunting_env.compiled import AVAILABLE
+    from hunting_env.model.compiled import AVAILABLE
 
     if not AVAILABLE:
         pytest.skip("without numba every scalar form is plain Python")
@@ -162,6 +163,6 @@ def test_a_scalar_law_that_numba_cannot_call_is_refused_at_registration():
     def plain(bodies, n, k_omega):
         return 0.0
 
-    with pytest.raises(TypeError, match="decorate it with hunting_env.compiled.njit"):
+    with pytest.raises(TypeError, match="decorate it with hunting_env.model.compiled.njit"):
         prey.register_prey_behaviour("plain_law", flee_nearest, plain)
     assert "plain_law" not in PREY_MODES

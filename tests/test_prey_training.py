@@ -7,8 +7,9 @@ import sys
 import numpy as np
 import pytest
 
-from hunting_env import PreyHuntingEnv
+from hunting_env import HuntingConfig, PreyHuntingEnv
 from hunting_env.training.policy import LearnedPolicy
+from hunting_env.training.resolve import team_policy
 
 
 def run(*args, check=True):
@@ -52,9 +53,9 @@ def test_a_prey_run_is_complete_and_acts_like_its_model(runs, name):
     assert evaluations["successes"].shape[0] >= 1  # the prey's escapes were validated
     policy = LearnedPolicy(folder)
     assert policy.side == "prey"
-    env = PreyHuntingEnv(
-        pursuers=record["args"]["pursuers"], obs_version=record["config"]["obs_version"]
-    )
+    # the team by name or run folder, resolved above the environment
+    team = team_policy(record["args"]["pursuers"], HuntingConfig(prey_mode="agent"))
+    env = PreyHuntingEnv(pursuers=team, obs_version=record["config"]["obs_version"])
     obs, _ = env.reset(seed=0)
     for _ in range(20):
         action = policy(obs[None])
@@ -81,7 +82,7 @@ def test_the_side_and_the_team_are_checked(tmp_path):
 def test_crossplay_plays_every_team_against_every_prey(runs, tmp_path):
     from hunting_env import HuntingConfig
     from hunting_env.baselines import make_policy
-    from hunting_env.baselines.episodes import play
+    from hunting_env.paper.episodes import play
 
     out = tmp_path / "crossplay"
     result = subprocess.run(

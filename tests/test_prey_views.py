@@ -10,7 +10,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 import hunting_env
 from hunting_env import HuntingConfig, PreyHuntingEnv
 from hunting_env.baselines import CooperativeLyapunovPolicy
-from hunting_env.prey_vec_env import PreyVecEnv
+from hunting_env.envs.vec_env import PreyVecEnv
 
 
 @pytest.mark.parametrize("version", [0, 1])
@@ -99,7 +99,7 @@ def test_the_prey_vec_env_takes_any_pursuer_team_and_refuses_bad_input():
 
 
 def test_pursuers_train_against_a_prey_policy_as_against_the_built_in_prey():
-    from hunting_env.vec_env import HuntingVecEnv
+    from hunting_env.envs.vec_env import HuntingVecEnv
 
     scripted = HuntingVecEnv(HuntingConfig(prey_mode="reactive"), num_episodes=3)
     against = HuntingVecEnv(HuntingConfig(), num_episodes=3, prey="reactive")

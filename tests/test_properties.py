@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 
 import hunting_env
 from hunting_env import INFO_KEYS, PREY_MODES, HuntingConfig
-from hunting_env.batch_step import EPISODE_INFO_KEYS
 from hunting_env.config import field_names
+from hunting_env.core.outputs import EPISODE_INFO_KEYS
 
 configs = st.builds(
     HuntingConfig,

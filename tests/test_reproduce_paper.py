@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from hunting_env import HuntingConfig
-from hunting_env.baselines.episodes import record_episode, settling_time
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy
-from hunting_env.baselines.reproduce_paper import VARIANTS, Args, metrics, run_case
+from hunting_env.paper.episodes import record_episode, settling_time
+from hunting_env.paper.reproduce import VARIANTS, Args, metrics, run_case
 
 
 def test_script_writes_figures_and_tables(tmp_path):
@@ -19,7 +19,7 @@ def test_script_writes_figures_and_tables(tmp_path):
         [
             sys.executable,
             "-m",
-            "hunting_env.baselines.reproduce_paper",
+            "hunting_env.paper.reproduce",
             "--out",
             str(out),
             "--dt",
@@ -48,7 +48,7 @@ def test_script_writes_figures_and_tables(tmp_path):
 
 def test_bad_arguments_are_one_clear_error():
     result = subprocess.run(
-        [sys.executable, "-m", "hunting_env.baselines.reproduce_paper", "--dt", "0"],
+        [sys.executable, "-m", "hunting_env.paper.reproduce", "--dt", "0"],
         capture_output=True,
         text=True,
     )

@@ -7,26 +7,16 @@ import math
 import numpy as np
 import pytest
 
-from hunting_env import (
-    BatchedHunting,
-    HuntingConfig,
-    comm,
-    noise,
-    observation,
-    prey,
-    relative,
-    reward,
-    sim,
-    world,
-    world_observation,
-)
-from hunting_env.dynamics import (
+from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.model import comm, noise, prey, relative, reward, sim, world
+from hunting_env.model.dynamics import (
     clip_one,
     integrate_unicycle,
     integrate_unicycle_one,
     wrap_angle,
     wrap_angle_one,
 )
+from hunting_env.observe import observation, world_observation
 
 RNG = np.random.default_rng(12)
 

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from hunting_env import HuntingConfig
-from hunting_env.baselines.prey_policies import prey_policy
-from hunting_env.baselines.registry import Pool, team_policy
+from hunting_env.baselines.registry import Pool
 from hunting_env.training.policy import LearnedPolicy
+from hunting_env.training.resolve import prey_policy, team_policy
 
 ROUND = ("--side", "both", "--scenario", "reactive", "--round-timesteps", "4000",
          "--eval-episodes", "2", "--no-progress-bar")  # fmt: skip

@@ -1,11 +1,11 @@
-"""Imperfect sensing (``hunting_env.sensing``): noise of the stated size, delay, dropout, all
-deterministic per seed and independent of the batch, and none of it touching the true state."""
+"""Imperfect sensing (``hunting_env.observe.sensing``): noise of the stated size, delay, dropout,
+all deterministic per seed and independent of the batch, and none of it touching the true state."""
 
 import numpy as np
 import pytest
 
 from hunting_env import BatchedHunting, HuntingConfig
-from hunting_env.observation import ERR_R, SPEED, obs_fields
+from hunting_env.observe.observation import ERR_R, SPEED, obs_fields
 
 BACKENDS = ["numpy", "numba"]
 

@@ -78,6 +78,7 @@ def test_the_shipped_self_play_team_reproduces_its_recorded_actions_and_its_roun
     assert np.allclose(again["observations"], record["observations"], atol=1e-5)
     selfplay = json.loads((SHIPPED_SELFPLAY_TEAM / "selfplay.json").read_text())
     rounds = selfplay["rounds"]
+    # recorded as the command was typed in 0.3, when the runs shipped under training/shipped/
     assert selfplay["started_from"]["pursuers"] == "training/shipped/ppo_v5"
     # the team trained in every round, against the scripted prey and every earlier round's prey
     assert policy.record["timesteps"] == rounds[-1]["pursuers_steps"]

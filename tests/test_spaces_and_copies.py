@@ -8,8 +8,8 @@ import pytest
 
 import hunting_env
 from hunting_env import INFO_KEYS, PREY_MODES
-from hunting_env.batch_step import EPISODE_INFO_KEYS
-from hunting_env.observation import OBS_DIM, OBS_FIELDS
+from hunting_env.core.outputs import EPISODE_INFO_KEYS
+from hunting_env.observe.observation import OBS_DIM, OBS_FIELDS
 
 SWEEP = [
     {"n_pursuers": n, "prey_mode": mode, "slot_assignment": slots, "reward_sharing": sharing}
@@ -49,7 +49,7 @@ def test_returned_data_lies_in_declared_spaces(kwargs):
 
 def test_observation_layout_is_named():
     assert len(OBS_FIELDS) == OBS_DIM == 12
-    from hunting_env import observation
+    from hunting_env.observe import observation
 
     assert [getattr(observation, name) for name in OBS_FIELDS] == list(range(OBS_DIM))
 

@@ -1,4 +1,4 @@
-"""The native TorchRL environment over the batched core (hunting_env/torchrl_env.py)."""
+"""The native TorchRL environment over the batched core (hunting_env/envs/torchrl_env.py)."""
 
 import numpy as np
 import pytest
@@ -7,7 +7,7 @@ from torchrl.envs.utils import check_env_specs
 
 import hunting_env
 from hunting_env import HuntingConfig
-from hunting_env.torchrl_env import HuntingTorchRLEnv
+from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
 
 SPEC_CONFIGS = [
     {"n_pursuers": 3},

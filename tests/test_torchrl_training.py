@@ -1,4 +1,5 @@
-"""MAPPO and IPPO in TorchRL (training/torchrl_ppo.py): the command, resume, the policy."""
+"""MAPPO and IPPO in TorchRL (hunting_env/training/torchrl_ppo.py): the command, resume, the
+policy."""
 
 import json
 
@@ -8,7 +9,7 @@ import torch
 import yaml
 
 from hunting_env.cli import main as cli
-from hunting_env.torchrl_env import HuntingTorchRLEnv
+from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
 from hunting_env.training.hyperparams import HyperparamError
 from hunting_env.training.policy import CheckpointError, load_run
 from hunting_env.training.torchrl_models import TorchRLPolicy, make_critic

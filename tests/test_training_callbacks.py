@@ -1,8 +1,8 @@
 """The callbacks of a training run, on their own (the training runs are in test_training.py)."""
 
 from hunting_env import HuntingConfig
+from hunting_env.envs.vec_env import HuntingVecEnv
 from hunting_env.training.callbacks import TimedEvalCallback
-from hunting_env.vec_env import HuntingVecEnv
 
 
 def test_validation_keeps_each_scenarios_success_rate():

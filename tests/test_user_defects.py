@@ -9,7 +9,7 @@ import pytest
 
 import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
-from hunting_env.vec_env import HuntingVecEnv
+from hunting_env.envs.vec_env import HuntingVecEnv
 
 
 def test_mutating_returned_observations_changes_nothing():
@@ -152,9 +152,9 @@ def test_the_core_refuses_what_it_cannot_step_alike_on_both_backends(backend):
             sim.step(np.zeros(shape))
     with pytest.raises(ValueError, match="names slots \\[5\\]; allowed: 0..1"):
         sim.reset(indices=[5])
-    v_min, _ = sim.cfg.body_speed_limits
+    limits = sim.cfg.body_limits  # every body's (a_max, omega_max, v_min, v_max)
     with pytest.raises(ValueError, match="read-only"):
-        v_min[0] = -50.0
+        limits[0, 2] = -50.0
 
 
 @pytest.mark.parametrize("old, new", [("reactive", "straight"), ("straight", "reactive_noisy")])
@@ -179,7 +179,7 @@ def test_a_new_prey_mode_reaches_each_episode_at_its_next_reset_on_both_backends
     assert np.allclose(numpy_bodies, numba_bodies, atol=1e-9)
     assert np.allclose(numpy_turns, numba_turns, atol=1e-12)
     # before the reset at step 60 the episodes still steer as `old`; after it, as `new`
-    codes = hunting_env.prey.prey_behaviour_names()
+    codes = hunting_env.model.prey.prey_behaviour_names()
     assert (numpy_state.prey_mode == codes.index(new)).all()
     before, after = numpy_turns[:39], numpy_turns[41:]
     assert (np.abs(before).max() > 0) == (old != "straight")
@@ -188,7 +188,7 @@ def test_a_new_prey_mode_reaches_each_episode_at_its_next_reset_on_both_backends
 
 @pytest.mark.parametrize("count", [10**7, 2**18 + 1, 0])
 def test_a_batch_too_large_to_set_up_is_refused_at_once(count):
-    from hunting_env.batched import MAX_NUM_ENVS
+    from hunting_env.core.batched import MAX_NUM_ENVS
 
     with pytest.raises(ValueError, match=f"allowed: an integer from 1 to {MAX_NUM_ENVS:,}"):
         BatchedHunting(HuntingConfig(), num_envs=count)

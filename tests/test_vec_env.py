@@ -8,7 +8,7 @@ from stable_baselines3.common.vec_env import VecCheckNan, VecMonitor, VecNormali
 
 import hunting_env
 from hunting_env import HuntingConfig
-from hunting_env.vec_env import HuntingVecEnv
+from hunting_env.envs.vec_env import HuntingVecEnv
 
 
 def test_slots_are_pursuers_of_episodes_and_match_the_parallel_env():

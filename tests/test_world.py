@@ -1,5 +1,5 @@
-"""Obstacles, walls and contacts (``hunting_env.world``): placement, the collision invariants on
-both backends, collisions in infos and the reward, the prey's avoidance, the observed fields."""
+"""Obstacles, walls and contacts (``hunting_env.model.world``): placement, the collision invariants
+on both backends, collisions in infos and the reward, the prey's avoidance, the observed fields."""
 
 import numpy as np
 import pytest
@@ -7,8 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hunting_env import BatchedHunting, HuntingConfig
-from hunting_env.observation import obs_fields
-from hunting_env.world import CLEARANCE
+from hunting_env.model.world import CLEARANCE
+from hunting_env.observe.observation import obs_fields
 
 BACKENDS = ["numpy", "numba"]
 

@@ -12,9 +12,9 @@ from pettingzoo.test import parallel_api_test, parallel_seed_test
 import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines import POLICIES, SafeCooperativePolicy
-from hunting_env.baselines.episodes import play
-from hunting_env.observation import OBS_FIELDS, fit_policy, obs_fields
-from hunting_env.scenarios import WORLD_SCENARIOS
+from hunting_env.config.scenarios import WORLD_SCENARIOS
+from hunting_env.observe.observation import OBS_FIELDS, fit_policy, obs_fields
+from hunting_env.paper.episodes import play
 from hunting_env.training.evaluate import SUITES, WORLD_SUITE, evaluate
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
@@ -123,7 +123,7 @@ def test_a_learned_policy_plays_the_world_blind():
 def test_every_scenario_passes_torchrls_spec_check(name):
     from torchrl.envs.utils import check_env_specs
 
-    from hunting_env.torchrl_env import HuntingTorchRLEnv
+    from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
 
     env = HuntingTorchRLEnv(HuntingConfig.from_scenario(name), num_envs=3, seed=0)
     check_env_specs(env)
@@ -131,7 +131,7 @@ def test_every_scenario_passes_torchrls_spec_check(name):
 
 
 def test_the_contacts_split_into_obstacles_walls_and_pursuers():
-    from hunting_env.baselines.contacts import contact_split
+    from hunting_env.paper.contacts import contact_split
 
     cfg = HuntingConfig.from_scenario("obstacles", arena_half_width=70.0, max_cycles=200)
     plain = contact_split(cfg, POLICIES["cooperative"](cfg), 20, seed=5)
@@ -203,7 +203,7 @@ def test_a_run_that_reads_a_field_the_task_lacks_is_refused_by_name():
 
 
 def test_a_learned_policy_plays_with_the_observation_it_was_trained_on():
-    from hunting_env.observation import observed_by
+    from hunting_env.observe.observation import observed_by
 
     cfg = HuntingConfig.from_scenario("delayed")
     assert observed_by(Remembering(), cfg).obs_last_actions == 3
@@ -222,8 +222,8 @@ def test_every_scripted_policy_plays_the_worlds_observation(name):
 
 
 def test_whether_the_world_is_observed_agrees_with_its_fields():
-    from hunting_env.scenarios import SCENARIOS
-    from hunting_env.world_observation import has_world_fields, world_fields
+    from hunting_env.config.scenarios import SCENARIOS
+    from hunting_env.observe.world_observation import has_world_fields, world_fields
 
     for name in SCENARIOS:
         cfg = HuntingConfig.from_scenario(name)

@@ -7,7 +7,7 @@ import pytest
 
 import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
-from hunting_env.observation import obs_fields
+from hunting_env.observe.observation import obs_fields
 from hunting_env.training import SHIPPED_POLICY, SHIPPED_PREY
 
 pytest.importorskip("stable_baselines3")
@@ -31,9 +31,10 @@ def test_a_learned_team_crossplays_a_world_scenario(tmp_path):
 
 
 def test_a_prey_trains_against_a_learned_team_in_the_world():
-    from hunting_env.prey_vec_env import PreyVecEnv
+    from hunting_env.envs.vec_env import PreyVecEnv
+    from hunting_env.training.policy import load_run
 
-    venv = PreyVecEnv(scenario="obstacles", num_episodes=3, pursuers=str(SHIPPED_POLICY))
+    venv = PreyVecEnv(scenario="obstacles", num_episodes=3, pursuers=[load_run(SHIPPED_POLICY)])
     assert venv.configs[0].obs_version == 1 and venv.configs[0].obs_obstacles > 0
     obs = venv.reset()
     for _ in range(3):
@@ -43,7 +44,10 @@ def test_a_prey_trains_against_a_learned_team_in_the_world():
 
 
 def test_the_gym_prey_view_plays_a_version_1_team():
-    env = gym.make("hunting_env/HuntingPrey-v0", pursuers=str(SHIPPED_POLICY)).unwrapped
+    from hunting_env.training.policy import load_run
+
+    team = load_run(SHIPPED_POLICY)
+    env = gym.make("hunting_env/HuntingPrey-v0", pursuers=team).unwrapped
     assert env.config.obs_version == 1
     obs, _ = env.reset(seed=0)
     obs, reward, *_ = env.step(np.zeros(1, dtype=np.float32))
@@ -51,14 +55,26 @@ def test_the_gym_prey_view_plays_a_version_1_team():
 
 
 def test_a_prey_run_is_not_a_pursuer_team():
-    from hunting_env.prey_vec_env import PreyVecEnv
+    from hunting_env.training.resolve import team_policy
 
     with pytest.raises(ValueError, match="trained the prey, not a pursuer team"):
-        PreyVecEnv(num_episodes=1, pursuers=str(SHIPPED_PREY))
+        team_policy(str(SHIPPED_PREY), HuntingConfig(prey_mode="agent"))
+
+
+def test_an_environment_given_a_run_folder_says_where_runs_are_loaded():
+    # the environments take policies; a trained run's folder is loaded above them
+    from hunting_env.envs.vec_env import HuntingVecEnv, PreyVecEnv
+
+    with pytest.raises(ValueError, match="hunting_env.training.resolve.team_policy"):
+        PreyVecEnv(num_episodes=1, pursuers=str(SHIPPED_POLICY))
+    with pytest.raises(ValueError, match="is a folder; load a trained run first"):
+        gym.make("hunting_env/HuntingPrey-v1", pursuers=str(SHIPPED_POLICY))
+    with pytest.raises(ValueError, match="hunting_env.training.resolve.prey_policy"):
+        HuntingVecEnv(num_episodes=1, prey=str(SHIPPED_PREY))
 
 
 def test_the_shipped_team_is_fed_its_fields_by_name_in_the_world():
-    from hunting_env.observation import FieldSelection, fit_policy
+    from hunting_env.observe.observation import FieldSelection, fit_policy
     from hunting_env.training.policy import load_run
 
     team = load_run(SHIPPED_POLICY)
@@ -86,7 +102,7 @@ def test_turning_sensing_on_mid_run_keeps_the_last_observation():
 
 
 def test_turning_sensing_on_through_set_attr_keeps_the_observations():
-    from hunting_env.vec_env import HuntingVecEnv
+    from hunting_env.envs.vec_env import HuntingVecEnv
 
     venv = HuntingVecEnv(num_episodes=4)
     venv.seed(0)
@@ -100,7 +116,7 @@ def test_turning_sensing_on_through_set_attr_keeps_the_observations():
 
 def test_clean_capture_counts_only_captures_without_contact():
     from hunting_env.baselines import POLICIES
-    from hunting_env.baselines.episodes import play
+    from hunting_env.paper.episodes import play
 
     cfg = HuntingConfig.from_scenario("obstacles", obstacle_count=24, max_cycles=300)
     scores = play(cfg, POLICIES["cooperative"](cfg), 12, seed=1)
@@ -156,7 +172,7 @@ def test_the_scripted_reactive_prey_policy_is_the_built_in_prey_in_the_world(nam
 
 
 def test_the_prey_observes_the_world_it_avoids():
-    from hunting_env.prey_observation import WORLD_THREAT_FIELDS, prey_obs_fields
+    from hunting_env.observe.prey_observation import WORLD_THREAT_FIELDS, prey_obs_fields
 
     cfg = HuntingConfig.from_scenario("obstacles", prey_mode="agent")
     env = hunting_env.parallel_env(config=cfg)
@@ -213,7 +229,7 @@ def test_the_worlds_geometry_cannot_change_under_running_episodes(backend):
 
 def test_torchrl_refuses_batches_and_reconfigurations_of_two_layouts():
     pytest.importorskip("torchrl")
-    from hunting_env.torchrl_env import HuntingTorchRLEnv
+    from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
 
     env = HuntingTorchRLEnv(num_envs=2, seed=0)
     with pytest.raises(ValueError, match="global state"):
@@ -224,7 +240,7 @@ def test_torchrl_refuses_batches_and_reconfigurations_of_two_layouts():
     rocks = HuntingConfig.from_scenario("obstacles", obs_obstacles=1)
     with pytest.raises(ValueError, match="observe different fields"):
         HuntingTorchRLEnv([walls, rocks], num_envs=2)
-    from hunting_env.vec_env import HuntingVecEnv
+    from hunting_env.envs.vec_env import HuntingVecEnv
 
     with pytest.raises(ValueError, match="observe different fields"):
         HuntingVecEnv([walls, rocks], num_episodes=2)
@@ -233,7 +249,7 @@ def test_torchrl_refuses_batches_and_reconfigurations_of_two_layouts():
 @pytest.mark.parametrize("seed", [True, "3", 3.0])
 def test_every_face_refuses_seeds_that_are_not_integers_alike(seed):
     pytest.importorskip("torchrl")
-    from hunting_env.torchrl_env import HuntingTorchRLEnv
+    from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
 
     with pytest.raises(ValueError, match="seed="):
         HuntingTorchRLEnv(num_envs=1, seed=seed)
@@ -245,7 +261,7 @@ def test_every_face_refuses_seeds_that_are_not_integers_alike(seed):
 
 
 def test_prey_vec_env_stepped_before_reset_says_so():
-    from hunting_env.prey_vec_env import PreyVecEnv
+    from hunting_env.envs.vec_env import PreyVecEnv
 
     venv = PreyVecEnv(num_episodes=2)
     venv.step_async(np.zeros((2, 1)))
@@ -289,8 +305,8 @@ def test_the_cores_observations_cannot_be_written_through():
 
 
 def test_version_1_tasks_noise_every_measured_field():
-    from hunting_env.observation import measured_fields
-    from hunting_env.scenarios import SENSOR_NOISE
+    from hunting_env.config.scenarios import SENSOR_NOISE
+    from hunting_env.observe.observation import measured_fields
 
     cfg = HuntingConfig.from_scenario("noisy_sensing", obs_version=1)
     noisy = {name for name, sigma in cfg.sensing_noise if sigma > 0}
@@ -317,14 +333,14 @@ def test_the_success_figure_names_its_axes_and_its_title():
 
 
 def test_the_renderers_legend_names_the_agents():
-    from hunting_env.render import legend_names
+    from hunting_env.envs.render import legend_names
 
     env = hunting_env.parallel_env(n_pursuers=4)
     assert legend_names(4) == [*env.possible_agents, "prey"]
 
 
 @pytest.mark.parametrize(
-    "module", ["hunting_env.benchmarks.world_speed", "hunting_env.baselines.contacts"]
+    "module", ["hunting_env.benchmarks.world_speed", "hunting_env.paper.contacts"]
 )
 def test_scripts_name_themselves_in_their_usage(module):
     import subprocess

@@ -1,5 +1,5 @@
-"""The BenchMARL task (training/benchmarl_task.py), in BenchMARL's own virtual environment:
-each of its algorithms runs a short experiment on hunting-env unchanged."""
+"""The BenchMARL task (hunting_env/training/benchmarl_task.py), in BenchMARL's own virtual
+environment: each of its algorithms runs a short experiment on hunting-env unchanged."""
 
 import json
 

@@ -1,0 +1,168 @@
+"""The default episode's speed, this tree against another commit's, side by side on one core.
+
+    python -m hunting_env.benchmarks.against 57e9161          # a worktree of the commit
+    python -m hunting_env.benchmarks.against /path/to/tree    # or a checkout of it
+
+Each round runs one fresh process per tree, pinned to the same CPU, one after the other: the
+default single-env step (``hunting_env.parallel_env(n_pursuers=3, prey_mode="reactive")``,
+random actions), the batched core (``BatchedHunting``, B = 4096, n = 4, reactive prey, the
+compiled step), and MPE's ``simple_tag_v3`` (the anchor, the ``bench`` extra) in this tree's
+process. The rounds alternate which tree goes first; each figure is the best of its rounds
+(the least disturbed by the rest of the machine), and the ratios compare the two trees
+measured in the same run. Only names both trees have are used: ``hunting_env.parallel_env``,
+``BatchedHunting`` and ``HuntingConfig``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from hunting_env.config.command_line import CommandParser
+
+ROOT = Path(__file__).resolve().parents[2]
+CHILD = r"""
+import json, os, statistics, sys, time
+for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ[var] = "1"
+os.sched_setaffinity(0, {int(sys.argv[1])})
+import numpy as np
+import hunting_env
+from hunting_env import BatchedHunting, HuntingConfig
+
+def best(step, calls, rounds):
+    for _ in range(max(10, calls // 10)):
+        step()
+    rates = []
+    for _ in range(rounds):
+        start = time.perf_counter()
+        for _ in range(calls):
+            step()
+        rates.append(calls / (time.perf_counter() - start))
+    return max(rates)
+
+env = hunting_env.parallel_env(n_pursuers=3, prey_mode="reactive", max_cycles=10**7)
+env.reset(seed=0)
+rng = np.random.default_rng(0)
+actions = {a: rng.uniform(-1, 1, 2).astype(np.float32) for a in env.agents}
+single = best(lambda: env.step(actions), 4000, 3)
+cfg = HuntingConfig(n_pursuers=4, prey_mode="reactive", max_cycles=10**7)
+sim = BatchedHunting(cfg, num_envs=4096, seed=0)
+sim.reset()
+batch_actions = np.random.default_rng(0).uniform(-1, 1, (4096, 4, 2))
+batched = best(lambda: sim.step(batch_actions), 40, 3) * 4096 * 4
+mpe = None
+if sys.argv[2] == "anchor":
+    from mpe2 import simple_tag_v3
+    tag = simple_tag_v3.parallel_env(continuous_actions=True, max_cycles=10**7)
+    tag.reset(seed=0)
+    tag_actions = {a: tag.action_space(a).sample() for a in tag.agents}
+    with np.errstate(all="ignore"):
+        mpe = best(lambda: tag.step(tag_actions), 1000, 3)
+print(json.dumps({"file": hunting_env.__file__, "backend": sim.backend, "single": single,
+                  "batched": batched, "mpe": mpe}))
+"""
+
+
+def measure(tree: Path, cpu: int, anchor: bool) -> dict:
+    """One round of ``tree`` in a fresh process on CPU ``cpu`` (its figures as JSON)."""
+    env = {**os.environ, "PYTHONPATH": str(tree), "PYTHONDONTWRITEBYTECODE": "1"}
+    result = subprocess.run(
+        [sys.executable, "-c", CHILD, str(cpu), "anchor" if anchor else "-"],
+        env=env,
+        capture_output=True,
+        text=True,
+        cwd=tempfile.gettempdir(),  # so that the tree on PYTHONPATH is the one imported
+    )
+    if result.returncode != 0:
+        raise RuntimeError(f"measuring {tree} failed:\n{result.stderr[-2000:]}")
+    figures = json.loads(result.stdout.strip().splitlines()[-1])
+    if not Path(figures["file"]).resolve().is_relative_to(tree.resolve()):
+        raise RuntimeError(f"{tree}: the process imported {figures['file']} instead")
+    return figures
+
+
+def worktree(spec: str) -> Path:
+    """A checkout of ``spec``: a folder as it is, or a detached worktree of a commit."""
+    if Path(spec).is_dir():
+        return Path(spec)
+    folder = Path(tempfile.mkdtemp(prefix="hunting-env-against-")) / spec
+    subprocess.run(
+        ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(folder), spec],
+        check=True,
+        capture_output=True,
+    )
+    return folder
+
+
+def compare(other: Path, rounds: int) -> dict:
+    """The best of ``rounds`` alternating rounds of this tree and ``other``, and the ratios."""
+    cpu = sorted(os.sched_getaffinity(0))[0]
+    trees = {"this": ROOT, "other": other}
+    for tree in trees.values():  # a first round compiles the numba caches
+        measure(tree, cpu, anchor=False)
+    runs = {name: [] for name in trees}
+    for k in range(rounds):
+        order = ["this", "other"] if k % 2 == 0 else ["other", "this"]
+        for name in order:
+            runs[name].append(measure(trees[name], cpu, anchor=name == "this"))
+    best = {
+        name: {key: max(r[key] for r in runs[name]) for key in ("single", "batched")}
+        for name in trees
+    }
+    mpe = max(r["mpe"] for r in runs["this"])
+    return {
+        "cpu": cpu,
+        "rounds": rounds,
+        "backend": runs["this"][0]["backend"],
+        "this": best["this"],
+        "other": best["other"],
+        "mpe_steps_per_s": mpe,
+        "single_ratio": best["this"]["single"] / best["other"]["single"],
+        "batched_ratio": best["this"]["batched"] / best["other"]["batched"],
+        "single_over_mpe": best["this"]["single"] / mpe,
+        "other_single_over_mpe": best["other"]["single"] / mpe,
+    }
+
+
+def markdown(result: dict, label: str) -> str:
+    r = result
+    return "\n".join(
+        [
+            f"Side by side with {label} on CPU {r['cpu']}, best of {r['rounds']} alternating "
+            f"rounds ({r['backend']} core):",
+            "",
+            f"| | this tree | {label} | ratio |",
+            "|---|---|---|---|",
+            f"| `ParallelEnv.step`, n = 3, reactive (steps/s) | {r['this']['single']:,.0f} | "
+            f"{r['other']['single']:,.0f} | {r['single_ratio']:.2f}x |",
+            f"| batched core, B = 4096, n = 4 (agent-steps/s) | {r['this']['batched']:,.0f} | "
+            f"{r['other']['batched']:,.0f} | {r['batched_ratio']:.2f}x |",
+            f"| MPE `simple_tag_v3` in the same run (steps/s) | {r['mpe_steps_per_s']:,.0f} | | |",
+            f"| single env over MPE | {r['single_over_mpe']:.1f}x | "
+            f"{r['other_single_over_mpe']:.1f}x | |",
+        ]
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = CommandParser(
+        "python -m hunting_env.benchmarks.against", description=__doc__.split("\n")[0]
+    )
+    parser.add_argument("other", help="a commit (a worktree of it is made) or a checkout")
+    parser.add_argument("--rounds", type=int, default=4, help="alternating rounds per tree")
+    args = parser.parse_args(argv)
+    if args.rounds < 1:
+        parser.error("--rounds must be >= 1")
+    result = compare(worktree(args.other), args.rounds)
+    print(markdown(result, args.other))
+    print(json.dumps(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,162 @@
+"""A training run's record (``run.json``), read and checked in one place for every backend.
+
+A run folder holds its model and ``run.json``: the command's ``args``, the ``config`` it trained
+on and, since 0.4, ``observation_fields``, the names of the fields its policy reads, in order.
+Records written before that are given the names their ``config`` implies
+(``observation.obs_fields``). Anything missing or of the wrong kind is a
+:class:`CheckpointError` that names the field, never a ``TypeError`` from deep inside.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+SIDES = ("pursuers", "prey")
+"""Who a run trained (``args.side``; self-play writes one run per side)."""
+
+OBSERVATION_SETTINGS = ("obs_version", "obs_last_actions")
+"""The ``HuntingConfig`` fields of a run that shape its policy's observation beyond the world's
+(which a task has or has not), so that the tasks it plays are built with them."""
+
+
+class CheckpointError(ValueError):
+    """A run folder or checkpoint is missing, truncated or not a hunting-env run."""
+
+
+def run_files(run: Path, model: str) -> tuple[Path, Path]:
+    """A run folder's ``run.json`` and its ``model`` file; ``CheckpointError`` where either is
+    missing."""
+    paths = run / "run.json", run / model
+    for path in paths:
+        if not path.is_file():
+            raise CheckpointError(f"{path} does not exist: {run} is not a training run")
+    return paths
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """What playing a run needs from its ``run.json``."""
+
+    path: Path
+    raw: dict
+    algo: str
+    scenario: str
+    side: str
+    backend: str
+    observation_settings: dict[str, int]
+    observation_fields: tuple[str, ...] | None
+    """The fields the run's pursuer policy reads, in order (``None`` for a prey's run)."""
+
+    @property
+    def obs_version(self) -> int:
+        return self.observation_settings["obs_version"]
+
+    @property
+    def args(self) -> dict:
+        return self.raw["args"]
+
+
+def read_record(path: Path) -> RunRecord:
+    """The checked record at ``path`` (a ``run.json``)."""
+    try:
+        raw = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise CheckpointError(f"{path} is not a run record ({exc})") from None
+    if not isinstance(raw, dict):
+        raise CheckpointError(f"{path} is not a run record: expected a JSON object")
+    args = _section(raw, "args", path)
+    config = _section(raw, "config", path)
+    side = args.get("side", "pursuers")
+    if side not in SIDES:
+        raise CheckpointError(f"{path}: args.side is {side!r}; allowed: {', '.join(SIDES)}")
+    settings = observation_settings(config, path)
+    fields = raw.get("observation_fields")
+    if fields is not None:
+        if not isinstance(fields, list) or not all(isinstance(f, str) for f in fields):
+            raise CheckpointError(f"{path}: 'observation_fields' must be a list of field names")
+        fields = tuple(fields)
+    elif side == "pursuers":
+        fields = implied_fields(config, settings)
+    return RunRecord(
+        path=path,
+        raw=raw,
+        algo=_text(args, "algo", path),
+        scenario=_text(args, "scenario", path),
+        side=side,
+        backend=_text(args, "backend", path, default="sb3"),
+        observation_settings=settings,
+        observation_fields=fields,
+    )
+
+
+def observation_settings(config: Any, path: Path | str = "run.json") -> dict[str, int]:
+    """The :data:`OBSERVATION_SETTINGS` of a run's ``config`` (0 where the run predates one);
+    ``CheckpointError`` naming the field for a value that is not a non-negative integer."""
+    config = config if isinstance(config, dict) else {}
+    settings = {}
+    for name in OBSERVATION_SETTINGS:
+        value = config.get(name, 0)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise CheckpointError(
+                f"{path}: config.{name} is {value!r}; expected a non-negative integer"
+            )
+        settings[name] = value
+    if settings["obs_version"] not in (0, 1):
+        raise CheckpointError(
+            f"{path}: config.obs_version is {settings['obs_version']}; allowed: 0, 1"
+        )
+    return settings
+
+
+def implied_fields(config: dict, settings: dict[str, int]) -> tuple[str, ...]:
+    """The observation fields of a record written before records named them: those of its
+    configuration (with the world's, if it had any), else of its observation settings alone."""
+    from hunting_env.config import HuntingConfig, field_names
+    from hunting_env.observe.observation import obs_fields
+
+    known = {k: v for k, v in config.items() if k in field_names()}
+    try:
+        cfg = HuntingConfig(**known)
+    except (TypeError, ValueError):  # a record of another version: its settings still hold
+        cfg = HuntingConfig(**settings)
+    return obs_fields(cfg.replace(**settings))
+
+
+def _section(raw: dict, name: str, path: Path) -> dict:
+    value = raw.get(name)
+    if not isinstance(value, dict):
+        raise CheckpointError(f"{path}: {name!r} is {value!r}; expected an object")
+    return value
+
+
+def _text(args: dict, name: str, path: Path, default: str | None = None) -> str:
+    value = args.get(name, default)
+    if not isinstance(value, str) or not value:
+        raise CheckpointError(f"{path}: args.{name} is {value!r}; expected a name")
+    return value
+
+
+__all__ = [
+    "OBSERVATION_SETTINGS",
+    "SIDES",
+    "CheckpointError",
+    "RunRecord",
+    "observation_settings",
+    "read_record",
+    "run_files",
+]
+
+
+def check_model_inputs(record, inputs: int) -> None:
+    """``CheckpointError`` where a pursuers' model takes another number of inputs than its
+    record's observation has fields: the record and the model are not of one run."""
+    fields = record.observation_fields
+    if fields is not None and len(fields) != inputs:
+        raise CheckpointError(
+            f"{record.path} describes an observation of {len(fields)} fields "
+            f"({record.observation_settings}), but the run's model takes {inputs} inputs: "
+            "the record and the model are not of one run"
+        )

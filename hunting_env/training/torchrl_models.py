@@ -1,0 +1,172 @@
+"""The networks of MAPPO and IPPO (``hunting_env/training/torchrl_ppo.py``) and a trained run as a
+policy.
+
+Both algorithms share the actor: one MLP, the same for every pursuer (parameter sharing), on the
+pursuer's own observation, giving the mean of a Gaussian over the normalised action with a
+learned, state-independent standard deviation (as SB3's PPO, so the two backends' policies are
+alike). They differ in the critic:
+
+* MAPPO: a centralised critic on the environment's global ``state`` (every pursuer's observation
+  and the prey's turn rate), with one value per pursuer;
+* IPPO: a decentralised critic, one MLP shared by the pursuers, on each pursuer's own observation.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from tensordict.nn import AddStateIndependentNormalScale, TensorDictModule
+from torch import nn
+from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor
+
+from hunting_env.baselines.decode import check_observations
+from hunting_env.envs.torchrl_env import PURSUER_GROUP
+from hunting_env.training.run_record import (
+    CheckpointError,
+    check_model_inputs,
+    read_record,
+    run_files,
+)
+
+TORCHRL_ALGOS = ("mappo", "ippo")
+ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
+OBSERVATION = (PURSUER_GROUP, "observation")
+ACTION = (PURSUER_GROUP, "action")
+VALUE = (PURSUER_GROUP, "state_value")
+
+
+def initialise(mlp: nn.Module, output_gain: float) -> nn.Module:
+    """SB3's initialisation of its actor-critic: orthogonal weights with gain sqrt(2) in the
+    hidden layers and ``output_gain`` in the last (0.01 for the action mean, so that the first
+    policy acts near zero and explores by its noise; 1 for a value), and zero biases. Andrychowicz
+    et al. (2021, "What matters in on-policy RL") found the small last layer among the choices
+    that matter most for PPO; without it, MAPPO and IPPO here learned the bearing more slowly."""
+    layers = [m for m in mlp.modules() if isinstance(m, nn.Linear)]
+    for k, layer in enumerate(layers):
+        nn.init.orthogonal_(layer.weight, gain=output_gain if k == len(layers) - 1 else 2**0.5)
+        nn.init.zeros_(layer.bias)
+    return mlp
+
+
+def actor_network(obs_size: int, net: dict[str, Any]) -> nn.Sequential:
+    """Observation ``(..., obs_size)`` to the Gaussian's mean and standard deviation."""
+    mlp = MLP(
+        in_features=obs_size,
+        out_features=2,
+        num_cells=list(net["net_arch"]),
+        activation_class=ACTIVATIONS[net["activation_fn"]],
+    )
+    return nn.Sequential(
+        initialise(mlp, output_gain=0.01),
+        AddStateIndependentNormalScale(2, init_value=float(net["log_std_init"])),
+    )
+
+
+def make_actor(obs_size: int, net: dict[str, Any]) -> ProbabilisticActor:
+    """The shared actor as a TorchRL module reading ``("pursuer", "observation")`` and writing
+    ``("pursuer", "action")`` and its log-probability."""
+    module = TensorDictModule(
+        actor_network(obs_size, net),
+        in_keys=[OBSERVATION],
+        out_keys=[(PURSUER_GROUP, "loc"), (PURSUER_GROUP, "scale")],
+    )
+    return ProbabilisticActor(
+        module,
+        in_keys={"loc": (PURSUER_GROUP, "loc"), "scale": (PURSUER_GROUP, "scale")},
+        out_keys=[ACTION],
+        distribution_class=IndependentNormal,
+        return_log_prob=True,
+    )
+
+
+def make_critic(
+    algo: str, obs_size: int, state_size: int, n_pursuers: int, net: dict[str, Any]
+) -> TensorDictModule:
+    """MAPPO's centralised critic (``state`` to one value per pursuer) or IPPO's shared
+    decentralised one (each pursuer's observation to its value), writing
+    ``("pursuer", "state_value")`` of shape ``(..., n, 1)``."""
+    cells, activation = list(net["net_arch"]), ACTIVATIONS[net["activation_fn"]]
+    if algo == "mappo":
+        mlp = MLP(
+            in_features=state_size,
+            out_features=n_pursuers,
+            num_cells=cells,
+            activation_class=activation,
+        )
+        network = nn.Sequential(initialise(mlp, output_gain=1.0), nn.Unflatten(-1, (n_pursuers, 1)))
+        return TensorDictModule(network, in_keys=["state"], out_keys=[VALUE])
+    if algo == "ippo":
+        network = MLP(
+            in_features=obs_size, out_features=1, num_cells=cells, activation_class=activation
+        )
+        initialise(network, output_gain=1.0)
+        return TensorDictModule(network, in_keys=[OBSERVATION], out_keys=[VALUE])
+    raise ValueError(f"algo={algo!r} is invalid; allowed: {list(TORCHRL_ALGOS)}")
+
+
+def mean_actions(network: nn.Module, obs: np.ndarray) -> np.ndarray:
+    """The actor network's mean action for observations ``(..., d)``, clipped to ``[-1, 1]``."""
+    with torch.no_grad():
+        loc, _ = network(torch.from_numpy(np.array(obs, dtype=np.float32)))
+    return loc.clamp(-1.0, 1.0).numpy()
+
+
+class TorchRLPolicy:
+    """A trained MAPPO or IPPO run (``hunting-env train --backend torchrl``) as a batched policy:
+    observations ``(..., d)`` to normalised actions ``(..., 2)``, the actor's mean (or a sample,
+    with ``deterministic=False``), like ``LearnedPolicy``. The actor acts on one pursuer's own
+    observation, so the policy plays any team size.
+
+    Args:
+        run: a run folder with ``model.pt`` (the actor's weights) and ``run.json``.
+        deterministic: act with the mean action.
+    """
+
+    side = "pursuers"
+
+    def __init__(self, run: str | Path, deterministic: bool = True) -> None:
+        self.run = Path(run)
+        record_path, model_path = run_files(self.run, "model.pt")
+        record = read_record(record_path)
+        self.record = record.raw
+        try:
+            net = self.record["hyperparams"]["policy_kwargs"]
+            self.obs_size = int(self.record["obs_size"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise CheckpointError(f"{record_path} is not a TorchRL run record ({exc})") from None
+        self.algo = record.algo
+        check_model_inputs(record, self.obs_size)
+        self.network = actor_network(self.obs_size, net)
+        try:
+            saved = torch.load(model_path, map_location="cpu", weights_only=True)
+            self.network.load_state_dict(saved["actor"])
+        except Exception as exc:  # a truncated or foreign file fails in many ways inside torch
+            raise CheckpointError(f"{model_path} cannot be loaded: {exc}") from None
+        self.network.eval()
+        self.deterministic = deterministic
+        self.name = f"{record.scenario}/{self.run.name}"
+        self.obs_version = record.obs_version
+        self.observation_settings = record.observation_settings
+        self.observation_fields = record.observation_fields
+        self._generator = torch.Generator().manual_seed(0)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        obs = check_observations(obs, sizes={self.obs_size}).astype(np.float32)
+        if obs.shape[-1] != self.obs_size:
+            raise ValueError(
+                f"{self.run} was trained on observations of size {self.obs_size} (observation "
+                f"version {self.obs_version}); got {obs.shape[-1]}: make the task with "
+                f"obs_version={self.obs_version}"
+            )
+        if self.deterministic:
+            return mean_actions(self.network, obs)
+        with torch.no_grad():
+            loc, scale = self.network(torch.from_numpy(obs))
+            loc = loc + scale * torch.randn(loc.shape, generator=self._generator)
+        return loc.clamp(-1.0, 1.0).numpy()
+
+
+__all__ = ["TORCHRL_ALGOS", "TorchRLPolicy", "make_actor", "make_critic", "mean_actions"]

@@ -1,0 +1,388 @@
+"""MAPPO and IPPO in TorchRL on the native batched environment
+(``hunting_env/envs/torchrl_env.py``).
+
+    hunting-env train --backend torchrl --algo mappo --seed 0
+    hunting-env train --backend torchrl --algo ippo --seeds 0 1 2 --timesteps 10000000
+
+(``python -m hunting_env.training.train --backend torchrl ...`` is the same command.)
+
+One actor, shared by every pursuer, acts on the pursuer's own observation; MAPPO's critic sees
+the global ``state``, IPPO's the pursuer's own observation (``torchrl_models.py``). Advantages
+are TorchRL's GAE over each pursuer's reward; the loss is TorchRL's ``ClipPPOLoss``.
+Hyperparameters come from ``hunting_env/training/hyperparams/<algo>.yml``, in the SB3 files'
+layout: the ``mixture`` may vary any config field but ``n_pursuers`` (the centralised critic's
+input has one size), and ``batch_size`` counts agent-steps, as SB3's does.
+
+A run writes, under ``<out>/<scenario>/<algo>_s<seed>/``: ``model.pt`` (actor and critic
+weights), ``run.json``, ``checkpoints/`` (everything needed by ``--resume``), validation
+success rates and wall-clock in ``eval/evaluations.npz`` (the layout of the SB3 runs, so that
+``hunting-env evaluate`` draws the learning curves of both), and TensorBoard logs in ``tb/``.
+``hunting-env evaluate --learned NAME=GLOB`` plays the run through
+``torchrl_models.TorchRLPolicy``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import platform
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+import torchrl
+from tensordict import TensorDict
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+from torchrl.objectives import ClipPPOLoss, ValueEstimators
+
+from hunting_env import HuntingConfig
+from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
+from hunting_env.observe.observation import obs_fields
+from hunting_env.paper.episodes import play
+from hunting_env.training.atomic import write_text
+from hunting_env.training.curriculum import TOLERANCES, ToleranceCurriculum
+from hunting_env.training.hyperparams import (
+    HyperparamError,
+    load_hyperparams,
+    mixture_configs,
+    whole_rollouts,
+)
+from hunting_env.training.run_record import CheckpointError
+from hunting_env.training.torchrl_files import last_checkpoint, save_checkpoint, save_evaluations
+from hunting_env.training.torchrl_models import make_actor, make_critic, mean_actions
+
+VALIDATION_SEED = 2_000_000
+TRAINING_KEYS = {
+    "n_steps": int,
+    "batch_size": int,
+    "n_epochs": int,
+    "gamma": float,
+    "gae_lambda": float,
+    "clip_range": float,
+    "ent_coef": float,
+    "vf_coef": float,
+    "max_grad_norm": float,
+}
+"""The algorithm's settings in a MAPPO or IPPO hyperparameter section, with their types."""
+
+
+def load_settings(algo: str, scenario: str, path: str | None) -> dict[str, Any]:
+    """The hyperparameter section, checked: every key of :data:`TRAINING_KEYS`, no unknown one,
+    and no ``n_pursuers`` in the mixture."""
+    params = load_hyperparams(algo, scenario, path or None)
+    where = f"{path or f'hyperparams/{algo}.yml'} [{scenario}]"
+    known = set(TRAINING_KEYS) | {"learning_rate", "n_timesteps", "n_envs", "normalize"}
+    known |= {"policy_kwargs", "env_kwargs", "mixture", "validation", "stages"}
+    unknown = sorted(set(params) - known - {"tolerance_curriculum", "policy"})
+    if unknown:
+        raise HyperparamError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(known)}")
+    for key, kind in TRAINING_KEYS.items():
+        value = params.get(key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
+            raise HyperparamError(f"{where} {key}={value!r}; allowed: a number >= 0")
+        params[key] = kind(value)
+    if "n_pursuers" in params["mixture"]:
+        raise HyperparamError(
+            f"{where} mixture.n_pursuers: a {algo} run trains one team size (the centralised "
+            "critic's input has one size); set n_pursuers in env_kwargs"
+        )
+    net = params["policy_kwargs"]
+    if set(net) != {"net_arch", "activation_fn", "log_std_init"}:
+        raise HyperparamError(
+            f"{where} policy_kwargs={net!r}; allowed: net_arch, activation_fn and log_std_init"
+        )
+    return params
+
+
+class ReturnNormalizer:
+    """Rewards divided by the running standard deviation of the discounted return, and clipped
+    to +-10: what SB3's ``VecNormalize(norm_reward=True)`` does (with its ``RunningMeanStd``),
+    for rewards ``(B, T, n, 1)`` with the time axis second. The return of each pursuer of each
+    episode slot is carried from one batch to the next and restarts after an episode's end."""
+
+    def __init__(self, gamma: float, clip: float = 10.0) -> None:
+        from stable_baselines3.common.running_mean_std import RunningMeanStd
+
+        self.gamma, self.clip = float(gamma), clip
+        self.statistics = RunningMeanStd(shape=())
+        self.returns: np.ndarray | None = None
+
+    def __call__(self, rewards: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
+        raw, ends = rewards.numpy().astype(np.float64), done.numpy()
+        if self.returns is None:
+            self.returns = np.zeros(raw.shape[:1] + raw.shape[2:])
+        for t in range(raw.shape[1]):
+            self.returns = self.returns * self.gamma + raw[:, t]
+            self.statistics.update(self.returns.reshape(-1))
+            self.returns[ends[:, t]] = 0.0
+        scaled = raw / np.sqrt(self.statistics.var + 1e-8)
+        return torch.from_numpy(np.clip(scaled, -self.clip, self.clip).astype(np.float32))
+
+
+def learning_rate(setting: Any, progress: float) -> float:
+    """The learning rate at ``progress`` (0 at the start of the run, 1 at its end)."""
+    if isinstance(setting, dict):
+        return setting["initial"] + (setting["final"] - setting["initial"]) * min(progress, 1.0)
+    return float(setting)
+
+
+class Trainer:
+    """One MAPPO or IPPO run: environments, networks, loss and optimiser, and its state."""
+
+    def __init__(self, args, params: dict[str, Any]) -> None:
+        self.args, self.params = args, params
+        config = HuntingConfig.from_scenario(args.scenario, **params["env_kwargs"])
+        self.config = config
+        self.train_configs = mixture_configs(config, params["mixture"])
+        episodes = params["n_envs"]
+        # one environment over every configuration of the mixture: one step call per step
+        self.env = env = HuntingTorchRLEnv(self.train_configs, num_envs=episodes, seed=args.seed)
+        self.n = config.n_pursuers
+        self.obs_size = env.observation_spec[PURSUER_GROUP, "observation"].shape[-1]
+        state_size = env.observation_spec["state"].shape[-1]
+        net = params["policy_kwargs"]
+        torch.manual_seed(args.seed)
+        self.actor = make_actor(self.obs_size, net)
+        self.actor_network = self.actor.module[0].module
+        """The actor's plain network (observation to mean and scale), what ``model.pt`` holds."""
+        self.critic = make_critic(args.algo, self.obs_size, state_size, self.n, net)
+        self.loss = ClipPPOLoss(
+            self.actor,
+            self.critic,
+            clip_epsilon=params["clip_range"],
+            entropy_coeff=params["ent_coef"],
+            critic_coeff=params["vf_coef"],
+            loss_critic_type="l2",  # SB3's value loss
+            normalize_advantage=True,
+            # over the batch and the pursuers together (the trailing axis has size 1)
+            normalize_advantage_exclude_dims=(-1,),
+        )
+        group = PURSUER_GROUP
+        self.loss.set_keys(
+            reward=(group, "reward"),
+            action=(group, "action"),
+            value=(group, "state_value"),
+            done=(group, "done"),
+            terminated=(group, "terminated"),
+            advantage=(group, "advantage"),
+            value_target=(group, "value_target"),
+        )
+        self.loss.make_value_estimator(
+            ValueEstimators.GAE, gamma=params["gamma"], lmbda=params["gae_lambda"]
+        )
+        self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=1e-3)
+        normalize = params["normalize"]
+        self.reward_normalizer = (
+            ReturnNormalizer(normalize.get("gamma", params["gamma"]))
+            if normalize.get("norm_reward", False)
+            else None
+        )
+        self.curriculum = ToleranceCurriculum.from_hyperparams(
+            params.get("tolerance_curriculum"), "run"
+        )
+        self.agent_steps = 0
+        self.train_seconds = 0.0
+        self.evaluations: dict[str, list] = {
+            key: [] for key in ("timesteps", "walltime", "successes", "scenario_successes")
+        }
+        self._td = env.reset()
+
+    # --- one iteration -------------------------------------------------------------------------
+    def collect(self) -> TensorDict:
+        """``n_steps`` steps of every episode with the current policy: ``(B, n_steps)``."""
+        steps: list[TensorDict] = []
+        # sampled actions: TorchRL's actors act with their mean unless told to explore
+        with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
+            for _ in range(self.params["n_steps"]):
+                step, self._td = self.env.step_and_maybe_reset(self.actor(self._td))
+                steps.append(step)
+        return torch.stack(steps, dim=1)
+
+    def update(self, data: TensorDict, progress: float) -> dict[str, float]:
+        """GAE over the batch, then ``n_epochs`` passes of minibatch PPO updates."""
+        params = self.params
+        reward = data.get(("next", PURSUER_GROUP, "reward"))
+        if self.reward_normalizer is not None:
+            done = data.get(("next", PURSUER_GROUP, "done"))
+            data.set(("next", PURSUER_GROUP, "reward"), self.reward_normalizer(reward, done))
+        with torch.no_grad():
+            self.loss.value_estimator(
+                data,
+                params=self.loss.critic_network_params,
+                target_params=self.loss.target_critic_network_params,
+            )
+        flat = data.reshape(-1)
+        size = max(1, params["batch_size"] // self.n)  # env-steps per minibatch
+        rate = learning_rate(params["learning_rate"], progress)
+        for group in self.optimizer.param_groups:
+            group["lr"] = rate
+        sums = {"loss_objective": 0.0, "loss_critic": 0.0, "loss_entropy": 0.0}
+        updates = 0
+        for _ in range(params["n_epochs"]):
+            order = torch.randperm(flat.shape[0])
+            for start in range(0, flat.shape[0], size):
+                losses = self.loss(flat[order[start : start + size]])
+                total = sum(losses[key] for key in sums)
+                self.optimizer.zero_grad()
+                total.backward()
+                torch.nn.utils.clip_grad_norm_(self.loss.parameters(), params["max_grad_norm"])
+                self.optimizer.step()
+                for key in sums:
+                    sums[key] += float(losses[key].detach())
+                updates += 1
+        return {key: value / updates for key, value in sums.items()} | {"learning_rate": rate}
+
+    def apply_curriculum(self) -> None:
+        """The capture tolerances of the curriculum at the current agent-step."""
+        if self.curriculum is None:
+            return
+        factor = self.curriculum.factor(self.agent_steps)
+        scaled = [
+            cfg.replace(**{name: getattr(cfg, name) * factor for name in TOLERANCES})
+            for cfg in self.train_configs  # the task's own tolerances, scaled
+        ]
+        self.env.reconfigure(scaled)
+
+    # --- validation and files ------------------------------------------------------------------
+    def validate(self, scenarios: list[str], episodes: int) -> list[float]:
+        """Deterministic success rate on each validation scenario (validation seeds)."""
+
+        def policy(obs: np.ndarray) -> np.ndarray:
+            return mean_actions(self.actor_network, obs)
+
+        env_kwargs = self.params["env_kwargs"]
+        rates = []
+        for name in scenarios:
+            cfg = HuntingConfig.from_scenario(name, **env_kwargs)
+            rates.append(play(cfg, policy, episodes, seed=VALIDATION_SEED).success)
+        self.evaluations["timesteps"].append(self.agent_steps)
+        self.evaluations["walltime"].append(self.train_seconds)
+        self.evaluations["successes"].append(np.concatenate(rates))
+        self.evaluations["scenario_successes"].append([float(r.mean()) for r in rates])
+        return self.evaluations["scenario_successes"][-1]
+
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "actor": self.actor_network.state_dict(),
+            "loss": self.loss.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "agent_steps": self.agent_steps,
+            "train_seconds": self.train_seconds,
+            "evaluations": self.evaluations,
+            "torch_rng": torch.get_rng_state(),
+            "reward_normalizer": None
+            if self.reward_normalizer is None
+            else vars(self.reward_normalizer),
+        }
+
+    def load_state_dict(self, saved: dict[str, Any]) -> None:
+        self.loss.load_state_dict(saved["loss"])
+        self.optimizer.load_state_dict(saved["optimizer"])
+        self.agent_steps = int(saved["agent_steps"])
+        self.train_seconds = float(saved["train_seconds"])
+        self.evaluations = saved["evaluations"]
+        torch.set_rng_state(saved["torch_rng"])
+        if self.reward_normalizer is not None and saved.get("reward_normalizer"):
+            vars(self.reward_normalizer).update(saved["reward_normalizer"])
+
+    def record(self, args, seconds: float, steps: int) -> dict[str, Any]:
+        return {
+            "args": dataclasses.asdict(args),
+            "config": dataclasses.asdict(self.config),
+            "observation_fields": list(obs_fields(self.config)),
+            "hyperparams": self.params,
+            "obs_size": int(self.obs_size),
+            "timesteps": self.agent_steps,
+            "train_configs": len(self.train_configs),
+            "train_seconds": self.train_seconds,
+            "agent_steps_per_s": steps / max(seconds, 1e-9),
+            "machine": f"{platform.machine()}, Python {platform.python_version()}, "
+            f"torch {torch.__version__}, torchrl {torchrl.__version__}, threads {args.threads}",
+        }
+
+
+def train(args) -> Path:
+    """Train (or, with ``args.resume``, continue) one MAPPO or IPPO run; returns its folder.
+
+    ``args`` is ``hunting_env.training.train.Args`` (``--backend torchrl``)."""
+    from torch.utils.tensorboard import SummaryWriter
+    from tqdm import tqdm
+
+    from hunting_env.training.train_args import run_dir
+
+    params = load_settings(args.algo, args.scenario, args.hyperparams)
+    torch.set_num_threads(args.threads)
+    out = run_dir(args)
+    trainer = Trainer(args, params)
+    out.mkdir(parents=True, exist_ok=True)  # once everything is checked
+    if args.resume:
+        checkpoint = last_checkpoint(out)
+        if checkpoint is None:
+            raise ValueError(f"--resume: no checkpoint in {out / 'checkpoints'}")
+        try:
+            saved = torch.load(checkpoint, map_location="cpu", weights_only=False)
+            trainer.load_state_dict(saved)
+        except Exception as exc:  # truncated or foreign: torch fails in many ways
+            raise CheckpointError(f"--resume: {checkpoint} cannot be loaded ({exc})") from None
+        print(f"resuming from {checkpoint} at {trainer.agent_steps} agent-steps")
+    per_iteration = trainer.env.batch_size[0] * params["n_steps"] * trainer.n
+    total = whole_rollouts(
+        args.timesteps or params["n_timesteps"], per_iteration, trainer.agent_steps
+    )
+    eval_every = max(args.eval_freq or total // 20, per_iteration)
+    save_every = max(total // max(args.checkpoints, 1), per_iteration)
+    scenarios = params["validation"] or [args.scenario]
+    writer = SummaryWriter(str(out / "tb"))
+    bar = tqdm(total=total, initial=trainer.agent_steps, disable=not args.progress_bar)
+    start, start_steps = time.perf_counter(), trainer.agent_steps
+    clock = trainer.train_seconds
+    while trainer.agent_steps < total:
+        trainer.apply_curriculum()
+        data = trainer.collect()
+        done = data.get(("next", "done")).squeeze(-1)
+        success = data.get(("next", "terminated")).squeeze(-1)
+        logs = trainer.update(data, trainer.agent_steps / total)
+        before = trainer.agent_steps
+        trainer.agent_steps += per_iteration
+        trainer.train_seconds = clock + time.perf_counter() - start
+        finished = int(done.sum())
+        if finished:
+            logs["capture_rate"] = float(success.sum()) / finished
+        logs["reward"] = float(data.get(("next", PURSUER_GROUP, "reward")).mean())
+        for key, value in logs.items():
+            writer.add_scalar(f"train/{key}", value, trainer.agent_steps)
+        bar.update(per_iteration)
+        if trainer.agent_steps // eval_every > before // eval_every or trainer.agent_steps >= total:
+            rates = trainer.validate(scenarios, args.eval_episodes)
+            for name, rate in zip(scenarios, rates):
+                writer.add_scalar(f"eval/success_{name}", rate, trainer.agent_steps)
+            writer.add_scalar("eval/success", float(np.mean(rates)), trainer.agent_steps)
+            save_evaluations(trainer, out / "eval" / "evaluations.npz", scenarios)
+        if trainer.agent_steps // save_every > before // save_every:
+            save_checkpoint(trainer, out, args.checkpoints)
+    bar.close()
+    writer.close()
+    seconds = time.perf_counter() - start
+    save_checkpoint(trainer, out, args.checkpoints)  # the end too, for --resume
+    partial = out / "model.part"
+    torch.save({"actor": trainer.actor_network.state_dict()}, partial)
+    partial.replace(out / "model.pt")
+    record = trainer.record(args, seconds, trainer.agent_steps - start_steps)
+    write_text(out / "run.json", json.dumps(record, indent=2, default=str))
+    print(
+        f"trained {trainer.agent_steps - start_steps} agent-steps in {seconds:.0f} s "
+        f"({record['agent_steps_per_s']:,.0f}/s); wrote {out}"
+    )
+    return out
+
+
+__all__ = [
+    "ReturnNormalizer",
+    "Trainer",
+    "last_checkpoint",
+    "learning_rate",
+    "load_settings",
+    "train",
+]
