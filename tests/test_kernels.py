@@ -1,5 +1,7 @@
 """The compiled step agrees with the numpy reference over random states and configurations."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -118,11 +120,16 @@ def test_the_cache_follows_every_module_of_the_package(tmp_path, monkeypatch):
     # the compiled step and the scalar forms it calls are cached in the package's folder ...
     for function in (kernels.step_kernel, hunting_env.model.reward.reward_one):
         assert function._cache._cache_path.startswith(str(compiled.cache_dir()))
-    # ... whose name changes with any module's source, not only with the kernel's own file
-    for source in compiled.PACKAGE_DIR.glob("*.py"):
-        (tmp_path / source.name).write_bytes(source.read_bytes())
+    # ... whose name changes with any module's source, in any layer, not only with the
+    # kernel's own file
+    assert compiled.PACKAGE_DIR == Path(hunting_env.__file__).resolve().parent
+    for source in compiled.PACKAGE_DIR.rglob("*.py"):
+        copy = tmp_path / source.relative_to(compiled.PACKAGE_DIR)
+        copy.parent.mkdir(parents=True, exist_ok=True)
+        copy.write_bytes(source.read_bytes())
     monkeypatch.setattr(compiled, "PACKAGE_DIR", tmp_path)
-    before = compiled.package_fingerprint()
-    reward_py = tmp_path / "reward.py"
-    reward_py.write_text(reward_py.read_text() + "\n# a new reward term\n")
-    assert compiled.package_fingerprint() != before
+    for edited in ("model/reward.py", "observe/observation.py", "core/compiled_step.py"):
+        before = compiled.package_fingerprint()
+        module = tmp_path / edited
+        module.write_text(module.read_text() + "\n# a new term\n")
+        assert compiled.package_fingerprint() != before, edited

@@ -15,6 +15,7 @@ measured in the same run. Only names both trees have are used: ``hunting_env.par
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import subprocess
@@ -22,10 +23,12 @@ import sys
 import tempfile
 from pathlib import Path
 
+from hunting_env.benchmarks.throughput import rate
 from hunting_env.config.command_line import CommandParser
 
 ROOT = Path(__file__).resolve().parents[2]
-CHILD = r"""
+CHILD = (
+    r"""
 import json, os, statistics, sys, time
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
     os.environ[var] = "1"
@@ -33,17 +36,12 @@ os.sched_setaffinity(0, {int(sys.argv[1])})
 import numpy as np
 import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
-
+from collections.abc import Callable
+"""
+    + inspect.getsource(rate)
+    + r"""
 def best(step, calls, rounds):
-    for _ in range(max(10, calls // 10)):
-        step()
-    rates = []
-    for _ in range(rounds):
-        start = time.perf_counter()
-        for _ in range(calls):
-            step()
-        rates.append(calls / (time.perf_counter() - start))
-    return max(rates)
+    return rate(step, calls, rounds, warmup=max(2, calls // 10), best=True)
 
 env = hunting_env.parallel_env(n_pursuers=3, prey_mode="reactive", max_cycles=10**7)
 env.reset(seed=0)
@@ -66,6 +64,7 @@ if sys.argv[2] == "anchor":
 print(json.dumps({"file": hunting_env.__file__, "backend": sim.backend, "single": single,
                   "batched": batched, "mpe": mpe}))
 """
+)
 
 
 def measure(tree: Path, cpu: int, anchor: bool) -> dict:

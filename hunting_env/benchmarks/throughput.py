@@ -48,8 +48,11 @@ from hunting_env.benchmarks.world_speed import world_markdown, world_rates  # no
 from hunting_env.config.command_line import CommandParser  # noqa: E402
 
 
-def rate(step: Callable[[], None], calls: int, rounds: int, warmup: int) -> float:
-    """Median calls per second of ``step`` over ``rounds`` rounds of ``calls`` calls."""
+def rate(
+    step: Callable[[], None], calls: int, rounds: int, warmup: int, best: bool = False
+) -> float:
+    """Calls per second of ``step`` over ``rounds`` rounds of ``calls`` calls: their median, or
+    with ``best`` their highest (the round least disturbed by the rest of the machine)."""
     for _ in range(warmup):
         step()
     rates = []
@@ -58,7 +61,7 @@ def rate(step: Callable[[], None], calls: int, rounds: int, warmup: int) -> floa
         for _ in range(calls):
             step()
         rates.append(calls / (time.perf_counter() - start))
-    return statistics.median(rates)
+    return max(rates) if best else statistics.median(rates)
 
 
 def parallel_env_rate(n: int, mode: str, calls: int, rounds: int) -> float:

@@ -13,13 +13,13 @@ batch of any size.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 
 from hunting_env.config import HuntingConfig
 from hunting_env.core import compiled_step
-from hunting_env.core.outputs import EPISODE_INFO_KEYS, INFO_KEYS, BatchStep
+from hunting_env.core.numpy_step import episode_infos, numpy_step, observe_v0
+from hunting_env.core.outputs import EPISODE_INFO_KEYS, INFO_KEYS, BatchStep, StepParams
 from hunting_env.core.validation import (
     check_num_envs,
     check_reconfiguration,
@@ -27,23 +27,18 @@ from hunting_env.core.validation import (
     slot_indices,
     slot_seeds,
 )
-from hunting_env.model.comm import adjacency
 from hunting_env.model.dynamics import THETA, V
 from hunting_env.model.prey import AGENT, RegistryWatch
 from hunting_env.model.relative import Relative
-from hunting_env.model.reward import formation_error, prey_reward, reward
+from hunting_env.model.reward import prey_reward
 from hunting_env.model.sim import (
     HuntingState,
     Measurement,
     draw_initial_state,
-    episode_end,
-    episode_time,
     is_captured,
-    is_newly_captured,
     measure,
-    transition,
 )
-from hunting_env.observe.observation import OBS_DIM, extend, obs_fields, observation_bounds, observe
+from hunting_env.observe.observation import OBS_DIM, extend, obs_fields, observation_bounds
 from hunting_env.observe.prey_observation import observe_prey, prey_observation_bounds
 from hunting_env.observe.sensing import Sensing
 from hunting_env.observe.state_vector import global_state, global_state_bounds
@@ -69,6 +64,10 @@ class BatchedHunting:
         seed: passed to :meth:`seed`.
         backend: one of :data:`BACKENDS`. The two paths agree to float tolerance, not bit for
             bit; each is deterministic.
+        reuse_outputs: the compiled step writes into two sets of arrays in turn instead of
+            fresh ones, so that a step's arrays (its state, observations, rewards) are
+            overwritten two steps later: for a caller that copies what it keeps, such as the
+            PettingZoo environment (a small batch then steps without allocating).
     """
 
     def __init__(
@@ -78,6 +77,7 @@ class BatchedHunting:
         autoreset: bool = False,
         seed: int | Sequence[int | None] | None = None,
         backend: str = "auto",
+        reuse_outputs: bool = False,
     ) -> None:
         if backend not in BACKENDS:
             raise ValueError(f"backend={backend!r} is invalid; allowed: {list(BACKENDS)}")
@@ -89,6 +89,8 @@ class BatchedHunting:
         check_num_envs(num_envs, MAX_NUM_ENVS)
         self.num_envs = int(num_envs)
         self.autoreset = autoreset
+        self.reuse_outputs = bool(reuse_outputs)
+        self._output_sets: list = [None, None]  # what reuse_outputs writes into, in turn
         self.obs_low, self.obs_high = observation_bounds(cfg)
         self._sensing: Sensing | None = None
         self._configure(cfg)
@@ -96,10 +98,7 @@ class BatchedHunting:
         """Whether the prey is an agent: :meth:`step` then needs ``prey_actions``."""
         self._prey_obs: np.ndarray | None = None
         self._prey_bounds = prey_observation_bounds(cfg)
-        self._no_prey_actions = np.zeros(self.num_envs)  # what the compiled step reads
-        # the compiled step writes the version-0 fields; observation.extend adds the rest
-        self._obs_low_v0 = np.ascontiguousarray(self.obs_low[:OBS_DIM])
-        self._obs_high_v0 = np.ascontiguousarray(self.obs_high[:OBS_DIM])
+        self._no_prey_actions = np.zeros(self.num_envs)  # what a scripted prey's step reads
         self._generators: list[np.random.Generator] = []
         self.seed(seed)
         self.state: HuntingState | None = None
@@ -128,10 +127,11 @@ class BatchedHunting:
     def _configure(self, cfg: HuntingConfig) -> None:
         self._registry = RegistryWatch(cfg.prey_mode)  # the behaviours its codes name
         self.cfg = cfg
-        self._params = compiled_step.kernel_params(cfg)
-        self._limits = np.array(cfg.body_limits)  # what the compiled step reads
+        # both steps write the version-0 fields and the sensed world; extend() adds the rest
+        low, high = (np.ascontiguousarray(bound[:OBS_DIM]) for bound in observation_bounds(cfg))
+        packed, limits = compiled_step.kernel_params(cfg), np.array(cfg.body_limits)
+        self._step_params = StepParams(cfg, packed, limits, low, high, sensed_fields(cfg))
         self._world_fields = has_world_fields(cfg)
-        self._sensed = sensed_fields(cfg)
         previous, self._sensing = self._sensing, None
         if cfg.has_sensing:
             self._sensing = Sensing(
@@ -172,7 +172,8 @@ class BatchedHunting:
                 )
                 self._first_capture[indices] = -1
         self._set_measurement(measure(self.state, self.cfg))
-        fresh_infos = self._episode_infos_of(self._meas, is_captured(self.state, self.cfg))
+        captured = is_captured(self.state, self.cfg)
+        fresh_infos = episode_infos(self.state, self._meas, captured, self._first_capture, self.cfg)
         if self._episode_infos and len(indices) < self.num_envs:
             # the other episodes keep the infos their own step wrote, on either backend
             fresh_infos = tuple(
@@ -180,24 +181,11 @@ class BatchedHunting:
                 for old, new in zip(self._episode_infos, fresh_infos)
             )
         self._episode_infos = fresh_infos
-        self._obs = self._extend(self._observe(self._meas))
+        self._obs = self._extend(observe_v0(self.state, self._meas, self._step_params))
         if self._sensing is not None:
             self._obs = self._sensing.reset(self._obs, self.state.noise_key, indices)
         self._observe_prey()
         return _read_only(self._obs)
-
-    def _observe(self, meas: Measurement) -> np.ndarray:
-        """The exact version-0 observation of the current state (numpy)."""
-        pursuers = self.state.pursuers
-        heard = None if self.cfg.comm_graph == "all" else adjacency(pursuers, self.cfg)
-        return observe(meas, pursuers[..., V], self.cfg, (self.obs_low, self.obs_high), heard)
-
-    def _episode_infos_of(self, meas: Measurement, captured: np.ndarray) -> tuple:
-        """The per-episode infos (formation error, captured, success, time), as the compiled
-        step writes them."""
-        team_error = np.add.reduce(formation_error(meas, self.cfg), axis=-1) / self.cfg.n_pursuers
-        success = self._first_capture >= 0
-        return team_error, captured, success, episode_time(self.state.step, self.cfg.dt)
 
     def _set_measurement(self, meas: Measurement) -> None:
         self._meas = meas
@@ -254,21 +242,20 @@ class BatchedHunting:
         if actions.shape != expected:
             raise ValueError(f"actions have shape {actions.shape}; allowed: {expected}")
         prey_actions = prey_action_batch(prey_actions, self.num_envs, self.cfg.prey_mode)
-        world = None
-        if self.backend == "numba":
-            obs, world, rewards, terminated, truncated = self._step_compiled(actions, prey_actions)
-        else:
-            self.state, meas = transition(self.state, actions, cfg, prey_actions)
-            self._set_measurement(meas)
-            captured = is_captured(self.state, cfg)
-            newly_captured = is_newly_captured(self.state, cfg)
-            rewards = reward(meas, actions, newly_captured, cfg, self.state.contacts)
-            obs = self._observe(meas)
-            newly = captured & (self._first_capture < 0)
-            self._first_capture[newly] = self.state.step[newly]
-            self._episode_infos = self._episode_infos_of(meas, captured)
-            terminated, truncated = episode_end(captured, self.state.step, cfg)
-        obs = self._obs = self._extend(obs, world)
+        step = compiled_step.compiled_step if self.backend == "numba" else numpy_step
+        reused = self._output_sets[0] if self.reuse_outputs else None
+        prey_actions = self._no_prey_actions if prey_actions is None else prey_actions
+        self.state, out = step(
+            self.state, self._first_capture, actions, prey_actions, self._step_params, reused
+        )
+        if self.reuse_outputs:  # this step's set is written again the step after next
+            self._output_sets = [self._output_sets[1], out]
+        self._meas = None  # built from these when read (most steps never read it)
+        self._rel, self._err = out.rel.transpose(1, 0, 2), out.err
+        self._episode_infos = (out.formation_error, out.captured, out.success, out.time)
+        rewards, terminated, truncated = out.rewards, out.terminated, out.truncated
+        world = out.world if self._step_params.sensed else None
+        obs = self._obs = self._extend(out.obs, world)
         if self._sensing is not None:
             obs = self._obs = self._sensing.step(obs, self.state, actions)
         self._observe_prey()
@@ -284,27 +271,13 @@ class BatchedHunting:
                 prey_obs = self._prey_obs
                 infos = self.infos()
         prey_rewards = prey_reward(rewards) if self.prey_is_agent else None
-        obs = _read_only(obs)  # the core's own buffer: global_state() reads it
+        if not self.reuse_outputs:
+            obs = _read_only(obs)  # the core's own buffer: global_state() reads it
         prey_obs = None if prey_obs is None else _read_only(prey_obs)
         return BatchStep(
             obs, rewards, terminated, truncated, infos, final_obs, final_infos,
             prey_obs, prey_rewards, final_prey_obs,
         )  # fmt: skip
-
-    def _step_compiled(
-        self, actions: np.ndarray, prey_actions: np.ndarray | None
-    ) -> tuple[np.ndarray, ...]:
-        no_prey = self._no_prey_actions if prey_actions is None else prey_actions
-        bounds = (self._obs_low_v0, self._obs_high_v0)
-        self.state, out = compiled_step.compiled_step(
-            self.state, self._first_capture, self._limits, actions, no_prey, self._params,
-            bounds, self._sensed,
-        )  # fmt: skip
-        self._meas = None  # built from these when read (most steps never read it)
-        self._rel, self._err = out.rel, out.err
-        self._episode_infos = (out.formation_error, out.captured, out.success, out.time)
-        world = out.world if self._sensed else None
-        return out.obs, world, out.rewards, out.terminated, out.truncated
 
     # --- reading the state ---------------------------------------------------------------------
     @property
@@ -325,18 +298,16 @@ class BatchedHunting:
             infos[key] = values.copy()
         return {key: infos[key] for key in INFO_KEYS}
 
-    def info_values(self, index: int) -> tuple[dict[str, list], dict[str, Any]]:
-        """The :meth:`infos` of episode ``index`` as Python values: each per-pursuer key
-        (``outputs.PURSUER_INFO_KEYS``) to a list of one value per pursuer, and the
-        episode's own values (the other keys)."""
+    def info_values(self, index: int) -> tuple[list[float], list[float], list[int], dict]:
+        """The :meth:`infos` of episode ``index`` as Python values: each pursuer's distance
+        error, bearing error and collisions (``outputs.PURSUER_INFO_KEYS``), and the episode's
+        own values (the other keys)."""
         distances, bearings = self._err[:, index].tolist()
-        collisions = self.state.contacts[index].astype(int).tolist()
-        per_pursuer = {"distance_error": distances, "bearing_error": bearings}
-        per_pursuer["collisions"] = collisions
+        collisions = [int(c) for c in self.state.contacts[index].tolist()]
         shared = {
             key: values.item(index) for key, values in zip(EPISODE_INFO_KEYS, self._episode_infos)
         }
-        return per_pursuer, shared
+        return distances, bearings, collisions, shared
 
     def episode_success(self) -> np.ndarray:
         """``(B,)`` bool: whether each episode's prey has been captured (the ``is_success``

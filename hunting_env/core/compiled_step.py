@@ -14,21 +14,21 @@ Needs the ``fast`` extra (numba); without it, ``BatchedHunting`` uses the numpy 
 from __future__ import annotations
 
 import types
-from typing import NamedTuple
 
 import numpy as np
 
 from hunting_env.config import HuntingConfig
+from hunting_env.core.outputs import StepOutputs, StepParams
 from hunting_env.model import prey
 from hunting_env.model.comm import graph_code
-from hunting_env.model.compiled import AVAILABLE, field_positions, njit, pack
+from hunting_env.model.compiled import AVAILABLE, field_positions, inlined, njit, pack
 from hunting_env.model.dynamics import THETA, V, X, Y, clip_one, integrate_unicycle_one
 from hunting_env.model.prey import prey_turn_rate_one, random_turn_one
 from hunting_env.model.relative import formation_errors_one, relative_kinematics_one
 from hunting_env.model.reward import REWARD_PARAMS, reward_one, reward_params
 from hunting_env.model.sim import HuntingState, episode_end_one, episode_time_one, in_tolerance_one
 from hunting_env.model.world import resolve_contacts_one, threat_count_one, threat_points_one
-from hunting_env.observe.observation import OBS_DIM, observation_params, observe_one
+from hunting_env.observe.observation import observation_params, observe_one
 from hunting_env.observe.world_observation import observe_world_one
 
 PARAMS = (
@@ -88,100 +88,43 @@ def kernel_params(cfg: HuntingConfig) -> np.ndarray:
     )
 
 
-class StepOutputs(NamedTuple):
-    """The arrays one compiled step writes (fresh ones every step, allocated by the caller:
-    numba's boxing of returned arrays costs more than the step itself at small batches)."""
-
-    bodies: np.ndarray
-    """``(B, n + 1, 4)``: the new state of every body."""
-    controls: np.ndarray
-    """``(B, n + 1, 2)``: the effective ``(a, omega)`` of the step, per body."""
-    random_turn: np.ndarray
-    """``(B,)``: the random-turn process after the step."""
-    step: np.ndarray
-    """``(B,)`` int64: steps taken."""
-    hold_steps: np.ndarray
-    """``(B,)`` int64: consecutive steps at which the capture condition held."""
-    rel: np.ndarray
-    """``(6, B, n)``: ``r, beta, r_dot, tangential, beta_dot, alpha`` (``relative.Relative``)."""
-    err: np.ndarray
-    """``(2, B, n)``: distance and bearing errors."""
-    obs: np.ndarray
-    """``(B, n, OBS_DIM)`` float32: the version-0 observation."""
-    rewards: np.ndarray
-    """``(B, n)``."""
-    captured: np.ndarray
-    """``(B,)`` bool: the capture hold time is reached."""
-    terminated: np.ndarray
-    """``(B,)`` bool: the episode ended (``sim.episode_end``)."""
-    truncated: np.ndarray
-    """``(B,)`` bool: the episode ran out of time."""
-    formation_error: np.ndarray
-    """``(B,)``: the team's mean ``reward.formation_error``."""
-    success: np.ndarray
-    """``(B,)`` bool: the episode has been captured at some step."""
-    time: np.ndarray
-    """``(B,)``: simulated seconds (``sim.episode_time``)."""
-    contacts: np.ndarray
-    """``(B, n)`` bool: the pursuers in contact during the step (``world.resolve_contacts``)."""
-    world: np.ndarray
-    """``(B, n, W)`` float32: the sensed world fields (``world_observation.observe_world``)."""
-
-    @classmethod
-    def allocate(cls, batch: int, n: int, world: int = 0) -> StepOutputs:
-        return cls(
-            np.empty((batch, n + 1, 4)),
-            np.empty((batch, n + 1, 2)),
-            np.empty(batch),
-            np.empty(batch, dtype=np.int64),
-            np.empty(batch, dtype=np.int64),
-            np.empty((6, batch, n)),
-            np.empty((2, batch, n)),
-            np.empty((batch, n, OBS_DIM), dtype=np.float32),
-            np.empty((batch, n)),
-            np.empty(batch, dtype=np.bool_),
-            np.empty(batch, dtype=np.bool_),
-            np.empty(batch, dtype=np.bool_),
-            np.empty(batch),
-            np.empty(batch, dtype=np.bool_),
-            np.empty(batch),
-            np.empty((batch, n), dtype=np.bool_),
-            np.empty((batch, n, world), dtype=np.float32),
-        )
-
-
-@njit
+@inlined
 def move_bodies_one(
-    body, controls, contacts, trig, actions, agent_turn, mode, turn, obstacles, limits, p,
+    b, bodies, controls, contacts, trig, actions, agent_turn, mode, turn, obstacles, limits, p,
     threat_view, push,
 ):  # fmt: skip
-    """One control period of one episode's bodies ``(n + 1, 4)``, in place: the prey steers
-    at the start of each substep, every body integrates its unicycle within its row of
-    ``limits`` (``HuntingConfig.body_limits``), and the world's contacts are resolved.
-    Writes the mean effective controls, the contacts, and ``cos, sin`` of each pursuer's
-    heading into ``trig[2:4]``; returns those of the prey's."""
+    """One control period of episode ``b``'s bodies ``bodies[b] (n + 1, 4)``, in place: the
+    prey steers at the start of each substep, every body integrates its unicycle within its
+    row of ``limits`` (``HuntingConfig.body_limits``), and the world's contacts are resolved.
+    Writes the episode's mean effective controls and contacts, and ``cos, sin`` of each
+    pursuer's heading into ``trig[2:4]``; returns those of the prey's. (Arrays are indexed by
+    ``b`` here rather than sliced by the caller: a slice per episode costs the loop a tenth.)"""
+    body = bodies[b]
     n = body.shape[0] - 1
     substeps = int(p[P.substeps])
     h = p[P.dt] / substeps
     half_width = p[P.arena_half_width]
     threats = threat_view.shape[0] - 1 - n
     cos_p, sin_p = 0.0, 0.0
-    controls[:] = 0.0
-    contacts[:] = False
+    for k in range(n + 1):
+        controls[b, k, 0] = 0.0
+        controls[b, k, 1] = 0.0
+    for i in range(n):
+        contacts[b, i] = False
     for _ in range(substeps):
         # the prey steers from the positions at the start of the substep, with the obstacles
         # and walls near it as threats
         view = body
         if threats > 0:
-            threat_points_one(threat_view, body, n, obstacles, half_width, p[P.prey_avoid_range])
+            threat_points_one(threat_view, body, n, obstacles[b], half_width, p[P.prey_avoid_range])
             view = threat_view
         omega_p = prey_turn_rate_one(
             view, n + threats, mode, turn, agent_turn, p[P.prey_k_omega], p[P.prey_omega_max]
         )
         for i in range(n + 1):
             if i < n:
-                a = clip_one(actions[i, 0], -1.0, 1.0) * limits[i, 0]
-                w = clip_one(actions[i, 1], -1.0, 1.0) * limits[i, 1]
+                a = clip_one(actions[b, i, 0], -1.0, 1.0) * limits[i, 0]
+                w = clip_one(actions[b, i, 1], -1.0, 1.0) * limits[i, 1]
             else:  # the prey turns by its law and holds its speed (its row of limits)
                 a, w = 0.0, omega_p
             x, y, th, v, a_eff, cos_t, sin_t = integrate_unicycle_one(
@@ -189,24 +132,26 @@ def move_bodies_one(
                 limits[i, 2], limits[i, 3],
             )  # fmt: skip
             body[i, X], body[i, Y], body[i, THETA], body[i, V] = x, y, th, v
-            controls[i, 0] += a_eff
-            controls[i, 1] += w
+            controls[b, i, 0] += a_eff
+            controls[b, i, 1] += w
             if i < n:
                 trig[2, i], trig[3, i] = cos_t, sin_t
             else:
                 cos_p, sin_p = cos_t, sin_t
         if p[P.has_world] > 0.5:
-            resolve_contacts_one(body, n, obstacles, half_width, p[P.robot_radius], contacts, push)
+            resolve_contacts_one(
+                body, n, obstacles[b], half_width, p[P.robot_radius], contacts[b], push
+            )
     for k in range(n + 1):
-        controls[k, 0] /= substeps
-        controls[k, 1] /= substeps
+        controls[b, k, 0] /= substeps
+        controls[b, k, 1] /= substeps
     return cos_p, sin_p
 
 
-@njit
-def measure_one(body, cos_p, sin_p, slots, trig, rel, err, p):
-    """Eqs. 2-3 and the formation errors of one episode's pursuers after a move, into
-    ``rel (6, n)``, ``err (2, n)`` and ``trig[0:2]`` (``cos, sin`` of ``theta_i - beta_i``);
+@inlined
+def measure_one(b, body, cos_p, sin_p, slots, trig, rel, err, p):
+    """Eqs. 2-3 and the formation errors of episode ``b``'s pursuers after a move, into
+    ``rel[b]``, ``err[:, b]`` and ``trig[0:2]`` (``cos, sin`` of ``theta_i - beta_i``);
     returns whether every pursuer is within the capture tolerances."""
     n = body.shape[0] - 1
     inside = True
@@ -215,32 +160,36 @@ def measure_one(body, cos_p, sin_p, slots, trig, rel, err, p):
             body[n, X], body[n, Y], cos_p, sin_p, body[n, V],
             body[i, X], body[i, Y], body[i, THETA], body[i, V], trig[2, i], trig[3, i],
         )  # fmt: skip
-        rel[0, i], rel[1, i], rel[2, i] = r, beta, r_dot
-        rel[3, i], rel[4, i], rel[5, i] = tangential, beta_dot, alpha
+        rel[b, 0, i], rel[b, 1, i], rel[b, 2, i] = r, beta, r_dot
+        rel[b, 3, i], rel[b, 4, i], rel[b, 5, i] = tangential, beta_dot, alpha
         trig[0, i], trig[1, i] = cos_a, sin_a
-        err[0, i], err[1, i] = formation_errors_one(r, beta, slots[i], p[P.r0])
-        if not in_tolerance_one(err[0, i], err[1, i], p[P.capture_tol_r], p[P.capture_tol_beta]):
+        err[0, b, i], err[1, b, i] = formation_errors_one(r, beta, slots[b, i], p[P.r0])
+        if not in_tolerance_one(
+            err[0, b, i], err[1, b, i], p[P.capture_tol_r], p[P.capture_tol_beta]
+        ):
             inside = False
     return inside
 
 
-@njit
-def reward_episode_one(rewards, err, actions, completed, contacts, weights, team):
-    """The rewards ``(n,)`` of one episode's pursuers (``reward.reward_one`` each, their mean
-    for a ``team`` reward); returns the team's mean formation error."""
-    n = rewards.shape[0]
+@inlined
+def reward_episode_one(b, rewards, err, actions, completed, contacts, weights, team):
+    """The rewards ``rewards[b] (n,)`` of episode ``b``'s pursuers (``reward.reward_one`` each,
+    their mean for a ``team`` reward); returns the team's mean formation error."""
+    n = rewards.shape[1]
     mean = 0.0
     shaping_sum = 0.0
     for i in range(n):
-        u0 = clip_one(actions[i, 0], -1.0, 1.0)
-        u1 = clip_one(actions[i, 1], -1.0, 1.0)
-        value, shaping = reward_one(err[0, i], err[1, i], u0, u1, completed, contacts[i], weights)
-        rewards[i] = value
+        u0 = clip_one(actions[b, i, 0], -1.0, 1.0)
+        u1 = clip_one(actions[b, i, 1], -1.0, 1.0)
+        value, shaping = reward_one(
+            err[0, b, i], err[1, b, i], u0, u1, completed, contacts[b, i], weights
+        )
+        rewards[b, i] = value
         shaping_sum += shaping
         mean += value
     if team:
         for i in range(n):
-            rewards[i] = mean / n
+            rewards[b, i] = mean / n
     return shaping_sum / n
 
 
@@ -259,7 +208,7 @@ def step_kernel(
     version-0 observation bounds."""
     out = StepOutputs(*outputs)
     n = bodies.shape[1] - 1
-    out.bodies[:] = bodies
+    new_bodies, rel, err = out.bodies, out.rel, out.err
     trig = np.empty((4, n))  # cos, sin of theta_i - beta_i; cos, sin of theta_i
     weights = p[REWARD_AT:OBSERVATION_AT]
     scales = p[OBSERVATION_AT:]
@@ -269,20 +218,23 @@ def step_kernel(
     push = np.empty((n, 2))
     seen, graph = int(p[P.obs_obstacles]), int(p[P.comm_code])
     nearest = np.empty((2, max(seen, 1)))
+    team = p[P.team_reward] > 0.5
     for b in range(bodies.shape[0]):
         out.step[b] = steps[b] + 1
+        mode = prey_mode[b]
         turn = random_turn_one(
-            random_turn[b], prey_mode[b], noise_key[b], steps[b],
+            random_turn[b], mode, noise_key[b], steps[b],
             p[P.prey_turn_switch_probability], p[P.prey_turn_rate],
         )  # fmt: skip
         out.random_turn[b] = turn
         agent_turn = clip_one(prey_actions[b], -1.0, 1.0) * p[P.prey_omega_max]
-        body = out.bodies[b]
+        new_bodies[b] = bodies[b]  # copied while the episode is in cache
         cos_p, sin_p = move_bodies_one(
-            body, out.controls[b], out.contacts[b], trig, actions[b], agent_turn, prey_mode[b],
-            turn, obstacles[b], limits, p, threat_view, push,
+            b, new_bodies, out.controls, out.contacts, trig, actions, agent_turn, mode, turn,
+            obstacles, limits, p, threat_view, push,
         )  # fmt: skip
-        inside = measure_one(body, cos_p, sin_p, slots[b], trig, out.rel[:, b], out.err[:, b], p)
+        body = new_bodies[b]
+        inside = measure_one(b, body, cos_p, sin_p, slots, trig, rel, err, p)
         out.hold_steps[b] = hold_steps[b] + 1 if inside else 0
         out.captured[b] = out.hold_steps[b] >= p[P.capture_hold_steps]
         if out.captured[b] and first_capture[b] < 0:
@@ -293,7 +245,7 @@ def step_kernel(
             out.captured[b], out.step[b], p[P.max_cycles], p[P.terminate_on_capture] > 0.5
         )
         observe_one(
-            out.obs[b], out.rel[:, b], trig, out.err[1, b], body[:n, V], n, scales, low, high,
+            out.obs[b], rel[b], trig, err[1, b], body[:n, V], n, scales, low, high,
             graph, p[P.comm_radius], body,
         )  # fmt: skip
         if out.world.shape[2] > 0:
@@ -301,10 +253,10 @@ def step_kernel(
                 out.world[b], body, n, obstacles[b], seen, half_width,
                 p[P.obstacle_sensing_range], nearest, trig[2], trig[3],
             )  # fmt: skip
+        completed = out.hold_steps[b] == p[P.capture_hold_steps]
         out.formation_error[b] = reward_episode_one(
-            out.rewards[b], out.err[:, b], actions[b], out.hold_steps[b] == p[P.capture_hold_steps],
-            out.contacts[b], weights, p[P.team_reward] > 0.5,
-        )  # fmt: skip
+            b, out.rewards, err, actions, completed, out.contacts, weights, team
+        )
 
 
 _built: dict[int, object] = {}
@@ -339,26 +291,26 @@ def _recompiled(function, **names):
     cached on disk: the registry is this process's own)."""
     loop = function.py_func
     scope = {**loop.__globals__, **names}
-    return njit(types.FunctionType(loop.__code__, scope, loop.__name__), cache=False)
+    inline = function.targetoptions.get("inline") == "always"
+    return njit(types.FunctionType(loop.__code__, scope, loop.__name__), cache=False, inline=inline)
 
 
 def compiled_step(
     state: HuntingState,
     first_capture: np.ndarray,
-    limits: np.ndarray,
     actions: np.ndarray,
     prey_actions: np.ndarray,
-    params: np.ndarray,
-    bounds: tuple[np.ndarray, np.ndarray],
-    sensed: int,
+    params: StepParams,
+    outputs: StepOutputs | None = None,
 ) -> tuple[HuntingState, StepOutputs]:
     """One step of every episode of ``state`` through :func:`step_kernel_for_registry`: the
-    new state and the step's outputs (``first_capture`` is updated in place).
-
-    ``limits (n + 1, 4)`` are the bodies' (``HuntingConfig.body_limits``), ``params``
-    :func:`kernel_params`, ``bounds`` the version-0 observation's, ``sensed`` how many world fields
-    the step computes."""
-    out = StepOutputs.allocate(len(state.step), state.bodies.shape[1] - 1, sensed)
+    new state and the step's outputs (``first_capture`` is updated in place), as
+    ``numpy_step.numpy_step`` computes them. ``outputs``: arrays of an earlier step to write
+    into instead of fresh ones (``BatchedHunting``'s ``reuse_outputs``)."""
+    batch, n = len(state.step), state.bodies.shape[1] - 1
+    out = outputs
+    if out is None or out.bodies.shape[0] != batch or out.world.shape[2] != params.sensed:
+        out = StepOutputs.allocate(batch, n, params.sensed)
     step_kernel_for_registry()(
         state.bodies,
         state.slots,
@@ -369,11 +321,12 @@ def compiled_step(
         state.hold_steps,
         first_capture,
         state.obstacles,
-        limits,
+        params.limits,
         np.ascontiguousarray(actions, dtype=np.float64),
         prey_actions,
-        params,
-        *bounds,
+        params.packed,
+        params.low,
+        params.high,
         tuple(out),
     )
     new_state = HuntingState(  # not _replace: this runs every step

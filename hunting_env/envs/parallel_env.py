@@ -12,7 +12,6 @@ from pettingzoo import ParallelEnv
 
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.core.batched import BatchedHunting
-from hunting_env.core.outputs import INFO_KEYS
 from hunting_env.core.validation import actions_by_agent, check_render_mode
 from hunting_env.envs.render import EpisodeView
 from hunting_env.model.prey import AGENT
@@ -153,7 +152,8 @@ class HuntingParallelEnv(ParallelEnv):
         """``prey_0`` when the prey is an agent, else ``None``."""
         self.possible_agents = self.pursuers + ([PREY_AGENT] if self.prey_agent else [])
         self.agents: list[str] = []
-        self.sim = BatchedHunting(self.config, num_envs=1, backend=backend)
+        # the environment hands out copies and Python values only: its core may reuse its arrays
+        self.sim = BatchedHunting(self.config, num_envs=1, backend=backend, reuse_outputs=True)
         low, high = self.sim.obs_low, self.sim.obs_high
         self._observation_space = spaces.Box(low, high, dtype=np.float32)
         self._action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
@@ -254,11 +254,12 @@ class HuntingParallelEnv(ParallelEnv):
         return observations
 
     def _infos(self) -> dict[str, dict[str, Any]]:
-        per_pursuer, shared = self.sim.info_values(0)
-        infos = {}
-        for i, agent in enumerate(self.pursuers):
-            own = {key: values[i] for key, values in per_pursuer.items()}
-            infos[agent] = {key: own[key] if key in own else shared[key] for key in INFO_KEYS}
+        distances, bearings, collisions, shared = self.sim.info_values(0)
+        # in the order of INFO_KEYS: the pursuer's errors, the episode's values, its contacts
+        infos = {
+            agent: {"distance_error": d, "bearing_error": b, **shared, "collisions": c}
+            for agent, d, b, c in zip(self.pursuers, distances, bearings, collisions)
+        }
         if self.prey_agent:
             infos[self.prey_agent] = dict(shared)  # the episode's own values
         return infos

@@ -35,14 +35,16 @@ AVAILABLE = numba is not None
 """Whether numba is installed (the ``fast`` extra)."""
 
 
-PACKAGE_DIR = Path(__file__).resolve().parent
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+"""The ``hunting_env`` package's folder (this module is in its ``model`` layer)."""
 
 
 def package_fingerprint() -> str:
-    """A hash of the sources of the package's modules (``hunting_env/*.py``)."""
+    """A hash of the sources of every module of the package (``hunting_env/**/*.py``): the
+    compiled step of ``core`` calls the scalar forms of ``model`` and ``observe``."""
     digest = hashlib.sha256()
-    for source in sorted(PACKAGE_DIR.glob("*.py")):
-        digest.update(source.name.encode())
+    for source in sorted(PACKAGE_DIR.rglob("*.py")):
+        digest.update(source.relative_to(PACKAGE_DIR).as_posix().encode())
         digest.update(source.read_bytes())
     return digest.hexdigest()[:16]
 
@@ -58,16 +60,19 @@ def cache_dir() -> Path:
 _CACHE_DIR = str(cache_dir()) if numba is not None else ""
 
 
-def njit(function, *, cache=True):
+def njit(function, *, cache=True, inline=False):
     """``numba.njit`` (cached on disk in :func:`cache_dir` unless ``cache=False``; no fast-math:
     the numpy path is the reference) or, without numba, the function itself.
 
     Functions built at run time (closures over other compiled functions) should pass
     ``cache=False``: numba cannot find them in its cache again and would only add files.
+    ``inline=True`` has numba inline the function into its compiled callers (the parts of a
+    loop that runs once per episode, where a call's arguments would cost more than the work).
     """
     if numba is None:
         return function
-    compile_ = numba.njit(cache=cache, fastmath=False, nogil=True)
+    options = {"inline": "always"} if inline else {}
+    compile_ = numba.njit(cache=cache, fastmath=False, nogil=True, error_model="numpy", **options)
     if not cache:
         return compile_(function)
     # numba picks a function's cache folder when it is decorated, from its CACHE_DIR setting;
@@ -78,6 +83,11 @@ def njit(function, *, cache=True):
         return compile_(function)
     finally:
         numba.config.CACHE_DIR = saved
+
+
+def inlined(function):
+    """:func:`njit` with ``inline=True``: a part of a compiled loop, inlined where it is called."""
+    return njit(function, inline=True)
 
 
 def field_positions(typename: str, names: Sequence[str]):
