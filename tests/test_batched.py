@@ -130,3 +130,29 @@ def test_parallel_env_infos_are_the_cores_infos_as_python_values(backend):
         taken += 1
     # the episode ran and ended (by capture or at max_cycles), its last infos compared too
     assert taken > 0 and not env.agents and infos["pursuer_0"]["time"] > 0
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_reused_outputs_step_the_same_episodes(backend):
+    # reuse_outputs writes each step into one of two sets of arrays in turn: the episodes are
+    # the same bit for bit, through auto-resets, and a step's arrays come back two steps later
+    cfg = HuntingConfig(n_pursuers=3, prey_mode="reactive_noisy", max_cycles=30)
+    fresh = BatchedHunting(cfg, num_envs=3, seed=4, autoreset=True, backend=backend)
+    reused = BatchedHunting(
+        cfg, num_envs=3, seed=4, autoreset=True, backend=backend, reuse_outputs=True
+    )
+    fresh.reset(), reused.reset()
+    rng = np.random.default_rng(0)
+    seen = []
+    for _ in range(70):
+        actions = rng.uniform(-1, 1, (3, 3, 2))
+        a, b = fresh.step(actions), reused.step(actions)
+        for key in ("obs", "rewards", "terminated", "truncated"):
+            assert np.array_equal(getattr(a, key), getattr(b, key)), key
+        assert np.array_equal(fresh.state.bodies, reused.state.bodies)
+    if backend == "numba":  # the compiled step writes into the sets it is given, in turn
+        long = BatchedHunting(cfg.replace(max_cycles=10**6), num_envs=3, seed=4, reuse_outputs=True)
+        long.reset()
+        for _ in range(3):
+            seen.append(long.step(rng.uniform(-1, 1, (3, 3, 2))).rewards)
+        assert not np.shares_memory(seen[-1], seen[-2]) and np.shares_memory(seen[-1], seen[-3])

@@ -72,3 +72,25 @@ def test_the_figure_draws_one_line_per_backend():
     for line in lines[:2]:  # each backend's batch sizes rise along its own line
         xs = list(line.get_xdata())
         assert xs == sorted(xs) and len(xs) == len(set(xs))
+
+
+def test_the_side_by_side_benchmark_measures_the_tree_it_names():
+    # each tree is measured in a process of its own that imports that tree's package
+    import os
+
+    from hunting_env.benchmarks import against
+
+    cpu = sorted(os.sched_getaffinity(0))[0]
+    figures = against.measure(against.ROOT, cpu, anchor=False)
+    assert figures["file"].startswith(str(against.ROOT / "hunting_env"))
+    assert figures["single"] > 0 and figures["batched"] > 0 and figures["mpe"] is None
+    table = against.markdown(
+        {
+            "cpu": cpu, "rounds": 1, "backend": figures["backend"],
+            "this": figures, "other": figures, "mpe_steps_per_s": 1.0, "single_ratio": 1.0,
+            "batched_ratio": 1.0, "single_over_mpe": figures["single"],
+            "other_single_over_mpe": figures["single"],
+        },
+        "57e9161",
+    )  # fmt: skip
+    assert "| 1.00x |" in table and "Side by side with 57e9161" in table

@@ -1,13 +1,15 @@
 """The compiled (numba) step of the batched simulator: one loop over episodes and pursuers that
 calls the scalar form of each part of the model.
 
-``sim.transition`` + ``observation.observe`` + ``reward.reward`` in numpy are the reference.
-Each of their modules keeps, beside its numpy form, the scalar form this loop calls
+``numpy_step.numpy_step`` (``sim.transition``, ``observation.observe``, ``reward.reward``) is
+the reference, with the same signature. Each of the modules it composes keeps, beside its numpy
+form, the scalar form this loop calls
 (``dynamics.integrate_unicycle_one``, ``prey.prey_turn_rate_one``,
 ``relative.relative_kinematics_one``, ``sim.in_tolerance_one``, ``observation.observe_one``,
 ``reward.reward_one``, ...), so the model is written once per part; the loop only removes
 numpy's per-call overhead (it dominates at small batches) and its temporaries (at large ones).
-The configuration reaches the loop as one float array packed by name (:data:`PARAMS`).
+The configuration reaches the loop as one float array packed by name (:data:`PARAMS`), the
+bodies' limits as the rows of ``HuntingConfig.body_limits``.
 Needs the ``fast`` extra (numba); without it, ``BatchedHunting`` uses the numpy path.
 """
 
