@@ -94,3 +94,18 @@ def test_the_side_by_side_benchmark_measures_the_tree_it_names():
         "57e9161",
     )  # fmt: skip
     assert "| 1.00x |" in table and "Side by side with 57e9161" in table
+
+
+def test_the_side_by_side_benchmark_removes_the_worktree_it_made():
+    from hunting_env.benchmarks import against
+
+    with against.checkout("HEAD") as tree:
+        assert (tree / "hunting_env" / "benchmarks" / "against.py").is_file()
+    assert not tree.exists()
+    listed = subprocess.run(
+        ["git", "-C", str(against.ROOT), "worktree", "list"], capture_output=True, text=True
+    ).stdout
+    assert str(tree) not in listed
+    with against.checkout(str(against.ROOT)) as same:  # a folder is taken as it is
+        assert same == against.ROOT
+    assert against.ROOT.exists()

@@ -15,16 +15,19 @@ measured in the same run. Only names both trees have are used: ``hunting_env.par
 
 from __future__ import annotations
 
+import contextlib
 import inspect
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 from hunting_env.benchmarks.throughput import rate
-from hunting_env.config.command_line import CommandParser
+from hunting_env.config.command_line import CommandParser, fail
 
 ROOT = Path(__file__).resolve().parents[2]
 CHILD = (
@@ -85,17 +88,24 @@ def measure(tree: Path, cpu: int, anchor: bool) -> dict:
     return figures
 
 
-def worktree(spec: str) -> Path:
-    """A checkout of ``spec``: a folder as it is, or a detached worktree of a commit."""
+@contextlib.contextmanager
+def checkout(spec: str) -> Iterator[Path]:
+    """A checkout of ``spec``: a folder as it is, or a detached worktree of a commit, made for
+    the comparison and removed after it."""
     if Path(spec).is_dir():
-        return Path(spec)
+        yield Path(spec)
+        return
     folder = Path(tempfile.mkdtemp(prefix="hunting-env-against-")) / spec
-    subprocess.run(
-        ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(folder), spec],
-        check=True,
-        capture_output=True,
-    )
-    return folder
+    git = ["git", "-C", str(ROOT), "worktree"]
+    made = subprocess.run([*git, "add", "--detach", str(folder), spec], capture_output=True)
+    if made.returncode != 0:
+        reason = made.stderr.decode().strip()
+        raise ValueError(f"{spec!r} is neither a folder nor a commit ({reason})")
+    try:
+        yield folder
+    finally:
+        subprocess.run([*git, "remove", "--force", str(folder)], capture_output=True)
+        shutil.rmtree(folder.parent, ignore_errors=True)
 
 
 def compare(other: Path, rounds: int) -> dict:
@@ -157,7 +167,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.rounds < 1:
         parser.error("--rounds must be >= 1")
-    result = compare(worktree(args.other), args.rounds)
+    try:
+        with checkout(args.other) as other:
+            result = compare(other, args.rounds)
+    except ValueError as exc:
+        return fail(parser.prog, exc)
     print(markdown(result, args.other))
     print(json.dumps(result))
     return 0
