@@ -41,7 +41,7 @@ import numpy as np  # noqa: E402
 import hunting_env  # noqa: E402
 from hunting_env import BatchedHunting, HuntingConfig  # noqa: E402
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy  # noqa: E402
-from hunting_env.benchmarks.one_core import pin_to_one_core, unpin  # noqa: E402, F401
+from hunting_env.benchmarks.one_core import pin_to_one_core, unpin  # noqa: E402
 from hunting_env.benchmarks.ppo_speed import ppo_env_share, ppo_side_by_side  # noqa: E402
 from hunting_env.benchmarks.torchrl_speed import torchrl_markdown, torchrl_rates  # noqa: E402
 from hunting_env.benchmarks.world_speed import world_markdown, world_rates  # noqa: E402

@@ -86,6 +86,7 @@ class BatchedHunting:
         if backend == "auto":
             backend = "numba" if compiled_step.AVAILABLE else "numpy"
         self.backend = backend
+        self._step = compiled_step.compiled_step if backend == "numba" else numpy_step
         check_num_envs(num_envs, MAX_NUM_ENVS)
         self.num_envs = int(num_envs)
         self.autoreset = autoreset
@@ -241,11 +242,10 @@ class BatchedHunting:
         expected = (self.num_envs, cfg.n_pursuers, 2)
         if actions.shape != expected:
             raise ValueError(f"actions have shape {actions.shape}; allowed: {expected}")
-        prey_actions = prey_action_batch(prey_actions, self.num_envs, self.cfg.prey_mode)
-        step = compiled_step.compiled_step if self.backend == "numba" else numpy_step
+        prey_actions = prey_action_batch(prey_actions, self.num_envs, cfg.prey_mode)
         reused = self._output_sets[0] if self.reuse_outputs else None
         prey_actions = self._no_prey_actions if prey_actions is None else prey_actions
-        self.state, out = step(
+        self.state, out = self._step(
             self.state, self._first_capture, actions, prey_actions, self._step_params, reused
         )
         if self.reuse_outputs:  # this step's set is written again the step after next

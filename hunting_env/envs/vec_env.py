@@ -237,15 +237,15 @@ class HuntingVecEnv(SlotMethods, VecEnv):
     def step_async(self, actions: np.ndarray) -> None:
         """Take actions ``(slots, 2)`` (the prey's: ``(slots, 1)``) for ``step_wait()``;
         invalid ones raise ``ValueError``."""
-        if self.learner == "prey":
+        edges = list(zip(self._slot_edges[:-1], self._slot_edges[1:]))
+        if self.learner == "prey":  # one turn rate per episode
             checked = batch_actions(actions, (self.num_envs,), "prey actions")
-        else:
-            checked = batch_actions(actions, (self.num_envs, 2))
-        edges = zip(self._slot_edges[:-1], self._slot_edges[1:])
-        shapes = [(s.num_envs, c.n_pursuers, 2) for s, c in self._pairs()]
+            self._actions = [checked[start:stop] for start, stop in edges]
+            return
+        checked = batch_actions(actions, (self.num_envs, 2))
         self._actions = [
-            checked[start:stop] if self.learner == "prey" else checked[start:stop].reshape(shape)
-            for (start, stop), shape in zip(edges, shapes)
+            checked[start:stop].reshape(sim.num_envs, c.n_pursuers, 2)
+            for (sim, c), (start, stop) in zip(self._pairs(), edges)
         ]
 
     def step_wait(self):

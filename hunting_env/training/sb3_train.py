@@ -91,15 +91,12 @@ def make_vec_env(
     given; or, with ``prey_against`` naming a pursuer team, the prey as the learner), in
     ``VecMonitor`` and ``VecNormalize``."""
     configs = list(config) if isinstance(config, (list, tuple)) else [config]
+    tasks = [c.replace(prey_mode="agent") for c in configs]  # as the opponents meet the prey
     if prey_against is None:
-        preys = (
-            None
-            if prey is None
-            else [prey_policy(prey, c.replace(prey_mode="agent")) for c in configs]
-        )
+        preys = None if prey is None else [prey_policy(prey, task) for task in tasks]
         venv = HuntingVecEnv(configs, num_episodes=episodes, prey=preys)
     else:
-        teams = [team_policy(prey_against, c.replace(prey_mode="agent")) for c in configs]
+        teams = [team_policy(prey_against, task) for task in tasks]
         venv = HuntingVecEnv(configs, num_episodes=episodes, learner="prey", pursuers=teams)
     venv = VecMonitor(venv)
     if eval_seed is not None:
