@@ -156,3 +156,40 @@ def test_reused_outputs_step_the_same_episodes(backend):
         for _ in range(3):
             seen.append(long.step(rng.uniform(-1, 1, (3, 3, 2))).rewards)
         assert not np.shares_memory(seen[-1], seen[-2]) and np.shares_memory(seen[-1], seen[-3])
+
+
+def _address(array: np.ndarray) -> int:
+    return array.__array_interface__["data"][0]
+
+
+def test_a_step_writes_into_arrays_nobody_holds_and_never_into_held_ones():
+    # Without reuse_outputs, the compiled step takes the arrays of the step before last only
+    # where no caller holds any of them: a kept observation, a view of one, a kept state or
+    # a kept reward is never written again, and each episode is the one fresh arrays give.
+    cfg = HuntingConfig(n_pursuers=3, prey_mode="reactive_noisy", max_cycles=25)
+    sim = BatchedHunting(cfg, num_envs=4, seed=2, autoreset=True, backend="numba")
+    reference = BatchedHunting(cfg, num_envs=4, seed=2, autoreset=True, backend="numba")
+    sim.reset(), reference.reset()
+    rng = np.random.default_rng(1)
+
+    def step_both():
+        actions = rng.uniform(-1, 1, (4, 3, 2))
+        out, expected = sim.step(actions), reference.step(actions)
+        assert np.array_equal(out.obs, expected.obs) and np.array_equal(
+            out.rewards, expected.rewards
+        )
+        assert np.array_equal(sim.state.bodies, reference.state.bodies)
+        reference._output_sets = [None, None]  # the reference always steps into fresh arrays
+        return out
+
+    address = _address(step_both().obs)  # nothing held: its arrays are free again
+    step_both()
+    assert _address(step_both().obs) == address
+    kept = step_both()
+    view, state = step_both().obs[1], sim.state
+    copies = kept.obs.copy(), kept.rewards.copy(), view.copy(), state.bodies.copy()
+    for _ in range(60):  # through auto-resets
+        step_both()
+    assert np.array_equal(kept.obs, copies[0]) and np.array_equal(kept.rewards, copies[1])
+    assert np.array_equal(view, copies[2]) and np.array_equal(state.bodies, copies[3])
+    assert not kept.obs.flags.writeable  # what a step returns stays read-only

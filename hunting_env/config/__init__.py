@@ -1,5 +1,5 @@
-"""The configuration layer: one frozen, validated :class:`HuntingConfig`, the named scenarios,
-and the configuration as command-line options.
+"""The configuration layer: one frozen, validated :class:`HuntingConfig` made of the
+:data:`SECTIONS`, the named scenarios, and the configuration as command-line options.
 
 It stands above the model and the observation, whose vocabularies (the prey's behaviours, the
 communication graphs, the observed fields) it checks its values against; the layers below read
@@ -17,6 +17,7 @@ from hunting_env.config.hunting_config import (
     make_config,
 )
 from hunting_env.config.scenarios import PAPER_SETUP, PAPER_UNBOUNDED, SCENARIOS
+from hunting_env.config.sections import SECTIONS
 from hunting_env.model.prey import PREY_MODES
 
 __all__ = [
@@ -28,6 +29,7 @@ __all__ = [
     "PREY_MODES",
     "REWARD_SHARING",
     "SCENARIOS",
+    "SECTIONS",
     "SLOT_ASSIGNMENTS",
     "START_MODES",
     "HuntingConfig",

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from hunting_env.model.comm import COMM_GRAPHS
+from hunting_env.model.comm import COMM_GRAPHS  # noqa: F401  (re-exported)
 from hunting_env.observe.observation import measured_fields
 
 # Limits beyond which the simulation overflows or cannot count its steps: the shortest control
@@ -170,20 +170,16 @@ def check_initial_state(self) -> None:
         require_finite_tuple("initial_prey", self.initial_prey)
 
 
-def check_world(self) -> None:
-    """Obstacles, the arena, sensing and communication."""
-    require_int(self, "obstacle_count", 0, MAX_OBSTACLES)
-    require_int(self, "obs_obstacles", 0, 16)
-    require_int(self, "sensing_delay", 0, 100)
-    require_int(self, "obs_last_actions", 0, 16)
-    require_float(self, "obstacle_radius_min", low=0.0, high=MAX_DISTANCE, strict=True)
-    require_float(self, "obstacle_radius_max", low=self.obstacle_radius_min, high=MAX_DISTANCE)
-    for name in ("obstacle_spread", "obstacle_sensing_range", "comm_radius"):
-        require_float(self, name, low=0.0, high=MAX_DISTANCE, strict=True)
-    for name in ("arena_half_width", "robot_radius", "prey_avoid_range"):
-        require_float(self, name, low=0.0, high=MAX_DISTANCE)
-    require_float(self, "sensing_dropout", low=0.0, high=0.99)
-    require_choice(self, "comm_graph", COMM_GRAPHS)
+def check_relations(cfg) -> None:
+    """What relates fields to each other, after each field has been checked on its own: the
+    fixed start, the arena's room for the starts, and the fields the sensing noise names."""
+    check_initial_state(cfg)
+    check_arena(cfg)
+    require_sensing_noise(cfg, measured_fields(cfg, every_version=True))
+
+
+def check_arena(self) -> None:
+    """An arena leaves room for the starts inside its walls."""
     if self.arena_half_width > 0.0:
         room = self.arena_half_width - self.robot_radius
         prey = (0.0, 0.0) if self.initial_prey is None else tuple(self.initial_prey[:2])
@@ -203,4 +199,3 @@ def check_world(self) -> None:
                 f"HuntingConfig.arena_half_width={self.arena_half_width}: the fixed start "
                 f"positions {starts} must lie inside the arena, |x|, |y| < {room}"
             )
-    require_sensing_noise(self, measured_fields(self, every_version=True))

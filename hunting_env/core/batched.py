@@ -64,10 +64,12 @@ class BatchedHunting:
         seed: passed to :meth:`seed`.
         backend: one of :data:`BACKENDS`. The two paths agree to float tolerance, not bit for
             bit; each is deterministic.
-        reuse_outputs: the compiled step writes into two sets of arrays in turn instead of
-            fresh ones, so that a step's arrays (its state, observations, rewards) are
-            overwritten two steps later: for a caller that copies what it keeps, such as the
-            PettingZoo environment (a small batch then steps without allocating).
+        reuse_outputs: the compiled step writes into two sets of arrays in turn, so that a
+            step's arrays (its state, observations, rewards) are overwritten two steps later
+            even where the caller still holds them: for a caller that copies what it keeps,
+            such as the PettingZoo environment. Without it, a step writes into the arrays of
+            the step before last only where nothing else holds any of them, and into fresh
+            ones otherwise.
     """
 
     def __init__(
@@ -243,13 +245,12 @@ class BatchedHunting:
         if actions.shape != expected:
             raise ValueError(f"actions have shape {actions.shape}; allowed: {expected}")
         prey_actions = prey_action_batch(prey_actions, self.num_envs, cfg.prey_mode)
-        reused = self._output_sets[0] if self.reuse_outputs else None
         prey_actions = self._no_prey_actions if prey_actions is None else prey_actions
         self.state, out = self._step(
-            self.state, self._first_capture, actions, prey_actions, self._step_params, reused
-        )
-        if self.reuse_outputs:  # this step's set is written again the step after next
-            self._output_sets = [self._output_sets[1], out]
+            self.state, self._first_capture, actions, prey_actions, self._step_params,
+            self._spare_outputs(),
+        )  # fmt: skip
+        self._output_sets = [self._output_sets[1], out]  # the step after next may write it
         self._meas = None  # built from these when read (most steps never read it)
         self._rel, self._err = out.rel.transpose(1, 0, 2), out.err
         self._episode_infos = (out.formation_error, out.captured, out.success, out.time)
@@ -278,6 +279,19 @@ class BatchedHunting:
             obs, rewards, terminated, truncated, infos, final_obs, final_infos,
             prey_obs, prey_rewards, final_prey_obs,
         )  # fmt: skip
+
+    def _spare_outputs(self):
+        """The arrays of the step before last for this step to write into: always with
+        ``reuse_outputs``, else only where no caller holds any of them (``StepOutputs.unheld``:
+        a kept observation, state or view is never written again). A caller that keeps
+        nothing then steps without allocating, and without the page faults of fresh arrays."""
+        spare = self._output_sets[0]
+        if spare is None or self.reuse_outputs:
+            return spare
+        if not spare.unheld():
+            return None
+        spare.obs.flags.writeable = True  # made read-only when it was returned
+        return spare
 
     # --- reading the state ---------------------------------------------------------------------
     @property

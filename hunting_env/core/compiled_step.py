@@ -22,7 +22,6 @@ import numpy as np
 from hunting_env.config import HuntingConfig
 from hunting_env.core.outputs import StepOutputs, StepParams
 from hunting_env.model import prey
-from hunting_env.model.comm import graph_code
 from hunting_env.model.compiled import AVAILABLE, field_positions, inlined, njit, pack
 from hunting_env.model.dynamics import THETA, V, X, Y, clip_one, integrate_unicycle_one
 from hunting_env.model.prey import prey_turn_rate_one, random_turn_one
@@ -57,9 +56,9 @@ PARAMS = (
     "comm_radius",
 )
 """The ``HuntingConfig`` fields and properties the loop itself reads, by name, in the order
-:func:`kernel_params` packs them (``team_reward`` is ``reward_sharing == "team"``, ``comm_code``
-the code of ``comm_graph``). The reward's and the observation's own parameters follow, as
-``reward.REWARD_PARAMS`` and ``observation.OBSERVATION_PARAMS`` name them. The pursuers'
+:func:`kernel_params` packs them; the numpy step reads the same names as attributes. The
+reward's and the observation's own parameters follow, as ``reward.REWARD_PARAMS`` and
+``observation.OBSERVATION_PARAMS`` name them. The pursuers'
 limits, one row per body, come as their own array (``HuntingConfig.body_limits``)."""
 
 P = field_positions("KernelParam", PARAMS)
@@ -70,24 +69,10 @@ OBSERVATION_AT = REWARD_AT + len(REWARD_PARAMS)
 """Where the reward's and the observation's parameters start in the packed array."""
 
 
-class _KernelView:
-    """The attributes of :data:`PARAMS`: the configuration's, and the derived ``team_reward``."""
-
-    def __init__(self, cfg: HuntingConfig) -> None:
-        self._cfg = cfg
-        self.team_reward = cfg.reward_sharing == "team"
-        self.comm_code = graph_code(cfg)
-
-    def __getattr__(self, name: str):
-        return getattr(self._cfg, name)
-
-
 def kernel_params(cfg: HuntingConfig) -> np.ndarray:
     """The configuration as the float array the kernel reads: :data:`PARAMS`, then
     ``reward.reward_params`` and ``observation.observation_params``."""
-    return np.concatenate(
-        [pack(_KernelView(cfg), PARAMS), reward_params(cfg), observation_params(cfg)]
-    )
+    return np.concatenate([pack(cfg, PARAMS), reward_params(cfg), observation_params(cfg)])
 
 
 @inlined

@@ -4,6 +4,7 @@ either backend; what ``BatchedHunting.step`` returns (``BatchStep``); the keys o
 from __future__ import annotations
 
 import functools
+import sys
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -74,8 +75,9 @@ class StepParams(NamedTuple):
 
 
 class StepOutputs(NamedTuple):
-    """The arrays one compiled step writes (fresh ones every step, allocated by the caller:
-    numba's boxing of returned arrays costs more than the step itself at small batches)."""
+    """The arrays one compiled step writes, allocated by the caller (numba's boxing of
+    returned arrays costs more than the step itself at small batches): fresh ones, or those of
+    the step before last where nothing else holds them (:meth:`unheld`)."""
 
     bodies: np.ndarray
     """``(B, n + 1, 4)``: the new state of every body."""
@@ -113,6 +115,16 @@ class StepOutputs(NamedTuple):
     """``(B, n)`` bool: the pursuers in contact during the step (``world.resolve_contacts``)."""
     world: np.ndarray
     """``(B, n, W)`` float32: the sensed world fields (``world_observation.observe_world``)."""
+
+    def unheld(self) -> bool:
+        """Whether nothing but this tuple refers to any of its arrays: no caller keeps one
+        of them, a view of one (a view refers to its base) or a state built on them, so a
+        step may write into them again. (The count is exact in CPython: the tuple, the loop's
+        name and ``getrefcount``'s own argument.)"""
+        for array in self:
+            if sys.getrefcount(array) > 3:
+                return False
+        return True
 
     @classmethod
     def allocate(cls, batch: int, n: int, world: int = 0) -> StepOutputs:

@@ -61,7 +61,7 @@ def reward(
     )
     if contacts is not None and cfg.has_world:
         rewards = rewards - cfg.reward_collision_weight * contacts
-    if cfg.reward_sharing == "team":
+    if cfg.team_reward:
         rewards = np.broadcast_to(rewards.mean(axis=-1, keepdims=True), rewards.shape).copy()
     return rewards
 

@@ -125,24 +125,27 @@ OBS_DIM_V1 = len(OBS_FIELDS_V1)
 
 
 def obs_fields(cfg: HuntingConfig) -> tuple[str, ...]:
-    """The field names of ``cfg``'s observation, in order: those of its version, then the
-    world's (``hunting_env.observe.world_observation``, none by default), then the pursuer's own
-    last actions (``LAST_ACTION_j_ACCEL``, ``LAST_ACTION_j_TURN``, ``j = 0`` the latest; none by
-    default, ``obs_last_actions``)."""
-    remembered = []
-    for j in range(cfg.obs_last_actions):
-        remembered += [f"LAST_ACTION_{j}_ACCEL", f"LAST_ACTION_{j}_TURN"]
-    base = OBS_FIELDS_V1 if cfg.obs_version == 1 else OBS_FIELDS
-    return base + world_fields(cfg) + tuple(remembered)
+    """The field names of ``cfg``'s observation, in order: the measured ones
+    (:func:`measured_fields`), then the pursuer's own last actions (``LAST_ACTION_j_ACCEL``,
+    ``LAST_ACTION_j_TURN``, ``j = 0`` the latest; none by default, ``obs_last_actions``)."""
+    return measured_fields(cfg) + remembered_action_fields(cfg)
 
 
 def measured_fields(cfg: HuntingConfig, every_version: bool = False) -> tuple[str, ...]:
     """The fields of ``cfg``'s observation that are measured (sensing's noise, delay and
-    dropout act on them): all but the remembered actions. ``every_version``: those of every
-    observation version of ``cfg`` (what ``sensing_noise`` may name)."""
-    if every_version:
-        return OBS_FIELDS_V1 + world_fields(cfg)
-    return obs_fields(cfg)[: obs_dim(cfg) - 2 * cfg.obs_last_actions]
+    dropout act on them): those of its version, then the world's
+    (``hunting_env.observe.world_observation``, none by default). ``every_version``: those of
+    every observation version of ``cfg`` (what ``sensing_noise`` may name)."""
+    base = OBS_FIELDS_V1 if every_version or cfg.obs_version == 1 else OBS_FIELDS
+    return base + world_fields(cfg)
+
+
+def remembered_action_fields(cfg: HuntingConfig) -> tuple[str, ...]:
+    """The names of the remembered actions that follow the measured fields."""
+    names: list[str] = []
+    for j in range(cfg.obs_last_actions):
+        names += [f"LAST_ACTION_{j}_ACCEL", f"LAST_ACTION_{j}_TURN"]
+    return tuple(names)
 
 
 def observed_by(policy, cfg: HuntingConfig) -> HuntingConfig:

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from hunting_env.model.noise import counter_uniform, named_stream
+from hunting_env.observe.observation import measured_fields
 
 if TYPE_CHECKING:  # the configuration stands above; it is only named in annotations
     from hunting_env.config import HuntingConfig
@@ -47,7 +48,7 @@ class Sensing:
         high: np.ndarray,
     ) -> None:
         self.cfg = cfg
-        measured = len(fields) - 2 * cfg.obs_last_actions  # the remembered actions come last
+        measured = len(measured_fields(cfg))  # the remembered actions follow them
         self.low, self.high = low[:measured], high[:measured]
         self.sigma = np.zeros(measured)
         for name, sigma in cfg.sensing_noise:

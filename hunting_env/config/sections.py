@@ -1,0 +1,235 @@
+"""The sections of a hunting task's configuration, each a frozen dataclass whose fields
+declare what they allow (:mod:`hunting_env.config.fields`).
+
+:class:`hunting_env.config.HuntingConfig` is all of them at once, with flat field names
+(``HuntingConfig(prey_speed=12.0)``, ``cfg.prey_speed``); ``cfg.prey`` is its
+:class:`PreyConfig`, and so on for every section in :data:`SECTIONS`. A section is checked on
+its own when it is made; the configuration checks every field once, then what relates them.
+Lengths are in metres, times in seconds, angles in radians.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from hunting_env.config.checks import (
+    COMM_GRAPHS,
+    MAX_DISTANCE,
+    MAX_HOLD_TIME,
+    MAX_OBSTACLES,
+    MAX_RATE,
+    MAX_REWARD_WEIGHT,
+    MAX_SPEED,
+    MIN_DT,
+)
+from hunting_env.config.fields import check_fields, choice, free, integer, limit, number
+from hunting_env.model.prey import PREY_MODES
+
+SLOT_ASSIGNMENTS = ("fixed", "nearest")
+START_MODES = ("random", "fixed")
+REWARD_SHARING = ("individual", "team")
+OBS_VERSIONS = (0, 1)
+"""Observation layouts: ``0`` for ``Hunting-v0``, ``1`` for ``Hunting-v1``."""
+
+
+class Section:
+    """What every section does when it is made: check each of its fields once."""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+@dataclass(frozen=True)
+class TeamConfig(Section):
+    """The team and its timing: how many pursuers, the control period, the episode's length,
+    and each pursuer's limits (ours: the paper has none)."""
+
+    n_pursuers: int = integer(3, 2, 32)
+    """Number of pursuers ``n`` (2 to 32)."""
+    dt: float = number(0.1, MIN_DT, 10.0)
+    """Control period: each action is held for ``dt`` seconds."""
+    substeps: int = integer(1, 1, 1000)
+    """Integration substeps per control period (RK4 each); prey steering is updated per substep."""
+    max_cycles: int = integer(500, 1, 10_000_000)
+    """Steps before the episode is truncated."""
+
+    # --- pursuer limits (ours: the paper has none) -----------------------------------------
+    a_max: float | tuple[float, ...] = limit(10.0, 0.0, MAX_RATE)
+    """Acceleration bound ``|a| <= a_max`` (m/s^2); an action of +-1 maps to +-a_max. One
+    value for the team, or one per pursuer (a mixed team, whose observation then carries each
+    pursuer's limits: ``hunting_env.observe.world_observation``)."""
+    omega_max: float | tuple[float, ...] = limit(3.0, 0.0, MAX_RATE)
+    """Turn-rate bound ``|omega| <= omega_max`` (rad/s); an action of +-1 maps to +-omega_max.
+    One value, or one per pursuer."""
+    v_min: float = number(0.0, -MAX_SPEED, MAX_SPEED)
+    """Lowest pursuer speed (m/s); negative values allow reversing."""
+    v_max: float | tuple[float, ...] = limit(20.0, lambda cfg: max(cfg.v_min, 0.0), MAX_SPEED)
+    """Highest pursuer speed (m/s). One value, or one per pursuer."""
+
+
+@dataclass(frozen=True)
+class FormationConfig(Section):
+    """The desired encirclement (eq. 1): the circle's radius and the slots on it."""
+
+    r0: float = number(10.0, 0.0, MAX_DISTANCE, above=True)
+    """Radius of the desired circle around the prey."""
+    slot_assignment: str = choice("nearest", SLOT_ASSIGNMENTS)
+    """``fixed``: pursuer ``i`` takes slot ``i``; ``nearest``: the assignment, made at reset,
+    that minimises the total angular travel."""
+    slot_offset: float = number(0.0)
+    """``phi_0``: the bearing of slot 0; slot ``k`` is at ``phi_0 + 2 pi k / n``."""
+
+
+@dataclass(frozen=True)
+class PreyConfig(Section):
+    """The prey: its behaviour, speed and steering (eq. 26)."""
+
+    prey_mode: str = choice("reactive", PREY_MODES)
+    """One of :data:`PREY_MODES`."""
+    prey_speed: float = number(10.0, 0.0, MAX_SPEED)
+    """The prey's constant speed ``v_p``."""
+    prey_k_omega: float = number(1.0, 0.0, MAX_RATE)
+    """Steering gain ``K_omega`` of the reactive escape (eq. 26), in 1/s."""
+    prey_omega_max: float = number(1.0, 0.0, MAX_RATE)
+    """Bound on the prey's turn rate ``|omega_p|`` from every behaviour combined."""
+    prey_turn_rate: float = number(0.5, 0.0, MAX_RATE)
+    """Largest random turn rate of the ``random`` and ``reactive_noisy`` behaviours (rad/s)."""
+    prey_turn_switch_rate: float = number(0.5, 0.0)
+    """Mean number of random-turn changes per second (a Poisson process)."""
+
+
+@dataclass(frozen=True)
+class StartConfig(Section):
+    """The starting state of every episode."""
+
+    start: str = choice("random", START_MODES)
+    """``random``: pursuers at random bearings and distances, random headings, speed 0;
+    ``fixed``: the positions given in ``initial_pursuers`` and ``initial_prey``."""
+    start_distance_min: float = number(20.0, 0.0)
+    """Closest random start distance of a pursuer from the prey."""
+    start_distance_max: float = number(60.0, "start_distance_min", MAX_DISTANCE)
+    """Farthest random start distance of a pursuer from the prey."""
+    initial_pursuers: tuple[tuple[float, float, float, float], ...] | None = free(None)
+    """For ``start='fixed'``: one ``(x, y, theta, v)`` per pursuer."""
+    initial_prey: tuple[float, float, float] | None = free(None)
+    """For ``start='fixed'``: the prey's ``(x, y, theta)``; ``None`` draws a random heading
+    at the origin."""
+
+
+@dataclass(frozen=True)
+class CaptureConfig(Section):
+    """The capture test and what it ends."""
+
+    capture_tol_r: float = number(1.0, 0.0, MAX_DISTANCE, above=True)
+    """Capture needs every ``|r_i - r0| <= capture_tol_r`` ..."""
+    capture_tol_beta: float = number(0.1, 0.0, math.pi, above=True)
+    """... and every ``|wrap(beta_i - phi_i)| <= capture_tol_beta`` ..."""
+    capture_hold_time: float = number(1.0, 0.0, MAX_HOLD_TIME)
+    """... held for this many seconds without a break."""
+    terminate_on_capture: bool = choice(True, (True, False))
+    """End the episode (``terminated``) at capture. ``False`` lets it run to ``max_cycles``:
+    capture is still detected and reported (``infos["is_success"]`` once it has happened), the
+    bonus is paid once, at the first capture, and a team can be judged on holding the ring."""
+
+
+@dataclass(frozen=True)
+class RewardConfig(Section):
+    """The pursuers' reward: its terms and their weights (docs/environments/hunting.md)."""
+
+    reward_error_weight: float = number(1.0, 0.0, MAX_REWARD_WEIGHT)
+    """Weight of the shaping term ``-(min(|e_r|/r0, 10) + |e_beta|/pi)``."""
+    reward_precision_weight: float = number(1.0, 0.0, MAX_REWARD_WEIGHT)
+    """Weight of the precision bonus ``exp(-(e_r/tol_r)^2/2 - (e_beta/tol_beta)^2/2)``."""
+    reward_control_weight: float = number(0.01, 0.0, MAX_REWARD_WEIGHT)
+    """Weight of the control cost ``-|action|^2`` (normalised actions)."""
+    capture_bonus: float = number(100.0, 0.0, MAX_REWARD_WEIGHT)
+    """Paid to every pursuer on the step the prey is captured."""
+    reward_sharing: str = choice("individual", REWARD_SHARING)
+    """``individual``: each pursuer gets its own terms; ``team``: all get the team mean."""
+
+
+@dataclass(frozen=True)
+class ObservationConfig(Section):
+    """The observation's layout and scale."""
+
+    obs_distance_clip: float = number(50.0, 1.0, MAX_DISTANCE, above=True)
+    """Distances are observed up to ``obs_distance_clip * r0``; farther ones read as that."""
+    obs_version: int = choice(0, OBS_VERSIONS)
+    """Observation layout: ``0``, the 12 fields of ``Hunting-v0``; ``1``, those followed by the
+    prey's turn rate, its heading relative to the line of sight, fine-scale errors and the
+    velocity across the line of sight (``hunting_env.observe.observation``, ``Hunting-v1``)."""
+
+
+@dataclass(frozen=True)
+class WorldConfig(Section):
+    """The world: obstacles, walls and contacts (off by default; docs/model.md, "The world")."""
+
+    obstacle_count: int = integer(0, 0, MAX_OBSTACLES)
+    """Static circular obstacles, placed anew at every reset (0 to 64)."""
+    obstacle_radius_min: float = number(2.0, 0.0, MAX_DISTANCE, above=True)
+    """Smallest obstacle radius (m); radii are uniform in ``[min, max]``."""
+    obstacle_radius_max: float = number(5.0, "obstacle_radius_min", MAX_DISTANCE)
+    """Largest obstacle radius (m)."""
+    obstacle_spread: float = number(60.0, 0.0, MAX_DISTANCE, above=True)
+    """On the open plane, obstacle centres are drawn in the square of this half-width (m)
+    around the prey's start; in an arena, anywhere inside it."""
+    arena_half_width: float = number(0.0, 0.0, MAX_DISTANCE)
+    """A square arena ``|x|, |y| <= arena_half_width`` (m) around the origin with walls; ``0``,
+    the open plane."""
+    robot_radius: float = number(0.0, 0.0, MAX_DISTANCE)
+    """Every robot's body radius (m) for contacts; with ``0`` pursuers never touch each other
+    (obstacles and walls still stop a point robot)."""
+    reward_collision_weight: float = number(1.0, 0.0, MAX_REWARD_WEIGHT)
+    """Paid, negated, by a pursuer for each step in which it touched an obstacle, a wall or
+    another pursuer (``infos["collisions"]``)."""
+    prey_avoid_range: float = number(20.0, 0.0, MAX_DISTANCE)
+    """The nearest point of each obstacle and wall closer than this (m) to the prey counts as
+    one more threat in the reactive escape (eq. 26); ``0`` turns the avoidance off."""
+    obs_obstacles: int = integer(0, 0, 16)
+    """How many of the nearest obstacles each pursuer observes (0 to 16)."""
+    obstacle_sensing_range: float = number(30.0, 0.0, MAX_DISTANCE, above=True)
+    """Obstacles and walls farther than this from a pursuer (m) are observed as absent."""
+
+
+@dataclass(frozen=True)
+class SensingConfig(Section):
+    """Sensing: noise, delay, dropped measurements and remembered actions (off by default)."""
+
+    sensing_noise: tuple[tuple[str, float], ...] = free(())
+    """Gaussian noise on observed fields: ``{field name: sigma}`` (or pairs), sigma in the
+    field's own normalised units; the noisy value is kept within the field's bounds."""
+    sensing_delay: int = integer(0, 0, 100)
+    """Each pursuer observes the measurement of this many control periods ago (0 to 100)."""
+    sensing_dropout: float = number(0.0, 0.0, 0.99)
+    """Chance per step that a pursuer's measurement is lost; it then keeps its last one."""
+    obs_last_actions: int = integer(0, 0, 16)
+    """Each pursuer also observes its own last this many actions (0 to 16), exactly: with a
+    delay of ``k`` periods, the delayed measurement and the last ``k`` actions make the
+    observation Markov again."""
+
+
+@dataclass(frozen=True)
+class CommConfig(Section):
+    """Communication: over whom the team terms are summed (all-to-all by default)."""
+
+    comm_graph: str = choice("all", COMM_GRAPHS)
+    """One of :data:`COMM_GRAPHS`: over whom the team terms of the observation, and so the
+    cooperative law, are summed."""
+    comm_radius: float = number(50.0, 0.0, MAX_DISTANCE, above=True)
+    """For ``comm_graph="disk"``: pursuers closer than this (m) hear each other."""
+
+
+SECTIONS = {
+    "team": TeamConfig,
+    "formation": FormationConfig,
+    "prey": PreyConfig,
+    "initial_state": StartConfig,
+    "capture": CaptureConfig,
+    "reward": RewardConfig,
+    "observation": ObservationConfig,
+    "world": WorldConfig,
+    "sensing": SensingConfig,
+    "comm": CommConfig,
+}
+"""Each section by its name, in the order of the configuration's fields."""
