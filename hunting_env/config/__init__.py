@@ -7,17 +7,15 @@ a configuration by attribute and name its type only in annotations.
 """
 
 from hunting_env.config.checks import COMM_GRAPHS, MAX_REWARD_WEIGHT
-from hunting_env.config.hunting_config import (
+from hunting_env.config.hunting_config import HuntingConfig, field_names, make_config
+from hunting_env.config.scenarios import PAPER_SETUP, PAPER_UNBOUNDED, SCENARIOS
+from hunting_env.config.sections import (
     OBS_VERSIONS,
     REWARD_SHARING,
+    SECTIONS,
     SLOT_ASSIGNMENTS,
     START_MODES,
-    HuntingConfig,
-    field_names,
-    make_config,
 )
-from hunting_env.config.scenarios import PAPER_SETUP, PAPER_UNBOUNDED, SCENARIOS
-from hunting_env.config.sections import SECTIONS
 from hunting_env.model.prey import PREY_MODES
 
 __all__ = [

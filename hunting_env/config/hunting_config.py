@@ -17,25 +17,10 @@ from typing import Any
 
 import numpy as np
 
-from hunting_env.config.checks import (  # noqa: F401  (re-exported)
-    COMM_GRAPHS,
-    MAX_DISTANCE,
-    MAX_HOLD_TIME,
-    MAX_OBSTACLES,
-    MAX_RATE,
-    MAX_REWARD_WEIGHT,
-    MAX_SPEED,
-    MIN_DT,
-    check_relations,
-)
+from hunting_env.config.checks import check_relations
 from hunting_env.config.fields import check_fields
 from hunting_env.config.scenarios import PAPER_SETUP, PAPER_UNBOUNDED, SCENARIOS
-from hunting_env.config.sections import (  # noqa: F401  (re-exported)
-    OBS_VERSIONS,
-    REWARD_SHARING,
-    SECTIONS,
-    SLOT_ASSIGNMENTS,
-    START_MODES,
+from hunting_env.config.sections import (
     CaptureConfig,
     CommConfig,
     FormationConfig,
