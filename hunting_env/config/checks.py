@@ -172,10 +172,18 @@ def check_initial_state(self) -> None:
 
 def check_relations(cfg) -> None:
     """What relates fields to each other, after each field has been checked on its own: the
-    fixed start, the arena's room for the starts, and the fields the sensing noise names."""
+    fixed start, the arena's room for the starts, the fields the sensing noise names, and the
+    ranges of the sensing delay and dropout."""
     check_initial_state(cfg)
     check_arena(cfg)
     require_sensing_noise(cfg, measured_fields(cfg, every_version=True))
+    for name in ("sensing_delay", "sensing_dropout"):
+        low, high = getattr(cfg, name), getattr(cfg, f"{name}_max")
+        if 0 < high < low:
+            raise ValueError(
+                f"HuntingConfig.{name}_max={high!r} is invalid; allowed: 0 (every episode has "
+                f"{name}={low!r}) or a value >= {name}, the range episodes draw from"
+            )
 
 
 def check_arena(self) -> None:

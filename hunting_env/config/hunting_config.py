@@ -110,11 +110,22 @@ class HuntingConfig(
 
     @property
     def has_sensing(self) -> bool:
-        """Whether noise, delay, dropped measurements or remembered actions change what the
-        pursuers observe (``hunting_env.observe.sensing``)."""
+        """Whether noise, delay, dropped measurements, past observations or remembered actions
+        change what the pursuers observe (``hunting_env.observe.sensing``)."""
         noisy = any(sigma > 0.0 for _, sigma in self.sensing_noise)
-        delayed = self.sensing_delay > 0 or self.sensing_dropout > 0.0
-        return noisy or delayed or self.obs_last_actions > 0
+        delayed = self.sensing_delay_range[1] > 0 or self.sensing_dropout_range[1] > 0.0
+        return noisy or delayed or self.obs_last_actions > 0 or self.obs_history > 0
+
+    @property
+    def sensing_delay_range(self) -> tuple[int, int]:
+        """The delays an episode may draw: ``(sensing_delay, sensing_delay_max)``, or
+        ``sensing_delay`` twice where the range is off."""
+        return self.sensing_delay, max(self.sensing_delay, self.sensing_delay_max)
+
+    @property
+    def sensing_dropout_range(self) -> tuple[float, float]:
+        """The dropout chances an episode may draw (as :attr:`sensing_delay_range`)."""
+        return self.sensing_dropout, max(self.sensing_dropout, self.sensing_dropout_max)
 
     @property
     def team_reward(self) -> bool:

@@ -194,7 +194,8 @@ class WorldConfig(Section):
 
 @dataclass(frozen=True)
 class SensingConfig(Section):
-    """Sensing: noise, delay, dropped measurements and remembered actions (off by default)."""
+    """Sensing: noise, delay, dropped measurements, and what a pursuer remembers (its past
+    observations and actions; off by default)."""
 
     sensing_noise: tuple[tuple[str, float], ...] = free(())
     """Gaussian noise on observed fields: ``{field name: sigma}`` (or pairs), sigma in the
@@ -203,10 +204,21 @@ class SensingConfig(Section):
     """Each pursuer observes the measurement of this many control periods ago (0 to 100)."""
     sensing_dropout: float = number(0.0, 0.0, 0.99)
     """Chance per step that a pursuer's measurement is lost; it then keeps its last one."""
+    sensing_delay_max: int = integer(0, 0, 100)
+    """Above ``sensing_delay``, each episode draws its own delay, uniformly from
+    ``sensing_delay`` to this (domain randomisation, from the episode's seed); ``0``, every
+    episode has ``sensing_delay``."""
+    sensing_dropout_max: float = number(0.0, 0.0, 0.99)
+    """Above ``sensing_dropout``, each episode draws its own chance of a lost measurement,
+    uniformly from ``sensing_dropout`` to this; ``0``, every episode has ``sensing_dropout``."""
     obs_last_actions: int = integer(0, 0, 16)
     """Each pursuer also observes its own last this many actions (0 to 16), exactly: with a
     delay of ``k`` periods, the delayed measurement and the last ``k`` actions make the
     observation Markov again."""
+    obs_history: int = integer(0, 0, 16)
+    """Each pursuer also observes what it measured at its last this many steps (0 to 16), as
+    the fields ``PAST_j_<FIELD>`` (``j = 1`` the step before): a stack of past observations,
+    the cheap form of memory (``hunting_env.observe.sensing``)."""
 
 
 @dataclass(frozen=True)

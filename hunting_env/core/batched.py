@@ -143,7 +143,7 @@ class BatchedHunting:
             if previous is not None:  # the running episodes keep what they sensed
                 self._sensing.keep_memory_of(previous)
             elif getattr(self, "_obs", None) is not None:  # sensing switched on mid-episode
-                self._sensing.start_from(self._obs)
+                self._sensing.start_from(self._obs, self.state.noise_key)
 
     def use_generators(self, generators: Sequence[np.random.Generator]) -> None:
         """Draw each slot's episodes from the given generators (e.g. Gymnasium's ``np_random``)."""

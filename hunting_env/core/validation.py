@@ -248,7 +248,7 @@ def check_one_layout(configs: Sequence, who: str, with_state: bool = False) -> N
         raise ValueError(
             f"{who}: the configurations observe different fields ({differ}); configurations of "
             "one batch need one layout: the same obs_version, obs_obstacles, arena or none, "
-            "mixed team or not, and obs_last_actions"
+            "mixed team or not, obs_history and obs_last_actions"
         )
     if with_state and len({c.comm_graph == "all" for c in configs}) > 1:
         raise ValueError(
@@ -269,7 +269,7 @@ def check_reconfiguration(old, new) -> None:
         or new.obstacle_count != old.obstacle_count
         or new.arena_half_width != old.arena_half_width
         or new.robot_radius != old.robot_radius
-        or new.sensing_delay != old.sensing_delay
+        or new.sensing_delay_range[1] != old.sensing_delay_range[1]
         or (new.comm_graph == "all") != (old.comm_graph == "all")
     ):
         # The world's geometry is fixed for running episodes: a smaller arena or larger
@@ -277,7 +277,8 @@ def check_reconfiguration(old, new) -> None:
         raise ValueError(
             "reconfigure() cannot change n_pursuers, obs_distance_clip, the observed fields "
             "(obs_version, obs_obstacles, the arena, a mixed team), the world's geometry "
-            "(obstacle_count, arena_half_width, robot_radius), sensing_delay, whether the "
+            "(obstacle_count, arena_half_width, robot_radius), the longest sensing delay "
+            "(sensing_delay, sensing_delay_max), whether the "
             "communication graph is all-to-all (the global state's size) or whether the prey is "
             "an agent (prey_mode='agent'); make a new environment for those"
         )

@@ -126,9 +126,17 @@ OBS_DIM_V1 = len(OBS_FIELDS_V1)
 
 def obs_fields(cfg: HuntingConfig) -> tuple[str, ...]:
     """The field names of ``cfg``'s observation, in order: the measured ones
-    (:func:`measured_fields`), then the pursuer's own last actions (``LAST_ACTION_j_ACCEL``,
+    (:func:`measured_fields`), what the pursuer measured at its last ``obs_history`` steps
+    (:func:`history_fields`), then its own last actions (``LAST_ACTION_j_ACCEL``,
     ``LAST_ACTION_j_TURN``, ``j = 0`` the latest; none by default, ``obs_last_actions``)."""
-    return measured_fields(cfg) + remembered_action_fields(cfg)
+    return measured_fields(cfg) + history_fields(cfg) + remembered_action_fields(cfg)
+
+
+def history_fields(cfg: HuntingConfig) -> tuple[str, ...]:
+    """``PAST_j_<FIELD>`` for every measured field, ``j = 1 .. obs_history`` (``1`` the step
+    before), step by step: the past observations that follow the measured fields."""
+    measured = measured_fields(cfg)
+    return tuple(f"PAST_{j}_{name}" for j in range(1, cfg.obs_history + 1) for name in measured)
 
 
 def measured_fields(cfg: HuntingConfig, every_version: bool = False) -> tuple[str, ...]:
@@ -219,6 +227,10 @@ def observation_bounds(cfg: HuntingConfig) -> tuple[np.ndarray, np.ndarray]:
         world_low,
         world_high,
     )
+    measured = len(measured_fields(cfg))
+    for j in range(1, cfg.obs_history + 1):  # a past observation has the bounds of the present
+        low[j * measured : (j + 1) * measured] = low[:measured]
+        high[j * measured : (j + 1) * measured] = high[:measured]
     return low, high  # remembered actions, the last fields, lie in [-1, 1]
 
 

@@ -17,7 +17,7 @@ from typing import Any
 SIDES = ("pursuers", "prey")
 """Who a run trained (``args.side``; self-play writes one run per side)."""
 
-OBSERVATION_SETTINGS = ("obs_version", "obs_last_actions")
+OBSERVATION_SETTINGS = ("obs_version", "obs_last_actions", "obs_history")
 """The ``HuntingConfig`` fields of a run that shape its policy's observation beyond the world's
 (which a task has or has not), so that the tasks it plays are built with them."""
 
