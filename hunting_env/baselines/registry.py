@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
+from hunting_env.baselines.memory import has_memory, start_episodes
 from hunting_env.baselines.policies import PurePursuitPolicy, RandomPolicy
 from hunting_env.baselines.safe import SafeCooperativePolicy
 from hunting_env.config import HuntingConfig
@@ -96,7 +97,14 @@ def per_config(spec, configs: list[HuntingConfig], resolve: Callable) -> list:
                 "one batched callable per configuration, or one name or callable for all"
             )
         return list(spec)
-    return [resolve(spec, c) for c in configs]
+    policies = [resolve(spec, c) for c in configs]
+    if len(configs) > 1 and has_memory(policies[0]) and policies[0] is policies[1]:
+        # its memory holds one batch of episodes: every configuration's would overwrite it
+        raise ValueError(
+            "a policy with memory (episodes_started) plays one batch of episodes; for "
+            f"{len(configs)} configurations give a list of one such policy per configuration"
+        )
+    return policies
 
 
 def refuse_run_folder(spec: str, who: str, resolver: str) -> None:
@@ -121,6 +129,13 @@ class Pool:
         self.members = list(members)
         self.observation_settings: dict | None = None
         """The observation the members were fitted to (``observation.fit_policy``)."""
+        if any(has_memory(member) for member in self.members):  # then the pool remembers
+            self.episodes_started = self._members_started
+
+    def _members_started(self, starts: np.ndarray) -> None:
+        """Tell each member with memory which of its own rows start anew."""
+        for k, member in enumerate(self.members):
+            start_episodes(member, np.asarray(starts)[k :: len(self.members)])
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = np.asarray(obs)

@@ -20,6 +20,7 @@ import numpy as np
 from gymnasium import spaces
 
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy
+from hunting_env.baselines.memory import start_episodes
 from hunting_env.baselines.registry import scripted_team
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.core.batched import INFO_KEYS, BatchedHunting
@@ -263,6 +264,7 @@ class PreyHuntingEnv(_HuntingGymBase):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Start an episode; returns the prey's observation."""
         self._reset_sim(seed, options)
+        start_episodes(self.pursuers, np.ones(1, dtype=bool))  # a team with memory forgets
         return self.sim.prey_observations()[0].copy(), self._prey_info()
 
     def step(self, action: Any):

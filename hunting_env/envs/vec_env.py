@@ -37,6 +37,7 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
+from hunting_env.baselines.memory import start_episodes
 from hunting_env.baselines.prey_policies import scripted_prey
 from hunting_env.baselines.registry import per_config, scripted_team
 from hunting_env.config import HuntingConfig, field_names, make_config
@@ -48,7 +49,7 @@ from hunting_env.core.validation import (
     refuse_agent_prey,
 )
 from hunting_env.envs.render import EpisodeView
-from hunting_env.envs.vec_slots import SlotMethods
+from hunting_env.envs.vec_slots import SlotMethods, final_slot_infos
 from hunting_env.model.prey import AGENT
 from hunting_env.observe.observation import fit_policy
 
@@ -218,6 +219,7 @@ class HuntingVecEnv(SlotMethods, VecEnv):
                 first, last = self._episode_edges[g], self._episode_edges[g + 1]
                 sim.seed(self._episode_seeds[first:last])
             obs = sim.reset()
+            self._start_opponents(g, np.ones(sim.num_envs, dtype=bool))
             parts.append(sim.prey_observations() if self.learner == "prey" else self._slots(obs))
             for b, view in enumerate(self._views[g]):
                 view.record(sim, b, restart=True)
@@ -270,7 +272,9 @@ class HuntingVecEnv(SlotMethods, VecEnv):
                 reward_parts.append(out.rewards.reshape(-1))
                 step_infos.append(out.infos)
             ended = out.terminated | out.truncated
-            infos.extend(self._final_infos(out, ended, cfg.n_pursuers))
+            if ended.any():
+                self._start_opponents(g, ended)
+            infos.extend(final_slot_infos(out, ended, cfg.n_pursuers, self.learner == "prey"))
             done_parts.append(np.repeat(ended, self._slots_per_episode[g]))
             if self.render_mode is not None:
                 for b, view in enumerate(self._views[g]):
@@ -285,34 +289,11 @@ class HuntingVecEnv(SlotMethods, VecEnv):
             rewards, dones = np.concatenate(reward_parts), np.concatenate(done_parts)
         return obs, rewards.astype(np.float32), dones, infos
 
-    def _final_infos(self, out, ended: np.ndarray, n: int) -> list[dict[str, Any]]:
-        """The slots' infos of one group's step: empty but where an episode ended."""
-        final = out.final_infos
-        if self.learner == "prey":
-            infos: list[dict[str, Any]] = [{} for _ in range(len(ended))]
-            for b in np.flatnonzero(ended):
-                infos[b] = {
-                    "terminal_observation": out.final_prey_obs[b],
-                    "TimeLimit.truncated": bool(out.truncated[b]),
-                    "is_success": not bool(final["is_success"][b]),
-                    "captured": bool(final["is_success"][b]),
-                    "time": float(final["time"][b]),
-                }
-            return infos
-        infos = [{} for _ in range(len(ended) * n)]
-        for b in np.flatnonzero(ended):
-            for i in range(n):
-                infos[b * n + i] = {
-                    "terminal_observation": out.final_obs[b, i],
-                    "TimeLimit.truncated": bool(out.truncated[b]),
-                    "is_success": bool(final["is_success"][b]),
-                    "distance_error": float(final["distance_error"][b, i]),
-                    "bearing_error": float(final["bearing_error"][b, i]),
-                    "formation_error": float(final["formation_error"][b]),
-                    "time": float(final["time"][b]),
-                    "collisions": int(final["collisions"][b, i]),
-                }
-        return infos
+    def _start_opponents(self, group: int, starts: np.ndarray) -> None:
+        """Tell group ``group``'s opponent with memory which of its episodes start anew."""
+        opponents = self.pursuers if self.learner == "prey" else self.preys
+        if opponents is not None:
+            start_episodes(opponents[group], starts)
 
     def close(self) -> None:
         """Close the renderers."""

@@ -44,3 +44,34 @@ class SlotMethods:
                 f"slot indices {bad} are out of range; allowed: 0..{self.num_envs - 1}"
             )
         return chosen
+
+
+def final_slot_infos(out, ended: np.ndarray, n: int, prey_learns: bool) -> list[dict[str, Any]]:
+    """The slots' infos of one group's step (``n`` pursuers, one slot each, or one slot
+    per episode where the prey learns): empty but where an episode ended."""
+    final = out.final_infos
+    if prey_learns:
+        infos: list[dict[str, Any]] = [{} for _ in range(len(ended))]
+        for b in np.flatnonzero(ended):
+            infos[b] = {
+                "terminal_observation": out.final_prey_obs[b],
+                "TimeLimit.truncated": bool(out.truncated[b]),
+                "is_success": not bool(final["is_success"][b]),
+                "captured": bool(final["is_success"][b]),
+                "time": float(final["time"][b]),
+            }
+        return infos
+    infos = [{} for _ in range(len(ended) * n)]
+    for b in np.flatnonzero(ended):
+        for i in range(n):
+            infos[b * n + i] = {
+                "terminal_observation": out.final_obs[b, i],
+                "TimeLimit.truncated": bool(out.truncated[b]),
+                "is_success": bool(final["is_success"][b]),
+                "distance_error": float(final["distance_error"][b, i]),
+                "bearing_error": float(final["bearing_error"][b, i]),
+                "formation_error": float(final["formation_error"][b]),
+                "time": float(final["time"][b]),
+                "collisions": int(final["collisions"][b, i]),
+            }
+    return infos

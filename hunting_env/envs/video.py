@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hunting_env.baselines.memory import start_episodes
 from hunting_env.config import HuntingConfig
 from hunting_env.envs.parallel_env import HuntingParallelEnv
 from hunting_env.observe.observation import fit_policy
@@ -34,6 +35,7 @@ def episode_frames(
     config, policy = fit_policy(policy, config)
     env = HuntingParallelEnv(config=config, render_mode="rgb_array", render_size=size)
     obs, _ = env.reset(seed=seed)
+    start_episodes(policy, np.ones(1, dtype=bool))  # a policy with memory forgets
     yield env.render()
     step = 0
     while env.agents:

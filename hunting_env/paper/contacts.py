@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from hunting_env import BatchedHunting, HuntingConfig
+from hunting_env.baselines.memory import start_episodes
 from hunting_env.baselines.registry import make_policy
 from hunting_env.config.command_line import CommandParser
 
@@ -26,6 +27,7 @@ def contact_split(cfg: HuntingConfig, policy, episodes: int, seed: int) -> dict[
     ``cfg.max_cycles`` steps of ``episodes`` seeded episodes (capture does not end them)."""
     sim = BatchedHunting(cfg.replace(terminate_on_capture=False), num_envs=episodes, seed=seed)
     obs = sim.reset()
+    start_episodes(policy, np.ones(episodes, dtype=bool))
     counts = {"obstacle": 0, "wall": 0, "pursuer": 0}
     for _ in range(cfg.max_cycles):
         out = sim.step(np.asarray(policy(obs), dtype=np.float64))

@@ -16,6 +16,7 @@ import numpy as np
 
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines.lyapunov import LyapunovGains
+from hunting_env.baselines.memory import start_episodes
 from hunting_env.model.dynamics import THETA, wrap_angle
 from hunting_env.model.sim import capture_condition
 
@@ -70,6 +71,7 @@ def record_episode(cfg: HuntingConfig, policy: Policy, seed: int = 0) -> Episode
     true), so with ``terminate_on_capture=False`` the record goes on past the capture."""
     sim = BatchedHunting(cfg, num_envs=1, seed=seed)
     obs = sim.reset()
+    start_episodes(policy, np.ones(1, dtype=bool))
     rows: dict[str, list] = {
         key: [] for key in ("pos", "head", "er", "eb", "rd", "bd", "a", "w", "sat", "in")
     }
@@ -177,6 +179,8 @@ def play(
         seed=seed,
     )
     obs = sim.reset()
+    start_episodes(policy, np.ones(episodes, dtype=bool))  # policies with memory forget
+    start_episodes(prey_policy, np.ones(episodes, dtype=bool))
     live = np.ones(episodes, dtype=bool)  # before capture, within the time limit
     steps = np.zeros(episodes)
     error_sum = np.zeros(episodes)

@@ -7,8 +7,9 @@ from pathlib import Path
 from typing import Any
 
 HYPERPARAMS_DIR = Path(__file__).parent / "hyperparams"
-ALGOS = ("ppo", "sac", "mappo", "ippo")
-"""SB3's PPO and SAC (``train.py``); TorchRL's MAPPO and IPPO (``torchrl_ppo.py``)."""
+ALGOS = ("ppo", "sac", "recurrent_ppo", "mappo", "ippo")
+"""SB3's PPO and SAC and sb3-contrib's RecurrentPPO (``sb3_train.py``); TorchRL's MAPPO and
+IPPO (``torchrl_ppo.py``)."""
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
 RUN_KEYS = {
     "n_timesteps",

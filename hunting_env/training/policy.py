@@ -10,12 +10,14 @@ import numpy as np
 from hunting_env.baselines.decode import check_observations
 from hunting_env.core.validation import batch_actions
 from hunting_env.observe.prey_observation import WORLD_THREAT_FIELDS
+from hunting_env.training.recurrent_memory import EpisodeMemory
 from hunting_env.training.run_record import (
     CheckpointError,
     check_model_inputs,
     read_record,
     run_files,
 )
+from hunting_env.training.sb3_algorithms import RECURRENT, SB3_ALGORITHMS, algorithm_class
 
 INFERENCE_ONLY = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
 """What ``LearnedPolicy`` substitutes for a run's training schedules when it loads the model."""
@@ -47,17 +49,21 @@ class LearnedPolicy:
     """
 
     def __init__(self, run: str | Path, deterministic: bool = True) -> None:
-        import stable_baselines3 as sb3
-
         self.run = Path(run)
         record_path, model_path = run_files(self.run, "model.zip")
         record = read_record(record_path)
         self.record = record.raw
-        algo_class = {"ppo": sb3.PPO, "sac": sb3.SAC}.get(record.algo)
-        if algo_class is None:
+        if record.algo not in SB3_ALGORITHMS:
             raise CheckpointError(
-                f"{record_path} names algorithm {record.algo!r}; allowed: ppo, sac"
+                f"{record_path} names algorithm {record.algo!r}; allowed: "
+                f"{', '.join(SB3_ALGORITHMS)}"
             )
+        algo_class = algorithm_class(record.algo)
+        self.recurrent = record.algo in RECURRENT
+        """Whether the policy remembers (an LSTM): it then has :meth:`episodes_started`."""
+        self._memory = EpisodeMemory()
+        if self.recurrent:  # what rollouts call at every episode start (baselines.memory)
+            self.episodes_started = self._memory.episodes_started
         try:
             # Playing needs no schedules: runs saved by other versions pickle them under
             # module names that may not exist here (``training.hyperparams`` before 0.3).
@@ -129,6 +135,13 @@ class LearnedPolicy:
         flat = obs.reshape(-1, obs.shape[-1])
         if self.normalizer.norm_obs:
             flat = self.normalizer.normalize_obs(flat)
-        actions, _ = self.model.predict(flat, deterministic=self.deterministic)
+        if self.recurrent:
+            state, starts = self._memory.before(obs.shape[:-1])
+            actions, state = self.model.predict(
+                flat, state=state, episode_start=starts, deterministic=self.deterministic
+            )
+            self._memory.after(state)
+        else:
+            actions, _ = self.model.predict(flat, deterministic=self.deterministic)
         actions = np.clip(actions, -1.0, 1.0).astype(np.float32)
         return actions.reshape(obs.shape[:-1] + (self.action_size,))

@@ -57,6 +57,7 @@ from hunting_env.training.hyperparams import (
     whole_rollouts,
 )
 from hunting_env.training.resolve import prey_policy, team_policy
+from hunting_env.training.sb3_algorithms import algorithm_class
 from hunting_env.training.starting_points import last_checkpoint, start_from
 from hunting_env.training.train_args import VALIDATION_SEED, Args, run_dir
 
@@ -117,7 +118,7 @@ def build_model(args: Args, run: dict, algo_kwargs: dict, env, out: Path):
     """``(model, env, resumed)``: the run's model, new (or started from ``--init``) or loaded
     from its last checkpoint for ``--resume`` (with its normalisation statistics, ``env``
     then being the one that carries them), and that checkpoint's paths (``None`` if new)."""
-    algo_class = {"ppo": sb3.PPO, "sac": sb3.SAC}[args.algo]
+    algo_class = algorithm_class(args.algo)
     resumed = last_checkpoint(out) if args.resume else None
     if args.resume and resumed is None:
         raise ValueError(f"--resume: no checkpoint in {out / 'checkpoints'}")

@@ -21,6 +21,7 @@ import numpy as np
 
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines import CooperativeLyapunovPolicy
+from hunting_env.baselines.memory import has_memory, start_episodes
 from hunting_env.config.command_line import CommandParser
 from hunting_env.training.policy import LearnedPolicy
 
@@ -30,22 +31,39 @@ RECORD_STEPS = range(0, 200, 25)
 
 def record_actions(policy: LearnedPolicy) -> dict[str, np.ndarray]:
     """Observations ``(8, 3, d)`` of a seeded episode and the policy's actions on them (the
-    prey's ``(8, d)``, for a prey's run)."""
+    prey's ``(8, d)``, for a prey's run). A policy with memory (``baselines.memory``) is
+    recorded at every step up to the last of those, ``(176, 3, d)``, with the actions it took
+    as it played them in order: what :func:`replay` gives back."""
     prey = policy.side == "prey"
+    memory = has_memory(policy)
+    steps = range(max(RECORD_STEPS) + 1) if memory else RECORD_STEPS
     cfg = HuntingConfig.from_scenario(
         "reactive", obs_version=policy.obs_version, prey_mode="agent" if prey else "reactive"
     )
     sim = BatchedHunting(cfg, num_envs=1, seed=RECORD_SEED, backend="numpy")
     obs = sim.reset()
+    start_episodes(policy, np.ones(1, dtype=bool))
     team = CooperativeLyapunovPolicy(cfg) if prey else policy
-    observations = []
+    observations, taken = [], []
     for step in range(max(RECORD_STEPS) + 1):
         seen = sim.prey_observations() if prey else obs
-        if step in RECORD_STEPS:
+        own = policy(seen)
+        if step in steps:
             observations.append(seen[0].copy())
-        obs = sim.step(team(obs), prey_actions=policy(seen) if prey else None).obs
+            taken.append(own[0].copy())
+        obs = sim.step(team(obs) if prey else own, prey_actions=own if prey else None).obs
     observations = np.stack(observations)
-    return {"observations": observations, "actions": policy(observations)}
+    actions = np.stack(taken) if memory else policy(observations)
+    return {"observations": observations, "actions": actions}
+
+
+def replay(policy, observations: np.ndarray) -> np.ndarray:
+    """The actions ``policy`` takes on recorded ``observations``: all at once for a policy
+    without memory; one step after another from an episode's start for one with memory."""
+    if not has_memory(policy):
+        return policy(observations)
+    start_episodes(policy, np.ones(1, dtype=bool))
+    return np.stack([policy(seen[None])[0] for seen in observations])
 
 
 def ship(run: Path, out: Path) -> Path:

@@ -11,7 +11,11 @@ from hunting_env.config.command_line import CommandParser, add_dataclass_options
 EVAL_SEED = 1_000_000
 """The evaluation suite's episodes are seeded from here on: disjoint from training seeds."""
 BACKENDS = ("sb3", "rllib", "torchrl")
-ALGOS_OF_BACKEND = {"sb3": ("ppo", "sac"), "rllib": ("ppo",), "torchrl": ("mappo", "ippo")}
+ALGOS_OF_BACKEND = {
+    "sb3": ("ppo", "sac", "recurrent_ppo"),
+    "rllib": ("ppo",),
+    "torchrl": ("mappo", "ippo"),
+}
 SIDES = ("pursuers", "prey", "both")
 """Who learns: the pursuer team (one shared policy), or the prey against a given team."""
 VALIDATION_SEED = 2_000_000
@@ -21,7 +25,7 @@ VALIDATION_SEED = 2_000_000
 @dataclass
 class Args:
     algo: str = "ppo"
-    """Algorithm: ppo or sac (--backend sb3); mappo or ippo (--backend torchrl)."""
+    """Algorithm: ppo, sac or recurrent_ppo (--backend sb3); mappo or ippo (--backend torchrl)."""
     scenario: str = "mixed"
     """Scenario name (hunting_env.HuntingConfig.from_scenario)."""
     seed: int = 0
