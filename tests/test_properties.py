@@ -115,6 +115,8 @@ NUMERIC_BOUNDS = {
     "obs_obstacles": (-1, 17),
     "sensing_delay": (-1, 101),
     "obs_last_actions": (-1, 17),
+    "obs_history": (-1, 17),
+    "sensing_delay_max": (-1, 101),
     "obstacle_radius_min": (0.0, 2e6),
     "obstacle_radius_max": (1.0, 2e6),
     "obstacle_spread": (0.0, 2e6),
@@ -125,6 +127,7 @@ NUMERIC_BOUNDS = {
     "prey_avoid_range": (-0.1, 2e6),
     "reward_collision_weight": (-0.1, None),
     "sensing_dropout": (-0.1, 1.0),
+    "sensing_dropout_max": (-0.1, 1.0),
 }
 
 

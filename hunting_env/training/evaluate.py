@@ -65,7 +65,35 @@ WORLD_SUITE = tuple(WORLD_SCENARIOS)
 sensing, a ring of neighbours, a mixed team. A learned policy trained without the world's
 observation fields plays them blind: it is given the fields it was trained on, by name
 (``observation.fit_policy``), the rest dropped."""
-SUITES = {"default": SUITE, "world": WORLD_SUITE, "all": SUITE + WORLD_SUITE}
+SENSING_TASKS = {
+    "reactive delay=1": ("reactive", {"sensing_delay": 1}),
+    "reactive delay=2": ("reactive", {"sensing_delay": 2}),
+    "reactive delay=3": ("reactive", {"sensing_delay": 3}),
+    "straight delay=1": ("straight", {"sensing_delay": 1}),
+    "straight delay=3": ("straight", {"sensing_delay": 3}),
+    "delayed": ("delayed", {}),
+    "reactive dropout=0.8": ("reactive", {"sensing_dropout": 0.8}),
+    "reactive_noisy delay=2": ("reactive_noisy", {"sensing_delay": 2}),
+    "six_pursuers delay=2": ("six_pursuers", {"sensing_delay": 2}),
+    "fast_prey delay=1": ("fast_prey", {"sensing_delay": 1}),
+}
+"""The sensing suite (``--suite sensing``): measurements that arrive late (``sensing_delay``
+control periods) or not at all (``sensing_dropout``), each a scenario with its changes."""
+SUITES = {
+    "default": SUITE,
+    "world": WORLD_SUITE,
+    "sensing": tuple(SENSING_TASKS),
+    "all": SUITE + WORLD_SUITE,
+}
+
+
+def task_config(task: str, changes: dict | None = None) -> HuntingConfig:
+    """The configuration of a suite's task: a scenario's name or a task of
+    :data:`SENSING_TASKS`, with ``changes`` (``--set``) applied last."""
+    scenario, own = SENSING_TASKS.get(task, (task, {}))
+    return HuntingConfig.from_scenario(scenario, **{**own, **(changes or {})})
+
+
 DETERMINISTIC = ("paper_case_a", "paper_case_b", "paper_case_a_unbounded", "paper_case_b_unbounded")
 
 
@@ -95,7 +123,7 @@ def evaluate(
     """
     tasks = []
     for scenario in scenarios:
-        base = HuntingConfig.from_scenario(scenario, **(changes or {}))
+        base = task_config(scenario, changes)
         if team_sizes and scenario not in DETERMINISTIC:
             tasks += [(f"{scenario} n={n}", base.replace(n_pursuers=n)) for n in team_sizes]
         else:
@@ -157,7 +185,8 @@ def build_parser() -> CommandParser:
         "--suite",
         choices=sorted(SUITES),
         default="default",
-        help=f"default: {', '.join(SUITE)}; world: {', '.join(WORLD_SUITE)}; all: both",
+        help=f"default: {', '.join(SUITE)}; world: {', '.join(WORLD_SUITE)}; sensing: "
+        f"{', '.join(SENSING_TASKS)}; all: default and world",
     )
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per scenario")
     parser.add_argument(
@@ -225,7 +254,7 @@ def main(argv: list[str] | None = None) -> int:
         scenarios = args.scenario or list(SUITES[args.suite])
         changes = config_changes(args.set)
         for scenario in scenarios:
-            HuntingConfig.from_scenario(scenario, **changes)
+            task_config(scenario, changes)
         rows = evaluate(
             policies, scenarios, args.episodes, args.team_sizes, args.seed_base, changes
         )
@@ -240,6 +269,7 @@ __all__ = [
     "EVAL_SEED",
     "HOLD_SECONDS",
     "SUITE",
+    "SENSING_TASKS",
     "SUITES",
     "WORLD_SUITE",
     "VALIDATION_SEED",

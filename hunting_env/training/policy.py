@@ -42,6 +42,10 @@ class LearnedPolicy:
     ``d`` is the size of the observation version the run was trained on (:attr:`obs_version`,
     from its ``run.json``); evaluation builds its tasks with that version.
 
+    A ``recurrent_ppo`` run remembers: its LSTM's state is kept for each row of the batch it
+    plays (the leading axis being the episode), and :meth:`episodes_started` (called by every
+    rollout of the package, ``baselines.memory``) makes it forget the episodes that start anew.
+
     Args:
         run: a run folder written by ``hunting_env.training.train`` (``model.zip``,
             ``vecnormalize.pkl``, ``run.json``).
