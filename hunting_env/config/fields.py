@@ -58,11 +58,6 @@ def choice(default: Any, choices: tuple | list) -> Any:
     return _declared(default, lambda cfg, name: require_choice(cfg, name, tuple(choices)))
 
 
-def checked_by(default: Any, check: Callable[[Any], None]) -> Any:
-    """A field with a check of its own, ``check(cfg)``, which may also normalise the value."""
-    return _declared(default, lambda cfg, name: check(cfg))
-
-
 def free(default: Any) -> Any:
     """A field without a bound of its own (what relates it to others is checked after the
     fields)."""

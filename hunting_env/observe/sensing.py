@@ -51,8 +51,10 @@ def episode_sensing(cfg: HuntingConfig, keys: np.ndarray) -> tuple[np.ndarray, n
     ``sensing_delay`` and ``sensing_dropout`` where a range is off)."""
     zeros = np.zeros(len(keys), dtype=np.int64)
     low, high = cfg.sensing_delay_range
-    draw = np.floor(counter_uniform(keys, zeros, _DELAY_DRAW_STREAM) * (high - low + 1))
-    delays = low + np.minimum(draw.astype(np.int64), high - low)
+    delays = np.full(len(keys), low, dtype=np.int64)
+    if high > low:
+        draw = np.floor(counter_uniform(keys, zeros, _DELAY_DRAW_STREAM) * (high - low + 1))
+        delays = low + np.minimum(draw.astype(np.int64), high - low)
     low_p, high_p = cfg.sensing_dropout_range
     dropouts = np.full(len(keys), low_p)
     if high_p > low_p:

@@ -65,8 +65,8 @@ class LearnedPolicy:
         algo_class = algorithm_class(record.algo)
         self.recurrent = record.algo in RECURRENT
         """Whether the policy remembers (an LSTM): it then has :meth:`episodes_started`."""
-        self._memory = EpisodeMemory()
         if self.recurrent:  # what rollouts call at every episode start (baselines.memory)
+            self._memory = EpisodeMemory()
             self.episodes_started = self._memory.episodes_started
         try:
             # Playing needs no schedules: runs saved by other versions pickle them under
