@@ -25,6 +25,34 @@ from hunting_env.config.command_line import CommandParser
 from hunting_env.training.atomic import write_text
 from hunting_env.training.hyperparams import HYPERPARAMS_DIR
 
+SENSING_RANDOM = {"sensing_delay_max": 3, "sensing_dropout_max": 0.5}
+"""Each episode draws its delay from 0-3 periods and its dropout chance from 0-0.5
+(hunting_env.observe.sensing): a quarter of the episodes sense without delay. In the mixture
+instead (a configuration per range), the recipe's 16 configurations became 64, and stepping 64
+small batches took 4x as long a step as 16 of 4 episodes (the environment then bounds the
+training speed)."""
+VALIDATION_WITH_DELAY = {
+    "validation": ["straight", "reactive", "reactive_noisy", "random", "delayed"]
+}
+MEMORY_ROWS: dict[str, dict[str, Any]] = {
+    "history_4": {"env_kwargs": {"obs_history": 4}, **VALIDATION_WITH_DELAY},
+    "sensing_random": {"env_kwargs": SENSING_RANDOM, **VALIDATION_WITH_DELAY},
+    "sensing_random_actions_3": {
+        "env_kwargs": {**SENSING_RANDOM, "obs_last_actions": 3},
+        **VALIDATION_WITH_DELAY,
+    },
+    "sensing_random_history_2": {
+        "env_kwargs": {**SENSING_RANDOM, "obs_history": 2},
+        **VALIDATION_WITH_DELAY,
+    },
+    "sensing_random_history_4": {
+        "env_kwargs": {**SENSING_RANDOM, "obs_history": 4},
+        **VALIDATION_WITH_DELAY,
+    },
+}
+"""The memory ablation (docs/training.md, "Teams with memory"): measurements that arrive late
+or not at all, met by randomising them in training, by remembered actions or observations."""
+
 ROWS: dict[str, dict[str, Any]] = {
     "recipe": {},
     "no_termination": {"env_kwargs": {"terminate_on_capture": False, "capture_bonus": 0.0}},
@@ -39,6 +67,7 @@ ROWS: dict[str, dict[str, Any]] = {
     "bonus_1000": {"env_kwargs": {"capture_bonus": 1000.0}},
     "entropy_0.005": {"ent_coef": 0.005},
     "no_entropy": {"ent_coef": 0.0},
+    **MEMORY_ROWS,
 }
 """Row name to the change it makes to the recipe (mappings are merged one level deep)."""
 

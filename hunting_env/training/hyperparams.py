@@ -24,6 +24,9 @@ RUN_KEYS = {
     "tolerance_curriculum",
 }
 SCHEDULES = ("linear",)
+TRAINING_DISTRIBUTION = ("sensing_delay_max", "sensing_dropout_max")
+"""``env_kwargs`` fields that draw each training episode's sensing from a range; validation
+plays the named scenarios without them (``validation_configs``)."""
 
 
 class HyperparamError(ValueError):
@@ -36,9 +39,12 @@ def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -
 
     if algo not in ALGOS:
         raise HyperparamError(f"unknown algorithm {algo!r}; allowed: {list(ALGOS)}")
-    path = Path(path) if path is not None else HYPERPARAMS_DIR / f"{algo}.yml"
+    path = recipe_path(algo, path)
     if not path.is_file():
-        raise HyperparamError(f"hyperparameter file {path} does not exist")
+        shipped = sorted(p.stem for p in HYPERPARAMS_DIR.glob("*.yml"))
+        raise HyperparamError(
+            f"hyperparameter file {path} does not exist; the shipped recipes, by name: {shipped}"
+        )
     try:
         data = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
@@ -97,6 +103,26 @@ def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -
             f"{path} [{scenario}] activation_fn={activation!r}; allowed: {list(ACTIVATIONS)}"
         )
     return params
+
+
+def recipe_path(algo: str, path: str | Path | None) -> Path:
+    """The file of a recipe: ``hyperparams/<algo>.yml`` for none, ``hyperparams/<name>.yml``
+    for a bare name (``ippo_gru``), else the path as given."""
+    if path is None or str(path) == "":
+        return HYPERPARAMS_DIR / f"{algo}.yml"
+    path = Path(path)
+    if len(path.parts) == 1 and not path.suffix:
+        return HYPERPARAMS_DIR / f"{path}.yml"
+    return path
+
+
+def validation_configs(names: list[str], env_kwargs: dict[str, Any]) -> list[Any]:
+    """The validation scenarios as the test suite plays them: with the run's ``env_kwargs``
+    but those of :data:`TRAINING_DISTRIBUTION`, which widen what is trained on."""
+    from hunting_env.config.hunting_config import HuntingConfig
+
+    task = {k: v for k, v in env_kwargs.items() if k not in TRAINING_DISTRIBUTION}
+    return [HuntingConfig.from_scenario(name, **task) for name in names]
 
 
 def split(params: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:

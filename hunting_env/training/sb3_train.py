@@ -54,6 +54,7 @@ from hunting_env.training.hyperparams import (
     mixture_configs,
     policy_kwargs,
     split,
+    validation_configs,
     whole_rollouts,
 )
 from hunting_env.training.resolve import prey_policy, team_policy
@@ -224,9 +225,7 @@ def train(args: Args) -> Path:
     env_kwargs = {**run["env_kwargs"], **({"prey_mode": "agent"} if prey else {})}
     config = HuntingConfig.from_scenario(args.scenario, **env_kwargs)
     train_configs = mixture_configs(config, run["mixture"])
-    validation = [
-        HuntingConfig.from_scenario(name, **env_kwargs) for name in run["validation"]
-    ] or [config]
+    validation = validation_configs(run["validation"], env_kwargs) or [config]
     against = args.pursuers if prey else None
     total = args.timesteps or run["n_timesteps"]
     torch.set_num_threads(args.threads)

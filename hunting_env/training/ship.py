@@ -37,8 +37,9 @@ def record_actions(policy: LearnedPolicy) -> dict[str, np.ndarray]:
     prey = policy.side == "prey"
     memory = has_memory(policy)
     steps = range(max(RECORD_STEPS) + 1) if memory else RECORD_STEPS
+    settings = getattr(policy, "observation_settings", {"obs_version": policy.obs_version})
     cfg = HuntingConfig.from_scenario(
-        "reactive", obs_version=policy.obs_version, prey_mode="agent" if prey else "reactive"
+        "reactive", **settings, prey_mode="agent" if prey else "reactive"
     )
     sim = BatchedHunting(cfg, num_envs=1, seed=RECORD_SEED, backend="numpy")
     obs = sim.reset()

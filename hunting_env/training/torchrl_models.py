@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 import torch
-from tensordict.nn import AddStateIndependentNormalScale, TensorDictModule
+from tensordict.nn import TensorDictModule
 from torch import nn
 from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor
 
@@ -30,39 +30,13 @@ from hunting_env.training.run_record import (
     read_record,
     run_files,
 )
+from hunting_env.training.torchrl_memory import RecurrentActorNetwork, RecurrentActorPolicy
+from hunting_env.training.torchrl_networks import ACTIVATIONS, actor_network, initialise
 
 TORCHRL_ALGOS = ("mappo", "ippo")
-ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
 OBSERVATION = (PURSUER_GROUP, "observation")
 ACTION = (PURSUER_GROUP, "action")
 VALUE = (PURSUER_GROUP, "state_value")
-
-
-def initialise(mlp: nn.Module, output_gain: float) -> nn.Module:
-    """SB3's initialisation of its actor-critic: orthogonal weights with gain sqrt(2) in the
-    hidden layers and ``output_gain`` in the last (0.01 for the action mean, so that the first
-    policy acts near zero and explores by its noise; 1 for a value), and zero biases. Andrychowicz
-    et al. (2021, "What matters in on-policy RL") found the small last layer among the choices
-    that matter most for PPO; without it, MAPPO and IPPO here learned the bearing more slowly."""
-    layers = [m for m in mlp.modules() if isinstance(m, nn.Linear)]
-    for k, layer in enumerate(layers):
-        nn.init.orthogonal_(layer.weight, gain=output_gain if k == len(layers) - 1 else 2**0.5)
-        nn.init.zeros_(layer.bias)
-    return mlp
-
-
-def actor_network(obs_size: int, net: dict[str, Any]) -> nn.Sequential:
-    """Observation ``(..., obs_size)`` to the Gaussian's mean and standard deviation."""
-    mlp = MLP(
-        in_features=obs_size,
-        out_features=2,
-        num_cells=list(net["net_arch"]),
-        activation_class=ACTIVATIONS[net["activation_fn"]],
-    )
-    return nn.Sequential(
-        initialise(mlp, output_gain=0.01),
-        AddStateIndependentNormalScale(2, init_value=float(net["log_std_init"])),
-    )
 
 
 def make_actor(obs_size: int, net: dict[str, Any]) -> ProbabilisticActor:
@@ -139,7 +113,11 @@ class TorchRLPolicy:
             raise CheckpointError(f"{record_path} is not a TorchRL run record ({exc})") from None
         self.algo = record.algo
         check_model_inputs(record, self.obs_size)
-        self.network = actor_network(self.obs_size, net)
+        self.network = (
+            RecurrentActorNetwork(self.obs_size, net)
+            if "memory" in net
+            else actor_network(self.obs_size, net)
+        )
         try:
             saved = torch.load(model_path, map_location="cpu", weights_only=True)
             self.network.load_state_dict(saved["actor"])
@@ -152,6 +130,11 @@ class TorchRLPolicy:
         self.observation_settings = record.observation_settings
         self.observation_fields = record.observation_fields
         self._generator = torch.Generator().manual_seed(0)
+        self._recurrent = None
+        if "memory" in net:  # a policy with memory (baselines.memory's protocol)
+            generator = None if deterministic else self._generator
+            self._recurrent = RecurrentActorPolicy(self.network, generator)
+            self.episodes_started = self._recurrent.episodes_started
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = check_observations(obs, sizes={self.obs_size}).astype(np.float32)
@@ -161,6 +144,8 @@ class TorchRLPolicy:
                 f"version {self.obs_version}); got {obs.shape[-1]}: make the task with "
                 f"obs_version={self.obs_version}"
             )
+        if self._recurrent is not None:
+            return self._recurrent(obs)
         if self.deterministic:
             return mean_actions(self.network, obs)
         with torch.no_grad():

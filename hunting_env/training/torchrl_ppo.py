@@ -43,89 +43,23 @@ from hunting_env.observe.observation import obs_fields
 from hunting_env.paper.episodes import play
 from hunting_env.training.atomic import write_text
 from hunting_env.training.curriculum import TOLERANCES, ToleranceCurriculum
-from hunting_env.training.hyperparams import (
-    HyperparamError,
-    load_hyperparams,
-    mixture_configs,
-    whole_rollouts,
-)
+from hunting_env.training.hyperparams import mixture_configs, validation_configs, whole_rollouts
 from hunting_env.training.run_record import CheckpointError
 from hunting_env.training.torchrl_files import last_checkpoint, save_checkpoint, save_evaluations
+from hunting_env.training.torchrl_memory import (
+    IS_INIT,
+    MEMORY,
+    NEXT_MEMORY,
+    RecurrentActorPolicy,
+    make_recurrent_actor,
+)
 from hunting_env.training.torchrl_models import make_actor, make_critic, mean_actions
-
-VALIDATION_SEED = 2_000_000
-TRAINING_KEYS = {
-    "n_steps": int,
-    "batch_size": int,
-    "n_epochs": int,
-    "gamma": float,
-    "gae_lambda": float,
-    "clip_range": float,
-    "ent_coef": float,
-    "vf_coef": float,
-    "max_grad_norm": float,
-}
-"""The algorithm's settings in a MAPPO or IPPO hyperparameter section, with their types."""
-
-
-def load_settings(algo: str, scenario: str, path: str | None) -> dict[str, Any]:
-    """The hyperparameter section, checked: every key of :data:`TRAINING_KEYS`, no unknown one,
-    and no ``n_pursuers`` in the mixture."""
-    params = load_hyperparams(algo, scenario, path or None)
-    where = f"{path or f'hyperparams/{algo}.yml'} [{scenario}]"
-    known = set(TRAINING_KEYS) | {"learning_rate", "n_timesteps", "n_envs", "normalize"}
-    known |= {"policy_kwargs", "env_kwargs", "mixture", "validation", "stages"}
-    unknown = sorted(set(params) - known - {"tolerance_curriculum", "policy"})
-    if unknown:
-        raise HyperparamError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(known)}")
-    for key, kind in TRAINING_KEYS.items():
-        value = params.get(key)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
-            raise HyperparamError(f"{where} {key}={value!r}; allowed: a number >= 0")
-        params[key] = kind(value)
-    if "n_pursuers" in params["mixture"]:
-        raise HyperparamError(
-            f"{where} mixture.n_pursuers: a {algo} run trains one team size (the centralised "
-            "critic's input has one size); set n_pursuers in env_kwargs"
-        )
-    net = params["policy_kwargs"]
-    if set(net) != {"net_arch", "activation_fn", "log_std_init"}:
-        raise HyperparamError(
-            f"{where} policy_kwargs={net!r}; allowed: net_arch, activation_fn and log_std_init"
-        )
-    return params
-
-
-class ReturnNormalizer:
-    """Rewards divided by the running standard deviation of the discounted return, and clipped
-    to +-10: what SB3's ``VecNormalize(norm_reward=True)`` does (with its ``RunningMeanStd``),
-    for rewards ``(B, T, n, 1)`` with the time axis second. The return of each pursuer of each
-    episode slot is carried from one batch to the next and restarts after an episode's end."""
-
-    def __init__(self, gamma: float, clip: float = 10.0) -> None:
-        from stable_baselines3.common.running_mean_std import RunningMeanStd
-
-        self.gamma, self.clip = float(gamma), clip
-        self.statistics = RunningMeanStd(shape=())
-        self.returns: np.ndarray | None = None
-
-    def __call__(self, rewards: torch.Tensor, done: torch.Tensor) -> torch.Tensor:
-        raw, ends = rewards.numpy().astype(np.float64), done.numpy()
-        if self.returns is None:
-            self.returns = np.zeros(raw.shape[:1] + raw.shape[2:])
-        for t in range(raw.shape[1]):
-            self.returns = self.returns * self.gamma + raw[:, t]
-            self.statistics.update(self.returns.reshape(-1))
-            self.returns[ends[:, t]] = 0.0
-        scaled = raw / np.sqrt(self.statistics.var + 1e-8)
-        return torch.from_numpy(np.clip(scaled, -self.clip, self.clip).astype(np.float32))
-
-
-def learning_rate(setting: Any, progress: float) -> float:
-    """The learning rate at ``progress`` (0 at the start of the run, 1 at its end)."""
-    if isinstance(setting, dict):
-        return setting["initial"] + (setting["final"] - setting["initial"]) * min(progress, 1.0)
-    return float(setting)
+from hunting_env.training.torchrl_settings import (
+    VALIDATION_SEED,
+    ReturnNormalizer,
+    learning_rate,
+    load_settings,
+)
 
 
 class Trainer:
@@ -144,8 +78,11 @@ class Trainer:
         state_size = env.observation_spec["state"].shape[-1]
         net = params["policy_kwargs"]
         torch.manual_seed(args.seed)
-        self.actor = make_actor(self.obs_size, net)
-        self.actor_network = self.actor.module[0].module
+        self.recurrent = "memory" in net
+        """Whether the actor remembers (``policy_kwargs.memory``, ``torchrl_memory.py``)."""
+        self.actor = (make_recurrent_actor if self.recurrent else make_actor)(self.obs_size, net)
+        self.actor_module = self.actor.module[0].module
+        self.actor_network = self.actor_module.network if self.recurrent else self.actor_module
         """The actor's plain network (observation to mean and scale), what ``model.pt`` holds."""
         self.critic = make_critic(args.algo, self.obs_size, state_size, self.n, net)
         self.loss = ClipPPOLoss(
@@ -188,6 +125,10 @@ class Trainer:
             key: [] for key in ("timesteps", "walltime", "successes", "scenario_successes")
         }
         self._td = env.reset()
+        if self.recurrent:  # every episode starts with the state forgotten
+            episodes = env.batch_size[0]
+            self._td.set(MEMORY, torch.zeros(episodes, self.n, self.actor_network.state_size))
+            self._td.set(IS_INIT, torch.ones(episodes, 1, dtype=torch.bool))
 
     # --- one iteration -------------------------------------------------------------------------
     def collect(self) -> TensorDict:
@@ -197,8 +138,28 @@ class Trainer:
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for _ in range(self.params["n_steps"]):
                 step, self._td = self.env.step_and_maybe_reset(self.actor(self._td))
+                if self.recurrent:  # the state goes on, forgotten where an episode ended
+                    done = step.get(("next", "done"))
+                    self._td.set(MEMORY, step.get(NEXT_MEMORY) * ~done.unsqueeze(-1))
+                    self._td.set(IS_INIT, done.clone())
                 steps.append(step)
         return torch.stack(steps, dim=1)
+
+    def minibatches(self, data: TensorDict):
+        """One epoch's minibatches of about ``batch_size`` agent-steps: shuffled steps, or,
+        for a recurrent actor, shuffled sequences of ``memory.sequence_length`` steps of an
+        episode slot (the whole rollout if not given)."""
+        if not self.recurrent:
+            flat = data.reshape(-1)
+            size = max(1, self.params["batch_size"] // self.n)  # env-steps per minibatch
+            order = torch.randperm(flat.shape[0])
+            return (flat[order[i : i + size]] for i in range(0, flat.shape[0], size))
+        # rollouts cut into sequences, each run from the memory stored at its first step
+        length = self.params["policy_kwargs"]["memory"].get("sequence_length", data.shape[1])
+        sequences = data.reshape(data.shape[0], -1, length).reshape(-1, length)
+        size = max(1, self.params["batch_size"] // (self.n * length))
+        order = torch.randperm(sequences.shape[0])
+        return (sequences[order[i : i + size]] for i in range(0, sequences.shape[0], size))
 
     def update(self, data: TensorDict, progress: float) -> dict[str, float]:
         """GAE over the batch, then ``n_epochs`` passes of minibatch PPO updates."""
@@ -213,17 +174,15 @@ class Trainer:
                 params=self.loss.critic_network_params,
                 target_params=self.loss.target_critic_network_params,
             )
-        flat = data.reshape(-1)
-        size = max(1, params["batch_size"] // self.n)  # env-steps per minibatch
         rate = learning_rate(params["learning_rate"], progress)
         for group in self.optimizer.param_groups:
             group["lr"] = rate
         sums = {"loss_objective": 0.0, "loss_critic": 0.0, "loss_entropy": 0.0}
         updates = 0
+        self.actor_module.sequences = self.recurrent  # the loss runs the memory over rollouts
         for _ in range(params["n_epochs"]):
-            order = torch.randperm(flat.shape[0])
-            for start in range(0, flat.shape[0], size):
-                losses = self.loss(flat[order[start : start + size]])
+            for minibatch in self.minibatches(data):
+                losses = self.loss(minibatch)
                 total = sum(losses[key] for key in sums)
                 self.optimizer.zero_grad()
                 total.backward()
@@ -232,6 +191,7 @@ class Trainer:
                 for key in sums:
                     sums[key] += float(losses[key].detach())
                 updates += 1
+        self.actor_module.sequences = False
         return {key: value / updates for key, value in sums.items()} | {"learning_rate": rate}
 
     def apply_curriculum(self) -> None:
@@ -252,11 +212,10 @@ class Trainer:
         def policy(obs: np.ndarray) -> np.ndarray:
             return mean_actions(self.actor_network, obs)
 
-        env_kwargs = self.params["env_kwargs"]
         rates = []
-        for name in scenarios:
-            cfg = HuntingConfig.from_scenario(name, **env_kwargs)
-            rates.append(play(cfg, policy, episodes, seed=VALIDATION_SEED).success)
+        for cfg in validation_configs(scenarios, self.params["env_kwargs"]):
+            actor = RecurrentActorPolicy(self.actor_network) if self.recurrent else policy
+            rates.append(play(cfg, actor, episodes, seed=VALIDATION_SEED).success)
         self.evaluations["timesteps"].append(self.agent_steps)
         self.evaluations["walltime"].append(self.train_seconds)
         self.evaluations["successes"].append(np.concatenate(rates))
