@@ -39,7 +39,8 @@ class Args:
     one at least), so that the run stops at or below it; 0 takes n_timesteps from the
     hyperparameter file."""
     hyperparams: str = ""
-    """Hyperparameter file; empty for hunting_env/training/hyperparams/<algo>.yml."""
+    """Hyperparameter file, or a shipped recipe's name (ppo_memory, ippo_gru:
+    hunting_env/training/hyperparams/<name>.yml); empty for <algo>.yml there."""
     out: str = "runs/train"
     """Root folder of the runs."""
     eval_freq: int = 0
