@@ -8,12 +8,15 @@ import numpy as np
 import pytest
 import torch
 import yaml
+from memory_checks import (
+    acts_alike_alone_and_in_slot_4_of_6,
+    replays_its_recorded_actions_and_remembers,
+)
 
 from hunting_env import HuntingConfig
-from hunting_env.baselines.memory import has_memory, start_episodes
+from hunting_env.baselines.memory import has_memory
 from hunting_env.cli import main as cli
 from hunting_env.envs.torchrl_env import PURSUER_GROUP
-from hunting_env.envs.vec_env import PreyVecEnv
 from hunting_env.training.hyperparams import (
     HYPERPARAMS_DIR,
     HyperparamError,
@@ -21,7 +24,6 @@ from hunting_env.training.hyperparams import (
     validation_configs,
 )
 from hunting_env.training.policy import load_run
-from hunting_env.training.ship import record_actions, replay
 from hunting_env.training.torchrl_models import TorchRLPolicy
 from hunting_env.training.torchrl_ppo import Trainer, load_settings
 from hunting_env.training.train import Args
@@ -51,33 +53,11 @@ def test_the_gru_recipe_trains_from_the_command_line(run):
 
 
 def test_a_gru_run_replays_its_recorded_actions_and_remembers(run):
-    record = record_actions(load_run(run))
-    assert record["observations"].shape == (176, 3, 19)
-    fresh = load_run(run)
-    assert np.allclose(replay(fresh, record["observations"]), record["actions"], atol=1e-5)
-    start_episodes(fresh, np.ones(1, dtype=bool))
-    for seen in record["observations"][:100]:
-        fresh(seen[None])
-    start_episodes(fresh, np.ones(1, dtype=bool))  # forgetting halfway changes what follows
-    forgot = np.stack([fresh(seen[None])[0] for seen in record["observations"][100:]])
-    assert not np.allclose(forgot, record["actions"][100:], atol=1e-4)
+    replays_its_recorded_actions_and_remembers(run)
 
 
 def test_an_episode_gets_the_same_gru_actions_alone_and_in_slot_4_of_6(run):
-    cfg = HuntingConfig(n_pursuers=3, max_cycles=12, prey_mode="reactive")
-    alone = PreyVecEnv(cfg, num_episodes=1, pursuers=[load_run(run)])
-    batch = PreyVecEnv(cfg, num_episodes=6, pursuers=[load_run(run)])
-    alone.seed(40), batch.seed(36)  # episode b is seeded 36 + b: slot 4 is seeded 40
-    alone.reset(), batch.reset()
-    rng = np.random.default_rng(0)
-    ends = 0
-    for _ in range(30):
-        turns = rng.uniform(-1, 1, (6, 1))
-        alone.step_async(turns[4:5]), batch.step_async(turns)
-        (a, _, done_a, _), (b, _, done_b, _) = alone.step_wait(), batch.step_wait()
-        assert np.allclose(a[0], b[4], atol=1e-6) and done_a[0] == done_b[4]
-        ends += int(done_a[0])
-    assert ends >= 2  # two auto-resets crossed
+    acts_alike_alone_and_in_slot_4_of_6(run)
 
 
 def tiny_trainer(tmp_path, cell):
