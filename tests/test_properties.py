@@ -106,6 +106,9 @@ NUMERIC_BOUNDS = {
     "prey_speed": (-0.1, 2e4),
     "prey_omega_max": (-0.1, 2e6),
     "prey_turn_rate": (-0.1, 2e6),
+    "prey_a_max": (-0.1, 2e6),
+    "prey_v_max": (-0.1, 2e4),
+    "prey_obs_nearest": (0, 33),
     "capture_hold_time": (-0.1, 2e9),
     "reward_error_weight": (-0.1, None),
     "reward_precision_weight": (-0.1, None),
@@ -148,6 +151,8 @@ def test_every_field_is_covered_by_a_bound_or_a_choice():
         "start",
         "reward_sharing",
         "obs_version",
+        "prey_action",
+        "prey_obs_version",
         "terminate_on_capture",
         "comm_graph",
     }

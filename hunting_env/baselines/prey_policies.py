@@ -6,7 +6,8 @@ shape ``(..., 1)``), as the built-in prey behaviours act inside the simulator
 (``hunting_env.model.prey``): ``straight`` (paper case A), ``reactive`` (eq. 26, case B),
 ``random`` turns and ``reactive_noisy`` (eq. 26 plus random turns). Each is a batched callable
 ``prey_obs (B, d) -> (B, 1)`` float32; the tests show that each reproduces its built-in mode's
-episodes.
+episodes. Where the prey controls its speed (``prey_action="turn_and_speed"``) they return
+``(B, 2)``, full acceleration and the same turn rate: they flee at the prey's top speed.
 """
 
 from __future__ import annotations
@@ -26,17 +27,21 @@ from hunting_env.observe.prey_observation import (
     BEARING_COS,
     BEARING_SIN,
     DISTANCE,
+    blocks_end,
+    prey_layout,
     prey_obs_dim,
     prey_observes_world,
     pursuer_blocks,
     world_threat_vector,
 )
+from hunting_env.observe.prey_team_summary import TEAM_FIELDS, team_threat_vector
 
 
 def check_prey_observations(obs: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
-    """``obs`` as float64 ``(B, prey_obs_dim(n, world))`` (``2 + 7 n``, and 3 more where the
-    prey observes the world); ``ValueError`` naming the shape allowed."""
-    dim = prey_obs_dim(cfg.n_pursuers, prey_observes_world(cfg))
+    """``obs`` as float64 ``(B, prey_obs_dim(**prey_layout(cfg)))`` (``2 + 7 n``, one more
+    where the prey controls its speed, 3 more where it observes the world); ``ValueError``
+    naming the shape allowed."""
+    dim = prey_obs_dim(**prey_layout(cfg))
     raw = np.asarray(obs)
     if raw.ndim != 2 or raw.shape[1] != dim:
         raise ValueError(f"prey observations have shape {raw.shape}; allowed: (B, {dim})")
@@ -44,22 +49,33 @@ def check_prey_observations(obs: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
 
 
 def _as_action(omega: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
-    """Turn rates ``(B,)`` in rad/s as normalised prey actions ``(B, 1)`` float32."""
-    if cfg.prey_omega_max <= 0:
-        return np.zeros((omega.shape[0], 1), dtype=np.float32)
-    action = np.clip(omega, -cfg.prey_omega_max, cfg.prey_omega_max) / cfg.prey_omega_max
-    return action[:, None].astype(np.float32)
+    """Turn rates ``(B,)`` in rad/s as normalised prey actions ``(B, 1)`` float32; where the
+    prey controls its speed (``prey_action="turn_and_speed"``), ``(B, 2)`` with full
+    acceleration first: a scripted prey flees at its top speed."""
+    turn = np.zeros(omega.shape[0])
+    if cfg.prey_omega_max > 0:
+        turn = np.clip(omega, -cfg.prey_omega_max, cfg.prey_omega_max) / cfg.prey_omega_max
+    if cfg.prey_controls_speed:
+        return np.stack([np.ones_like(turn), turn], axis=-1).astype(np.float32)
+    return turn[:, None].astype(np.float32)
 
 
 def threat_bearing(obs: np.ndarray, cfg: HuntingConfig) -> np.ndarray:
     """Eq. 26's direction ``angle(sum_i r_i / r_i^2)`` relative to the prey's heading, ``(B,)``,
     from prey observations: ``r_i = p_prey - p_i`` is ``-r_i (cos, sin)(b_i)`` in the prey's
     frame, and the distance is rebuilt as ``r = r0 f / (1 - f)``."""
-    blocks = pursuer_blocks(obs[..., : prey_obs_dim(cfg.n_pursuers)])
-    f = blocks[..., DISTANCE]
-    r = np.maximum(cfg.r0 * f / np.maximum(1.0 - f, 1e-12), R_EPS)
-    x = -(blocks[..., BEARING_COS] / r).sum(axis=-1)
-    y = -(blocks[..., BEARING_SIN] / r).sum(axis=-1)
+    layout = prey_layout(cfg)
+    end = blocks_end(layout)
+    if layout["version"] == 1:  # the team summary holds eq. 26's sum over every pursuer
+        x, y = np.moveaxis(
+            team_threat_vector(obs[..., end : end + len(TEAM_FIELDS)], cfg.r0), -1, 0
+        )
+    else:
+        blocks = pursuer_blocks(obs[..., :end])
+        f = blocks[..., DISTANCE]
+        r = np.maximum(cfg.r0 * f / np.maximum(1.0 - f, 1e-12), R_EPS)
+        x = -(blocks[..., BEARING_COS] / r).sum(axis=-1)
+        y = -(blocks[..., BEARING_SIN] / r).sum(axis=-1)
     if prey_observes_world(cfg):  # the obstacles and walls near the prey, as eq. 26 counts them
         world = world_threat_vector(obs, cfg)
         x, y = x + world[..., 0], y + world[..., 1]

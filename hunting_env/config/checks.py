@@ -172,11 +172,17 @@ def check_initial_state(self) -> None:
 
 def check_relations(cfg) -> None:
     """What relates fields to each other, after each field has been checked on its own: the
-    fixed start, the arena's room for the starts, the fields the sensing noise names, and the
-    ranges of the sensing delay and dropout."""
+    fixed start, the arena's room for the starts, the fields the sensing noise names, the
+    prey's top speed, and the ranges of the sensing delay and dropout."""
     check_initial_state(cfg)
     check_arena(cfg)
     require_sensing_noise(cfg, measured_fields(cfg, every_version=True))
+    if 0.0 < cfg.prey_v_max < cfg.prey_speed:
+        raise ValueError(
+            f"HuntingConfig.prey_v_max={cfg.prey_v_max!r} is below prey_speed="
+            f"{cfg.prey_speed!r}, the speed the prey starts at; allowed: 0 (the top speed is "
+            "prey_speed) or a value >= prey_speed"
+        )
     for name in ("sensing_delay", "sensing_dropout"):
         low, high = getattr(cfg, name), getattr(cfg, f"{name}_max")
         if 0 < high < low:

@@ -33,6 +33,7 @@ from hunting_env.config.sections import (
     WorldConfig,
 )
 from hunting_env.model.comm import graph_code
+from hunting_env.model.prey import TURN_AND_SPEED
 
 
 class _SectionView:
@@ -149,9 +150,23 @@ class HuntingConfig(
         return max(abs(self.v_min), float(self.pursuer_limits[:, 2].max()))
 
     @property
+    def prey_controls_speed(self) -> bool:
+        """Whether an agent prey accelerates as well as turns (``prey_action="turn_and_speed"``)."""
+        return self.prey_action == TURN_AND_SPEED
+
+    @property
+    def prey_top_speed(self) -> float:
+        """The prey's highest speed: ``prey_v_max`` where an agent prey controls its speed
+        (``prey_action="turn_and_speed"``, 0 meaning ``prey_speed``), else ``prey_speed``."""
+        if self.prey_controls_speed:
+            return max(self.prey_speed, self.prey_v_max)
+        return self.prey_speed
+
+    @property
     def speed_scale(self) -> float:
-        """Largest possible relative speed, ``max(|v_min|, v_max) + v_p``: it normalises rates."""
-        return self.pursuer_speed_scale + self.prey_speed
+        """Largest possible relative speed, ``max(|v_min|, v_max) + v_p,max``
+        (:attr:`prey_top_speed`): it normalises rates."""
+        return self.pursuer_speed_scale + self.prey_top_speed
 
     @property
     def slot_spacing(self) -> float:
@@ -174,11 +189,15 @@ class HuntingConfig(
         """``(n + 1, 4)``, read-only: each body's ``(a_max, omega_max, v_min, v_max)``, the
         pursuers' rows first (:attr:`pursuer_limits`, ``v_min``) and the prey's last. The prey
         runs at its constant speed (``v_min = v_max = prey_speed``, eq. 26 steers it up to
-        ``prey_omega_max``), which is data here and nowhere code."""
+        ``prey_omega_max``), which is data here and nowhere code; a prey that controls its
+        speed (``prey_action="turn_and_speed"``) has ``(prey_a_max, prey_omega_max, 0,
+        prey_top_speed)``."""
         limits = np.empty((self.n_pursuers + 1, 4))
         limits[:-1, [0, 1, 3]] = self.pursuer_limits
         limits[:-1, 2] = self.v_min
         limits[-1] = (0.0, self.prey_omega_max, self.prey_speed, self.prey_speed)
+        if self.prey_controls_speed:
+            limits[-1] = (self.prey_a_max, self.prey_omega_max, 0.0, self.prey_top_speed)
         # Read-only: cached and shared by every episode of this configuration.
         limits.setflags(write=False)
         return limits

@@ -24,12 +24,14 @@ from hunting_env.config.checks import (
     MIN_DT,
 )
 from hunting_env.config.fields import check_fields, choice, free, integer, limit, number
-from hunting_env.model.prey import PREY_MODES
+from hunting_env.model.prey import PREY_ACTIONS, PREY_MODES
 
 SLOT_ASSIGNMENTS = ("fixed", "nearest")
 START_MODES = ("random", "fixed")
 REWARD_SHARING = ("individual", "team")
 OBS_VERSIONS = (0, 1)
+PREY_OBS_VERSIONS = (0, 1)
+"""The prey's observation layouts: ``0`` every pursuer, ``1`` the nearest and a team summary."""
 """Observation layouts: ``0`` for ``Hunting-v0``, ``1`` for ``Hunting-v1``."""
 
 
@@ -97,6 +99,17 @@ class PreyConfig(Section):
     """Largest random turn rate of the ``random`` and ``reactive_noisy`` behaviours (rad/s)."""
     prey_turn_switch_rate: float = number(0.5, 0.0)
     """Mean number of random-turn changes per second (a Poisson process)."""
+    prey_action: str = choice("turn", PREY_ACTIONS)
+    """What a prey that is an agent (``prey_mode="agent"``) controls: ``turn``, its turn rate
+    at the constant ``prey_speed``; ``turn_and_speed``, its acceleration and its turn rate, its
+    speed kept within ``[0, prey_v_max]`` from ``prey_speed`` at reset. Scripted preys keep
+    ``prey_speed`` either way."""
+    prey_a_max: float = number(10.0, 0.0, MAX_RATE)
+    """With ``prey_action="turn_and_speed"``: the prey's acceleration bound (m/s^2); an action
+    of +-1 maps to +-prey_a_max."""
+    prey_v_max: float = number(0.0, 0.0, MAX_SPEED)
+    """With ``prey_action="turn_and_speed"``: the prey's top speed (m/s), at least
+    ``prey_speed``; 0 makes it ``prey_speed``."""
 
 
 @dataclass(frozen=True)
@@ -159,6 +172,14 @@ class ObservationConfig(Section):
     """Observation layout: ``0``, the 12 fields of ``Hunting-v0``; ``1``, those followed by the
     prey's turn rate, its heading relative to the line of sight, fine-scale errors and the
     velocity across the line of sight (``hunting_env.observe.observation``, ``Hunting-v1``)."""
+    prey_obs_version: int = choice(0, PREY_OBS_VERSIONS)
+    """An agent prey's observation layout (``hunting_env.observe.prey_observation``): ``0``,
+    every pursuer's block (``2 + 7 n`` values, one team size per policy); ``1``, the
+    ``prey_obs_nearest`` nearest pursuers' blocks and a summary of the whole team, the same
+    size at every team size."""
+    prey_obs_nearest: int = integer(3, 1, 32)
+    """With ``prey_obs_version=1``: how many of the nearest pursuers the prey sees block by
+    block (fewer pursuers: the missing blocks read as absent)."""
 
 
 @dataclass(frozen=True)

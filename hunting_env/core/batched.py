@@ -101,7 +101,7 @@ class BatchedHunting:
         """Whether the prey is an agent: :meth:`step` then needs ``prey_actions``."""
         self._prey_obs: np.ndarray | None = None
         self._prey_bounds = prey_observation_bounds(cfg)
-        self._no_prey_actions = np.zeros(self.num_envs)  # what a scripted prey's step reads
+        self._no_prey_actions = np.zeros((self.num_envs, 2))  # what a scripted prey's step reads
         self._generators: list[np.random.Generator] = []
         self.seed(seed)
         self.state: HuntingState | None = None
@@ -225,7 +225,9 @@ class BatchedHunting:
 
         ``prey_actions`` are the prey's normalised turn rates, ``B`` finite numbers (``(B,)``
         or ``(B, 1)``), needed when the prey is an agent (``prey_mode="agent"``) and refused
-        otherwise; each is clipped to ``[-1, 1]`` and scaled by ``prey_omega_max``.
+        otherwise; each is clipped to ``[-1, 1]`` and scaled by ``prey_omega_max``. With
+        ``prey_action="turn_and_speed"`` they are ``(B, 2)``: the normalised acceleration
+        (scaled by ``prey_a_max``) and turn rate.
 
         ``with_infos=False`` leaves ``BatchStep.infos`` ``None`` (without auto-reset), for a
         caller that reads :meth:`info_values` instead.
@@ -244,7 +246,7 @@ class BatchedHunting:
         expected = (self.num_envs, cfg.n_pursuers, 2)
         if actions.shape != expected:
             raise ValueError(f"actions have shape {actions.shape}; allowed: {expected}")
-        prey_actions = prey_action_batch(prey_actions, self.num_envs, cfg.prey_mode)
+        prey_actions = prey_action_batch(prey_actions, self.num_envs, cfg)
         prey_actions = self._no_prey_actions if prey_actions is None else prey_actions
         self.state, out = self._step(
             self.state, self._first_capture, actions, prey_actions, self._step_params,

@@ -24,7 +24,7 @@ from hunting_env.core.outputs import StepOutputs, StepParams
 from hunting_env.model import prey
 from hunting_env.model.compiled import AVAILABLE, field_positions, inlined, njit, pack
 from hunting_env.model.dynamics import THETA, V, X, Y, clip_one, integrate_unicycle_one
-from hunting_env.model.prey import prey_turn_rate_one, random_turn_one
+from hunting_env.model.prey import AGENT_CODE, prey_turn_rate_one, random_turn_one
 from hunting_env.model.relative import formation_errors_one, relative_kinematics_one
 from hunting_env.model.reward import REWARD_PARAMS, reward_one, reward_params
 from hunting_env.model.sim import HuntingState, episode_end_one, episode_time_one, in_tolerance_one
@@ -54,6 +54,7 @@ PARAMS = (
     "obstacle_sensing_range",
     "comm_code",
     "comm_radius",
+    "prey_controls_speed",
 )
 """The ``HuntingConfig`` fields and properties the loop itself reads, by name, in the order
 :func:`kernel_params` packs them; the numpy step reads the same names as attributes. The
@@ -77,12 +78,13 @@ def kernel_params(cfg: HuntingConfig) -> np.ndarray:
 
 @inlined
 def move_bodies_one(
-    b, bodies, controls, contacts, trig, actions, agent_turn, mode, turn, obstacles, limits, p,
-    threat_view, push,
+    b, bodies, controls, contacts, trig, actions, agent_turn, agent_accel, mode, turn, obstacles,
+    limits, p, threat_view, push,
 ):  # fmt: skip
     """One control period of episode ``b``'s bodies ``bodies[b] (n + 1, 4)``, in place: the
     prey steers at the start of each substep, every body integrates its unicycle within its
-    row of ``limits`` (``HuntingConfig.body_limits``), and the world's contacts are resolved.
+    row of ``limits`` (``HuntingConfig.body_limits``), and the world's contacts are resolved;
+    ``agent_accel`` is an agent prey's acceleration (0 for one that holds its speed).
     Writes the episode's mean effective controls and contacts, and ``cos, sin`` of each
     pursuer's heading into ``trig[2:4]``; returns those of the prey's. (Arrays are indexed by
     ``b`` here rather than sliced by the caller: a slice per episode costs the loop a tenth.)"""
@@ -112,8 +114,8 @@ def move_bodies_one(
             if i < n:
                 a = clip_one(actions[b, i, 0], -1.0, 1.0) * limits[i, 0]
                 w = clip_one(actions[b, i, 1], -1.0, 1.0) * limits[i, 1]
-            else:  # the prey turns by its law and holds its speed (its row of limits)
-                a, w = 0.0, omega_p
+            else:  # the prey turns by its law; it holds its speed unless it is an agent
+                a, w = agent_accel, omega_p  # with prey_action="turn_and_speed"
             x, y, th, v, a_eff, cos_t, sin_t = integrate_unicycle_one(
                 body[i, X], body[i, Y], body[i, THETA], body[i, V], a, w, h,
                 limits[i, 2], limits[i, 3],
@@ -188,8 +190,9 @@ def step_kernel(
     """One control period of every episode, written into ``outputs``, the arrays of a
     :class:`StepOutputs` as a plain tuple (numba reads a plain tuple faster);
     ``first_capture (B,)``, the step of each episode's first capture (-1 before it), is updated
-    in place. ``prey_actions (B,)`` are the normalised turn rates of agent preys (read only
-    where ``prey_mode`` is ``prey.AGENT_CODE``). ``obstacles (B, K, 3)`` are the episodes'
+    in place. ``prey_actions (B, 2)`` are the normalised ``(acceleration, turn rate)`` of
+    agent preys (read only where ``prey_mode`` is ``prey.AGENT_CODE``, the acceleration only
+    with ``prey_action="turn_and_speed"``). ``obstacles (B, K, 3)`` are the episodes'
     obstacles, ``limits (n + 1, 4)`` every body's ``(a_max, omega_max, v_min, v_max)``
     (``HuntingConfig.body_limits``). ``p`` is :func:`kernel_params`; ``low``, ``high`` the
     version-0 observation bounds."""
@@ -214,11 +217,14 @@ def step_kernel(
             p[P.prey_turn_switch_probability], p[P.prey_turn_rate],
         )  # fmt: skip
         out.random_turn[b] = turn
-        agent_turn = clip_one(prey_actions[b], -1.0, 1.0) * p[P.prey_omega_max]
+        agent_turn = clip_one(prey_actions[b, 1], -1.0, 1.0) * p[P.prey_omega_max]
+        agent_accel = 0.0
+        if mode == AGENT_CODE and p[P.prey_controls_speed] > 0.5:
+            agent_accel = clip_one(prey_actions[b, 0], -1.0, 1.0) * limits[n, 0]
         new_bodies[b] = bodies[b]  # copied while the episode is in cache
         cos_p, sin_p = move_bodies_one(
-            b, new_bodies, out.controls, out.contacts, trig, actions, agent_turn, mode, turn,
-            obstacles, limits, p, threat_view, push,
+            b, new_bodies, out.controls, out.contacts, trig, actions, agent_turn, agent_accel,
+            mode, turn, obstacles, limits, p, threat_view, push,
         )  # fmt: skip
         body = new_bodies[b]
         inside = measure_one(b, body, cos_p, sin_p, slots, trig, rel, err, p)

@@ -8,17 +8,24 @@ from typing import Any
 
 import numpy as np
 
-from hunting_env.model.prey import AGENT
+from hunting_env.model.prey import AGENT, prey_action_size
 from hunting_env.observe.observation import obs_fields
 
 ACTION_SHAPE = (2,)
 """A pursuer's action: normalised acceleration and turn rate."""
 PREY_ACTION_SHAPE = (1,)
-"""An agent prey's action: its normalised turn rate."""
+"""An agent prey's action: its normalised turn rate (``prey_action="turn"``); with
+``prey_action="turn_and_speed"`` it is :data:`ACTION_SHAPE`, as a pursuer's
+(:func:`prey_action_shape`)."""
 _MEANING = {
     ACTION_SHAPE: "normalised acceleration and turn rate",
     PREY_ACTION_SHAPE: "normalised turn rate",
 }
+
+
+def prey_action_shape(prey_action: str) -> tuple[int]:
+    """The shape of an agent prey's action under ``HuntingConfig.prey_action``."""
+    return (prey_action_size(prey_action),)
 
 
 def slot_indices(indices: Any, num_envs: int) -> np.ndarray:
@@ -108,10 +115,11 @@ def actions_by_agent(
     live_agents: Sequence[str],
     possible_agents: Sequence[str],
     prey_agent: str | None = None,
+    prey_shape: tuple[int, ...] = PREY_ACTION_SHAPE,
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """A dict of actions, one per live agent, as the pursuers' float64 ``(n, 2)`` and, when
-    ``prey_agent`` (the last of ``possible_agents``) names an agent prey, its float64 ``(1,)``
-    action (else ``None``)."""
+    ``prey_agent`` (the last of ``possible_agents``) names an agent prey, its float64 action
+    of ``prey_shape`` (:func:`prey_action_shape`; else ``None``)."""
     if prey_agent is None:
         batch = _every_agent_acts_with_an_array(actions, live_agents, possible_agents)
         if batch is not None:
@@ -124,7 +132,7 @@ def actions_by_agent(
             out[index] = action_array(actions[agent], repr(agent))
     if prey_agent is None:
         return out, None
-    return out, action_array(actions[prey_agent], repr(prey_agent), PREY_ACTION_SHAPE)
+    return out, action_array(actions[prey_agent], repr(prey_agent), prey_shape)
 
 
 def _check_names(actions: Any, live_agents: Sequence[str], possible_agents: Sequence[str]) -> None:
@@ -186,26 +194,39 @@ def batch_actions(actions: Any, shape: tuple[int, ...], who: str = "actions") ->
     return out
 
 
-def prey_action_batch(prey_actions: Any, num_envs: int, prey_mode: str) -> np.ndarray | None:
-    """A batch's prey actions as float64 ``(num_envs,)``, or ``None`` where the prey is
-    scripted; ``ValueError`` for prey actions given to a scripted prey, missing for an agent
-    prey, or of a wrong shape, dtype or value."""
-    if prey_mode != AGENT:
+def prey_action_batch(prey_actions: Any, num_envs: int, cfg: Any) -> np.ndarray | None:
+    """A batch's prey actions as float64 ``(num_envs, 2)``, ``(acceleration, turn rate)``
+    (the acceleration 0 where the prey only turns, ``cfg.prey_action="turn"``), or ``None``
+    where the prey is scripted; ``ValueError`` for prey actions given to a scripted prey,
+    missing for an agent prey, or of a wrong shape, dtype or value."""
+    if cfg.prey_mode != AGENT:
         if prey_actions is not None:
             raise ValueError(
-                f"prey_actions given, but the prey is scripted (prey_mode={prey_mode!r}); "
+                f"prey_actions given, but the prey is scripted (prey_mode={cfg.prey_mode!r}); "
                 "allowed: None, or prey_mode='agent'"
             )
         return None
-    allowed = f"({num_envs},) or ({num_envs}, 1), one normalised turn rate per episode"
+    if cfg.prey_controls_speed:
+        allowed = (
+            f"({num_envs}, 2), one normalised (acceleration, turn rate) per episode "
+            "(prey_action='turn_and_speed')"
+        )
+        shapes = ((num_envs, 2),)
+    else:
+        allowed = f"({num_envs},) or ({num_envs}, 1), one normalised turn rate per episode"
+        shapes = ((num_envs,), (num_envs, 1))
     if prey_actions is None:
         raise ValueError(
             f"the prey is an agent (prey_mode='agent'): prey_actions are needed, {allowed}"
         )
     shape = np.shape(prey_actions)
-    if shape not in ((num_envs,), (num_envs, 1)):
+    if shape not in shapes:
         raise ValueError(f"prey_actions have shape {shape}; allowed: {allowed}")
-    return batch_actions(prey_actions, (num_envs,), "prey_actions")
+    if cfg.prey_controls_speed:
+        return batch_actions(prey_actions, (num_envs, 2), "prey_actions")
+    out = np.zeros((num_envs, 2))
+    out[:, 1] = batch_actions(prey_actions, (num_envs,), "prey_actions")
+    return out
 
 
 def refuse_agent_prey(prey_mode: str, who: str) -> None:
@@ -266,6 +287,9 @@ def check_reconfiguration(old, new) -> None:
         or new.obs_distance_clip != old.obs_distance_clip
         or obs_fields(new) != obs_fields(old)
         or (new.prey_mode == AGENT) != (old.prey_mode == AGENT)
+        or new.prey_action != old.prey_action
+        or new.prey_obs_version != old.prey_obs_version
+        or new.prey_obs_nearest != old.prey_obs_nearest
         or new.obstacle_count != old.obstacle_count
         or new.arena_half_width != old.arena_half_width
         or new.robot_radius != old.robot_radius
@@ -280,5 +304,6 @@ def check_reconfiguration(old, new) -> None:
             "(obstacle_count, arena_half_width, robot_radius), the longest sensing delay "
             "(sensing_delay, sensing_delay_max), whether the "
             "communication graph is all-to-all (the global state's size) or whether the prey is "
-            "an agent (prey_mode='agent'); make a new environment for those"
+            "an agent (prey_mode='agent'), what it controls (prey_action) and what it observes "
+            "(prey_obs_version, prey_obs_nearest); make a new environment for those"
         )

@@ -28,6 +28,7 @@ from hunting_env.core.validation import (
     batch_actions,
     check_render_mode,
     check_seed,
+    prey_action_shape,
     refuse_agent_prey,
 )
 from hunting_env.envs.render import EpisodeView
@@ -223,11 +224,13 @@ class PreyHuntingEnv(_HuntingGymBase):
 
     ## Action Space
     ``Box(-1, 1, (1,), float32)``: the prey's turn rate over ``prey_omega_max``, at its
-    constant speed.
+    constant speed. With ``prey_action="turn_and_speed"``, ``Box(-1, 1, (2,), float32)``:
+    ``(a / prey_a_max, omega / prey_omega_max)``, its speed within ``[0, prey_v_max]``.
 
     ## Observation Space
     ``Box((2 + 7 n,), float32)``: the prey's own PettingZoo observation (``prey_0``; the
-    layout is in ``hunting_env.observe.prey_observation``).
+    layout is in ``hunting_env.observe.prey_observation``), with its own speed after the
+    pursuers' blocks under ``prey_action="turn_and_speed"``.
 
     ## Rewards
     The prey's zero-sum reward: the negative of the pursuers' team mean, capture bonus included.
@@ -254,7 +257,8 @@ class PreyHuntingEnv(_HuntingGymBase):
             self._build(task)
         low, high = self.sim.prey_observation_bounds()
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
-        self.action_space = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
+        self._prey_shape = prey_action_shape(self.config.prey_action)
+        self.action_space = spaces.Box(-1.0, 1.0, self._prey_shape, dtype=np.float32)
 
     def _prey_info(self, info: dict[str, np.ndarray] | None = None) -> dict[str, Any]:
         out = self._info(info)
@@ -271,7 +275,7 @@ class PreyHuntingEnv(_HuntingGymBase):
         """Step the prey with ``action`` and the pursuers with their policy."""
         if self.sim.state is None:
             raise RuntimeError("step() called before reset()")
-        prey_action = batch_actions(action, (1,), who="action")
+        prey_action = batch_actions(action, self._prey_shape, who="action")[None]
         n = self.config.n_pursuers
         team = batch_actions(
             self.pursuers(self.sim.observations()), (1, n, 2), who="the pursuers' actions"

@@ -12,7 +12,7 @@ from pettingzoo import ParallelEnv
 
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.core.batched import BatchedHunting
-from hunting_env.core.validation import actions_by_agent, check_render_mode
+from hunting_env.core.validation import actions_by_agent, check_render_mode, prey_action_shape
 from hunting_env.envs.render import EpisodeView
 from hunting_env.model.prey import AGENT
 
@@ -56,8 +56,10 @@ class HuntingParallelEnv(ParallelEnv):
     With ``prey_mode="agent"`` the prey is the agent ``prey_0``, with the action
     ``Box(-1, 1, (1,), float32)``: its turn rate over ``prey_omega_max``, at the scenario's
     constant prey speed. The paper's prey (eq. 26) steers and never changes speed, so the
-    learned prey plays the same game as the scripted ones and the two can be compared; a prey
-    that could also speed up would outrun the pursuers rather than outmanoeuvre them.
+    learned prey plays the same game as the scripted ones and the two can be compared. With
+    ``prey_action="turn_and_speed"`` its action is ``Box(-1, 1, (2,), float32)``,
+    ``(a / prey_a_max, omega / prey_omega_max)``, its speed kept within ``[0, prey_v_max]``
+    (from ``prey_speed`` at reset), and its observation ends with its own speed.
 
     ## Observation Space
 
@@ -160,7 +162,10 @@ class HuntingParallelEnv(ParallelEnv):
         if self.prey_agent:
             prey_low, prey_high = self.sim.prey_observation_bounds()
             self._prey_observation_space = spaces.Box(prey_low, prey_high, dtype=np.float32)
-            self._prey_action_space = spaces.Box(-1.0, 1.0, (1,), dtype=np.float32)
+            self._prey_action_shape = prey_action_shape(self.config.prey_action)
+            self._prey_action_space = spaces.Box(
+                -1.0, 1.0, self._prey_action_shape, dtype=np.float32
+            )
         state_low, state_high = self.sim.global_state_bounds()
         self.state_space = spaces.Box(state_low, state_high, dtype=np.float32)
         self._view = EpisodeView(self.config, render_mode, render_size)
@@ -207,8 +212,11 @@ class HuntingParallelEnv(ParallelEnv):
         if self.sim.state is None:
             raise RuntimeError("step() called before reset(): call reset() first")
         batch, prey_action = actions_by_agent(
-            actions, self.agents, self.possible_agents, self.prey_agent
-        )
+            actions, self.agents, self.possible_agents, self.prey_agent,
+            self._prey_action_shape if self.prey_agent else (1,),
+        )  # fmt: skip
+        if prey_action is not None:
+            prey_action = prey_action[None]
         out = self.sim.step(batch[None], with_infos=False, prey_actions=prey_action)
         terminated, truncated = out.terminated.item(0), out.truncated.item(0)
         agents = self.agents

@@ -23,7 +23,8 @@ installed) and moves arrays between numpy and torch without copying where it can
 | ``"is_success"`` | ``(B, 1)`` bool | the prey has been captured in this episode |
 
 With ``prey_mode="agent"`` a ``"prey"`` group of one agent is added: ``("prey", "observation")``
-``(B, 1, 2 + 7 n)``, ``("prey", "action")`` ``(B, 1, 1)`` (the normalised turn rate),
+``(B, 1, 2 + 7 n)``, ``("prey", "action")`` ``(B, 1, 1)`` (the normalised turn rate; ``(B, 1,
+2)``, acceleration and turn rate, with ``prey_action="turn_and_speed"``),
 ``("prey", "reward")`` and the prey's done flags, as the ParallelEnv's ``prey_0``.
 
 The pursuers of an episode end together (capture, or ``max_cycles``); terminated means capture.
@@ -54,6 +55,7 @@ from torchrl.envs import EnvBase
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.core.batched import BatchedHunting
 from hunting_env.core.validation import batch_actions, check_one_layout, check_seed
+from hunting_env.model.prey import prey_action_size
 
 PURSUER_GROUP = "pursuer"
 PREY_GROUP = "prey"
@@ -176,7 +178,8 @@ class HuntingTorchRLEnv(EnvBase):
                     prey_low.expand(*batch, 1, -1), prey_high.expand(*batch, 1, -1), device=device
                 ),
             )
-            action[PREY_GROUP] = _group(batch, 1, action=_unit_box(batch, 1, 1, device))
+            size = prey_action_size(self.cores[0].cfg.prey_action)
+            action[PREY_GROUP] = _group(batch, 1, action=_unit_box(batch, 1, size, device))
             reward[PREY_GROUP] = _group(batch, 1, reward=Unbounded((*batch, 1, 1), device=device))
             done[PREY_GROUP] = _group(batch, 1, **_done_specs((*batch, 1, 1), device))
         self.observation_spec = observation
@@ -224,10 +227,11 @@ class HuntingTorchRLEnv(EnvBase):
         )
         prey_actions = None
         if self.prey_is_agent:
+            size = prey_action_size(self.cores[0].cfg.prey_action)
             prey_actions = batch_actions(
                 tensordict.get((PREY_GROUP, "action")).detach().cpu().numpy(),
-                (num_envs,),
-                f"('{PREY_GROUP}', 'action') (shape (B, 1, 1) = {(num_envs, 1, 1)})",
+                (num_envs, size),
+                f"('{PREY_GROUP}', 'action') (shape (B, 1, {size}) = {(num_envs, 1, size)})",
             )
         outs = [
             core.step(
@@ -285,13 +289,14 @@ def _check_same_sizes(cores: list[BatchedHunting]) -> None:
         same = (
             core.cfg.n_pursuers == first.cfg.n_pursuers
             and core.prey_is_agent == first.prey_is_agent
+            and core.cfg.prey_action == first.cfg.prey_action
             and np.array_equal(core.obs_low, first.obs_low)
             and np.array_equal(core.obs_high, first.obs_high)
         )
         if not same:
             raise ValueError(
                 "every config of one HuntingTorchRLEnv needs the same n_pursuers, obs_version, "
-                "obs_distance_clip and whether the prey is an agent"
+                "obs_distance_clip, prey_action and whether the prey is an agent"
             )
     check_one_layout([core.cfg for core in cores], "HuntingTorchRLEnv", with_state=True)
 

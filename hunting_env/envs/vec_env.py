@@ -46,12 +46,14 @@ from hunting_env.core.validation import (
     batch_actions,
     check_one_layout,
     check_seed,
+    prey_action_shape,
     refuse_agent_prey,
 )
 from hunting_env.envs.render import EpisodeView
 from hunting_env.envs.vec_slots import SlotMethods, final_slot_infos
 from hunting_env.model.prey import AGENT
 from hunting_env.observe.observation import fit_policy
+from hunting_env.observe.prey_observation import prey_observed_by
 
 LEARNERS = ("pursuers", "prey")
 """Who learns through the slots: each pursuer (one slot per pursuer) or the prey (one per
@@ -121,6 +123,8 @@ class HuntingVecEnv(SlotMethods, VecEnv):
                 refuse_agent_prey(c.prey_mode, "HuntingVecEnv without a prey policy")
         else:
             self.preys = per_config(prey, configs, scripted_prey)
+            # a learned prey observes and acts as it was trained to
+            configs = [prey_observed_by(p, c) for p, c in zip(self.preys, configs)]
         self.configs = configs
         self.render_mode = render_mode
         self.sims = [
@@ -147,10 +151,14 @@ class HuntingVecEnv(SlotMethods, VecEnv):
     def _fit_team(self, configs: list[HuntingConfig], pursuers: Any) -> list[HuntingConfig]:
         """The pursuer team of each configuration, fitted to it; returns the tasks as the team
         observes them (a run's observation version and fields, by name)."""
-        if len({c.n_pursuers for c in configs}) > 1:
+        layouts = {(c.prey_obs_version, c.prey_obs_nearest) for c in configs}
+        if len(layouts) > 1 or (
+            len({c.n_pursuers for c in configs}) > 1 and configs[0].prey_obs_version == 0
+        ):
             raise ValueError(
-                "the configurations have different team sizes; the prey's observation has "
-                "2 + 7 n values, so one prey policy needs one n_pursuers"
+                "the configurations have different team sizes or prey observation layouts; "
+                "the prey's observation version 0 has 2 + 7 n values, so one prey policy "
+                "needs one n_pursuers, or prey_obs_version=1 (the same size at every n)"
             )
         teams = [
             fit_policy(team, c)
@@ -163,8 +171,14 @@ class HuntingVecEnv(SlotMethods, VecEnv):
         """The slots' observation and action spaces, checked to be one for every group."""
         sim = self.sims[0]
         if self.learner == "prey":
+            if len({c.prey_action for c in self.configs}) > 1:
+                raise ValueError(
+                    "the configurations have different prey_action values; one prey policy "
+                    "needs one action space"
+                )
             low, high = sim.prey_observation_bounds()
-            return spaces.Box(low, high, dtype=np.float32), spaces.Box(-1.0, 1.0, (1,), np.float32)
+            shape = prey_action_shape(self.configs[0].prey_action)
+            return spaces.Box(low, high, dtype=np.float32), spaces.Box(-1.0, 1.0, shape, np.float32)
         lows = {s.obs_low.tobytes() for s in self.sims}
         highs = {s.obs_high.tobytes() for s in self.sims}
         if len(lows) > 1 or len(highs) > 1:
@@ -237,11 +251,14 @@ class HuntingVecEnv(SlotMethods, VecEnv):
         self.last_infos = infos[0] if len(infos) == 1 else infos
 
     def step_async(self, actions: np.ndarray) -> None:
-        """Take actions ``(slots, 2)`` (the prey's: ``(slots, 1)``) for ``step_wait()``;
-        invalid ones raise ``ValueError``."""
+        """Take actions ``(slots, 2)`` (the prey's: ``(slots, 1)``, or ``(slots, 2)`` with
+        ``prey_action="turn_and_speed"``) for ``step_wait()``; invalid ones raise
+        ``ValueError``."""
         edges = list(zip(self._slot_edges[:-1], self._slot_edges[1:]))
-        if self.learner == "prey":  # one turn rate per episode
-            checked = batch_actions(actions, (self.num_envs,), "prey actions")
+        if self.learner == "prey":  # one turn rate (and acceleration) per episode
+            size = self.action_space.shape[0]
+            shape = (self.num_envs,) if size == 1 else (self.num_envs, size)
+            checked = batch_actions(actions, shape, "prey actions")
             self._actions = [checked[start:stop] for start, stop in edges]
             return
         checked = batch_actions(actions, (self.num_envs, 2))

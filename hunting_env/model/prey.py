@@ -1,8 +1,9 @@
 """The prey's escape behaviours (section IV): straight, reactive (eq. 26) and random turns.
 
 The prey runs at constant speed and steers with a turn rate ``omega_p``; every behaviour's
-``omega_p`` is bounded by ``prey_omega_max``. Randomness comes in as arrays of uniforms, so the
-functions stay pure.
+``omega_p`` is bounded by ``prey_omega_max``. A prey that is an agent may also control its
+speed (``prey_action="turn_and_speed"``, :data:`PREY_ACTIONS`). Randomness comes in as arrays
+of uniforms, so the functions stay pure.
 
 Every behaviour is one entry of a registry (:class:`PreyBehaviour`: its name, its turn rate in
 numpy and in scalar form, and whether the random-turn process drives it). The configuration's
@@ -110,6 +111,18 @@ AGENT = "agent"
 (``prey_0`` in the PettingZoo environment, ``prey_actions`` in the batched core)."""
 AGENT_CODE = -1
 """The behaviour code of an episode whose prey is an agent (no position in the registry)."""
+
+PREY_ACTIONS = ("turn", "turn_and_speed")
+"""What an agent prey controls (``HuntingConfig.prey_action``): ``turn``, its turn rate at the
+constant ``prey_speed`` (the paper's prey); ``turn_and_speed``, its acceleration and its turn
+rate, its speed within ``[0, prey_v_max]``."""
+TURN_AND_SPEED = "turn_and_speed"
+
+
+def prey_action_size(prey_action: str) -> int:
+    """The length of an agent prey's action: 1 (turn rate) or 2 (acceleration, turn rate)."""
+    return 2 if prey_action == TURN_AND_SPEED else 1
+
 
 RESERVED_NAMES = frozenset({"mixed", AGENT})
 """Names that select something other than one behaviour (``mixed`` draws one per episode;

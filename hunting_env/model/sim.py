@@ -121,9 +121,9 @@ def initial_state(cfg: HuntingConfig, uniforms: np.ndarray, keys: np.ndarray) ->
         bodies[:, n, :3] = cfg.initial_prey
     else:
         bodies[:, n, THETA] = np.pi * (2.0 * u_prey_heading - 1.0)
-    # each body's lowest admissible speed (the prey's constant one, cfg.body_limits)
+    # each pursuer's lowest admissible speed (cfg.body_limits); the prey's is prey_speed
     lowest = np.clip(0.0, cfg.body_limits[:, 2], cfg.body_limits[:, 3])
-    bodies[:, n, V] = lowest[n]
+    bodies[:, n, V] = cfg.prey_speed
     if cfg.start == "fixed":
         bodies[:, :n] = np.asarray(cfg.initial_pursuers, dtype=np.float64)
     else:
@@ -236,7 +236,7 @@ def prey_turns(state: HuntingState, cfg: HuntingConfig, prey_actions: np.ndarray
     if prey_law.AGENT_CODE in modes:
         if prey_actions is None:
             raise ValueError("the prey is an agent (prey_mode='agent'): prey_actions are needed")
-        agent_turn = np.clip(prey_actions, -1.0, 1.0) * cfg.prey_omega_max
+        agent_turn = np.clip(prey_actions[:, 1], -1.0, 1.0) * cfg.prey_omega_max
     random_turn = state.prey_random_turn
     turning_codes = [code for code in prey_law.random_turn_codes() if code in modes]
     if turning_codes:
@@ -265,9 +265,11 @@ def transition(
         actions: ``(B, n, 2)`` normalised pursuer actions; they are clipped to ``[-1, 1]`` and
             scaled to ``(a, omega) = (a_max u_0, omega_max u_1)``.
         cfg: the configuration.
-        prey_actions: ``(B,)`` normalised turn rates of the prey where it is an agent
-            (``prey_mode="agent"``), clipped to ``[-1, 1]`` and scaled by ``prey_omega_max``,
-            held over the control period like the pursuers' actions; ignored elsewhere.
+        prey_actions: ``(B, 2)`` normalised ``(acceleration, turn rate)`` of the prey where it
+            is an agent (``prey_mode="agent"``), clipped to ``[-1, 1]`` and scaled by
+            ``prey_a_max`` and ``prey_omega_max``, held over the control period like the
+            pursuers' actions; the acceleration is read only with
+            ``prey_action="turn_and_speed"``; ignored where the prey is scripted.
 
     Returns:
         The new state and its measurement (used for observation, reward and capture).
@@ -282,6 +284,10 @@ def transition(
     omega[:, :n] = clipped[..., 1] * limits[:n, 1]
 
     modes, agent_turn, random_turn = prey_turns(state, cfg, prey_actions)
+    if agent_turn is not None and cfg.prey_controls_speed:
+        agent = state.prey_mode == prey_law.AGENT_CODE
+        prey_accel = np.clip(prey_actions[:, 0], -1.0, 1.0) * limits[n, 0]
+        accel[:, n] = np.where(agent, prey_accel, 0.0)
 
     v_min, v_max = limits[:, 2], limits[:, 3]
     h = cfg.dt / cfg.substeps

@@ -19,6 +19,7 @@ from hunting_env.baselines.lyapunov import LyapunovGains
 from hunting_env.baselines.memory import start_episodes
 from hunting_env.model.dynamics import THETA, wrap_angle
 from hunting_env.model.sim import capture_condition
+from hunting_env.observe.prey_observation import prey_observed_by
 
 Policy = Callable[[np.ndarray], np.ndarray]
 
@@ -171,8 +172,8 @@ def play(
     """
     window = max(1, round(hold_seconds / cfg.dt))
     limit = cfg.max_cycles
-    if prey_policy is not None:
-        cfg = cfg.replace(prey_mode="agent")
+    if prey_policy is not None:  # a learned prey observes and acts as it was trained to
+        cfg = prey_observed_by(prey_policy, cfg.replace(prey_mode="agent"))
     sim = BatchedHunting(
         cfg.replace(terminate_on_capture=False, max_cycles=limit + window),
         num_envs=episodes,

@@ -165,26 +165,35 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed-base", type=int, default=EVAL_SEED, help="first episode seed")
     parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                         help="a HuntingConfig field (a YAML value) for the scenario")  # fmt: skip
+    parser.add_argument("--team-sizes", type=int, nargs="+", default=None,
+                        help="a table at each of these team sizes (a learned prey plays "
+                        "several with prey_obs_version=1)")  # fmt: skip
     parser.add_output_folder("--out", default="runs/crossplay", help="output folder")
     args = parser.parse_args(argv)
     if args.episodes < 1 or args.seed_base < 0:
         parser.error("--episodes must be >= 1 and --seed-base >= 0")
+    if args.team_sizes and any(not 2 <= n <= 32 for n in args.team_sizes):
+        parser.error(f"--team-sizes {args.team_sizes}: each must be in [2, 32]")
     out = Path(args.out)
+    tables, rows = [], []
     try:
         changes = config_changes(args.set)
         HuntingConfig.from_scenario(args.scenario, **changes)
         pursuers = load_policies(args.policy or ["cooperative", "individual"], args.learned)
         preys = load_preys(args.prey or list(SCRIPTED_PREY), args.learned_prey)
-        rows = crossplay(pursuers, preys, args.scenario, args.episodes, args.seed_base, changes)
+        for n in args.team_sizes or [None]:
+            sized = changes if n is None else {**changes, "n_pursuers": n}
+            found = crossplay(pursuers, preys, args.scenario, args.episodes, args.seed_base, sized)
+            table = markdown(found, args.scenario, args.episodes, args.seed_base)
+            tables.append(f"The scenario with {sized}.\n\n{table}" if sized else table)
+            rows += [{**row, "team_size": n} for row in found]
+            heat_map(found, out / ("crossplay.png" if n is None else f"crossplay_n{n}.png"))
     except ValueError as exc:
         return fail(parser.prog, exc)
-    table = markdown(rows, args.scenario, args.episodes, args.seed_base)
-    if changes:
-        table = f"The scenario with {changes}.\n\n" + table
-    write_text(out / "crossplay.md", table)
+    text = "\n".join(tables)
+    write_text(out / "crossplay.md", text)
     write_text(out / "crossplay.json", json.dumps({"args": vars(args), "rows": rows}, indent=2))
-    heat_map(rows, out / "crossplay.png")
-    print(table)
+    print(text)
     return 0
 
 

@@ -79,18 +79,30 @@ SENSING_TASKS = {
 }
 """The sensing suite (``--suite sensing``): measurements that arrive late (``sensing_delay``
 control periods) or not at all (``sensing_dropout``), each a scenario with its changes."""
+ARENA_OBSTACLES = {"obstacle_count": 8, "obs_obstacles": 3}
+ADVERSARY_TASKS = {
+    f"arena{world} prey {speed:g} m/s": ("arena", {"prey_speed": speed, **changes})
+    for world, changes in (("", {}), ("+obstacles", ARENA_OBSTACLES))
+    for speed in (20.0, 24.0, 26.0)
+}
+"""The adversary suite (``--suite adversary``): the reactive prey as fast as the team (20 m/s)
+and faster (24 and 26 m/s: 1.2 and 1.3 times the pursuers' top speed) in the walled arena,
+with and without 8 obstacles, where a capture needs the prey cornered."""
+TASKS = {**SENSING_TASKS, **ADVERSARY_TASKS}
+"""Every named task: a scenario with its changes."""
 SUITES = {
     "default": SUITE,
     "world": WORLD_SUITE,
     "sensing": tuple(SENSING_TASKS),
+    "adversary": tuple(ADVERSARY_TASKS),
     "all": SUITE + WORLD_SUITE,
 }
 
 
 def task_config(task: str, changes: dict | None = None) -> HuntingConfig:
-    """The configuration of a suite's task: a scenario's name or a task of
-    :data:`SENSING_TASKS`, with ``changes`` (``--set``) applied last."""
-    scenario, own = SENSING_TASKS.get(task, (task, {}))
+    """The configuration of a suite's task: a scenario's name or a task of :data:`TASKS`,
+    with ``changes`` (``--set``) applied last."""
+    scenario, own = TASKS.get(task, (task, {}))
     return HuntingConfig.from_scenario(scenario, **{**own, **(changes or {})})
 
 
@@ -186,7 +198,8 @@ def build_parser() -> CommandParser:
         choices=sorted(SUITES),
         default="default",
         help=f"default: {', '.join(SUITE)}; world: {', '.join(WORLD_SUITE)}; sensing: "
-        f"{', '.join(SENSING_TASKS)}; all: default and world",
+        f"{', '.join(SENSING_TASKS)}; adversary: {', '.join(ADVERSARY_TASKS)}; all: default "
+        "and world",
     )
     parser.add_argument("--episodes", type=int, default=100, help="seeded episodes per scenario")
     parser.add_argument(
@@ -230,12 +243,17 @@ def write_results(rows: list[dict], args: dict, out: Path, policies: dict, chang
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: evaluate and write the tables and plots; 2 on a user mistake.
-    ``--crossplay`` hands the other options to ``hunting_env.training.crossplay``."""
+    ``--crossplay`` hands the other options to ``hunting_env.training.crossplay``,
+    ``--best-response`` all of them to ``hunting_env.training.best_response``."""
     argv = sys.argv[1:] if argv is None else list(argv)
     if "--crossplay" in argv:
         from hunting_env.training.crossplay import main as crossplay_main
 
         return crossplay_main([a for a in argv if a != "--crossplay"])
+    if any(a == "--best-response" or a.startswith("--best-response=") for a in argv):
+        from hunting_env.training.best_response import main as best_response_main
+
+        return best_response_main(argv)
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.prey or args.learned_prey:
@@ -269,7 +287,9 @@ __all__ = [
     "EVAL_SEED",
     "HOLD_SECONDS",
     "SUITE",
+    "ADVERSARY_TASKS",
     "SENSING_TASKS",
+    "TASKS",
     "SUITES",
     "WORLD_SUITE",
     "VALIDATION_SEED",

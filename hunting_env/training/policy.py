@@ -85,6 +85,9 @@ class LearnedPolicy:
         """The run's ``HuntingConfig`` fields that shape the observation, for the tasks it plays."""
         self.observation_fields = record.observation_fields
         """The names of the fields the pursuers' policy reads, in order (``None`` for a prey)."""
+        self.prey_settings = record.prey_settings
+        """A prey's run: the prey observation and action it trained with, for the tasks it
+        plays (``prey_observation.prey_observed_by``; ``None`` for a team)."""
         check_model_inputs(record, self.obs_size)
         self.normalizer = self._load_normalizer()
 
@@ -126,9 +129,12 @@ class LearnedPolicy:
         else:
             obs = check_observations(obs, sizes={self.obs_size}).astype(np.float32)
         if obs.shape[-1] != self.obs_size and self.side == "prey":
+            trained = f"with prey_obs_version={self.prey_settings['prey_obs_version']}"
+            if self.prey_settings["prey_obs_version"] == 0:
+                trained = f"against {(self.obs_size - 2) // 7} pursuers"
             raise ValueError(
-                f"{self.run} is a prey trained against {(self.obs_size - 2) // 7} pursuers "
-                f"(observations of size {self.obs_size}); got {obs.shape[-1]}"
+                f"{self.run} is a prey trained {trained} (observations of size "
+                f"{self.obs_size}); got {obs.shape[-1]}"
             )
         if obs.shape[-1] != self.obs_size:
             raise ValueError(

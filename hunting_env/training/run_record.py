@@ -49,6 +49,9 @@ class RunRecord:
     observation_settings: dict[str, int]
     observation_fields: tuple[str, ...] | None
     """The fields the run's pursuer policy reads, in order (``None`` for a prey's run)."""
+    prey_settings: dict[str, Any] | None = None
+    """A prey's run: the ``HuntingConfig`` fields that shaped its observation and action
+    (``prey_observation.PREY_SETTINGS``; the defaults where the run predates one)."""
 
     @property
     def obs_version(self) -> int:
@@ -89,6 +92,7 @@ def read_record(path: Path) -> RunRecord:
         backend=_text(args, "backend", path, default="sb3"),
         observation_settings=settings,
         observation_fields=fields,
+        prey_settings=prey_settings(config) if side == "prey" else None,
     )
 
 
@@ -109,6 +113,16 @@ def observation_settings(config: Any, path: Path | str = "run.json") -> dict[str
             f"{path}: config.obs_version is {settings['obs_version']}; allowed: 0, 1"
         )
     return settings
+
+
+def prey_settings(config: dict) -> dict[str, Any]:
+    """The prey observation and action settings of a prey run's ``config``, each field's
+    default where the run predates it."""
+    from hunting_env.config import HuntingConfig
+    from hunting_env.observe.prey_observation import PREY_SETTINGS
+
+    defaults = HuntingConfig()
+    return {name: config.get(name, getattr(defaults, name)) for name in PREY_SETTINGS}
 
 
 def implied_fields(config: dict, settings: dict[str, int]) -> tuple[str, ...]:

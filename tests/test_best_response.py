@@ -1,0 +1,69 @@
+"""Worst-case capture from the command line: a best-response prey trained against a frozen
+team, per seed, and the team's capture rate against it, as the table and JSON report it."""
+
+import json
+
+import numpy as np
+import pytest
+
+from hunting_env import HuntingConfig
+from hunting_env.baselines import CooperativeLyapunovPolicy
+from hunting_env.cli import main as cli
+from hunting_env.paper.episodes import play
+from hunting_env.training.best_response import prey_recipe
+from hunting_env.training.policy import LearnedPolicy
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("best_response")
+    argv = [
+        "evaluate", "--best-response", "law=cooperative", "--budget", "2048",
+        "--seeds", "0", "1", "--jobs", "1", "--episodes", "6", "--seed-base", "9100000",
+        "--set", "prey_action=turn_and_speed", "--set", "prey_v_max=14", "--out", str(out),
+    ]  # fmt: skip
+    assert cli(argv) == 0
+    return out, json.loads((out / "best_response.json").read_text())
+
+
+def test_each_best_response_trained_against_the_frozen_team_on_the_task(report):
+    out, data = report
+    for seed in (0, 1):
+        run = out / "law" / "reactive" / f"ppo_prey_s{seed}"
+        record = json.loads((run / "run.json").read_text())
+        assert record["args"]["side"] == "prey" and record["args"]["pursuers"] == "cooperative"
+        assert record["config"]["prey_action"] == "turn_and_speed"
+        assert record["config"]["prey_v_max"] == 14
+        assert LearnedPolicy(run).action_size == 2  # the prey controls its speed
+    assert data["args"]["budget"] == 2048
+
+
+def test_the_reported_rates_are_the_teams_captures_against_each_prey(report):
+    out, data = report
+    (row,) = data["rows"]
+    cfg = HuntingConfig.from_scenario("reactive", prey_action="turn_and_speed", prey_v_max=14)
+    law = CooperativeLyapunovPolicy(cfg)
+    for seed, (rate, low, high) in zip((0, 1), row["best_responses"]):
+        prey = LearnedPolicy(out / "law" / "reactive" / f"ppo_prey_s{seed}")
+        captured = play(cfg, law, 6, seed=9100000, prey_policy=prey).success
+        assert rate == pytest.approx(captured.mean()) and low <= rate <= high
+    rates = [rate for rate, _, _ in row["best_responses"]]
+    assert row["worst"] == min(rates) and row["mean"] == pytest.approx(np.mean(rates))
+    scripted = play(cfg, law, 6, seed=9100000).success.mean()
+    assert row["scripted"][0] == pytest.approx(scripted)
+    table = (out / "best_response.md").read_text()
+    assert table.count("| law |") == 1 and "2,048 prey steps" in table
+
+
+def test_the_recipe_is_the_preys_without_its_mixture():
+    recipe = prey_recipe(5_000, {"arena_half_width": 150.0})
+    assert recipe["n_timesteps"] == 5_000 and recipe["mixture"] == {}
+    assert recipe["env_kwargs"]["arena_half_width"] == 150.0
+    assert recipe["env_kwargs"]["terminate_on_capture"] is True  # the prey recipe's own
+
+
+def test_a_team_is_needed(capsys):
+    with pytest.raises(SystemExit) as exit_code:
+        cli(["evaluate", "--best-response", "law"])
+    assert exit_code.value.code == 2
+    assert "--best-response NAME=TEAM is needed" in capsys.readouterr().err
