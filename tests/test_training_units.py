@@ -85,3 +85,18 @@ def test_the_recipe_has_the_curriculum_and_its_ablation_row_drops_it():
     recipe = row_hyperparams("recipe")["tolerance_curriculum"]
     assert ToleranceCurriculum.from_hyperparams(recipe, "recipe").factor(0) == 3.0
     assert row_hyperparams("no_curriculum")["tolerance_curriculum"] is None
+
+
+def test_the_ablation_table_reads_finished_evaluations_and_skips_runs_without_one(tmp_path):
+    import numpy as np
+
+    from hunting_env.training.ablate import row_scores
+
+    done, running = tmp_path / "ppo_s0", tmp_path / "ppo_s1"
+    (done / "eval").mkdir(parents=True)
+    running.mkdir()  # started, not yet evaluated
+    successes = np.array([[0, 1, 0, 1], [1, 1, 1, 0], [1, 1, 1, 1]])
+    np.savez(done / "eval" / "evaluations.npz", timesteps=[10, 20, 30], successes=successes)
+    scores = row_scores([str(done), str(running)], budget=25)
+    assert scores == {"runs": 1, "final": [0.75], "best": [0.75]}
+    assert row_scores([str(done)], budget=30)["final"] == [1.0]

@@ -124,7 +124,10 @@ def row_scores(runs: list[str], budget: int) -> dict[str, Any]:
     per-scenario figures)."""
     per_run, best = [], []
     for run in runs:
-        data = np.load(Path(run) / "eval" / "evaluations.npz")
+        log = Path(run) / "eval" / "evaluations.npz"
+        if not log.is_file():  # a run still in its first stretch, or one that failed
+            continue
+        data = np.load(log)
         within = np.flatnonzero(data["timesteps"] <= budget)
         if within.size == 0:
             continue

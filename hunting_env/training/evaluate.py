@@ -80,14 +80,21 @@ SENSING_TASKS = {
 """The sensing suite (``--suite sensing``): measurements that arrive late (``sensing_delay``
 control periods) or not at all (``sensing_dropout``), each a scenario with its changes."""
 ARENA_OBSTACLES = {"obstacle_count": 8, "obs_obstacles": 3}
+FAST_PREY = {20.0: {}, 24.0: {"capture_hold_time": 0.3}, 26.0: {"capture_hold_time": 0.3}}
+"""The adversary suite's prey speeds and what each changes besides: above 23.8 m/s no team can
+hold a ring for the default 1 s (``model.reach.ring_hold_speed_bound``), so the faster preys
+count a ring held for 0.3 s."""
 ADVERSARY_TASKS = {
-    f"arena{world} prey {speed:g} m/s": ("arena", {"prey_speed": speed, **changes})
+    f"arena{world} prey {speed:g} m/s{', 0.3 s hold' if own else ''}": (
+        "arena",
+        {"prey_speed": speed, **own, **changes},
+    )
     for world, changes in (("", {}), ("+obstacles", ARENA_OBSTACLES))
-    for speed in (20.0, 24.0, 26.0)
+    for speed, own in FAST_PREY.items()
 }
 """The adversary suite (``--suite adversary``): the reactive prey as fast as the team (20 m/s)
 and faster (24 and 26 m/s: 1.2 and 1.3 times the pursuers' top speed) in the walled arena,
-with and without 8 obstacles, where a capture needs the prey cornered."""
+with and without 8 obstacles, where the team must cut the prey off rather than run it down."""
 TASKS = {**SENSING_TASKS, **ADVERSARY_TASKS}
 """Every named task: a scenario with its changes."""
 SUITES = {
