@@ -53,11 +53,18 @@ def test_the_reported_rates_are_the_teams_captures_against_each_prey(report):
     assert row["scripted"][0] == pytest.approx(scripted)
     table = (out / "best_response.md").read_text()
     assert table.count("| law |") == 1 and "2,048 prey steps" in table
+    assert (
+        json.loads((out / "law" / "reactive" / "ppo_prey_s0" / "run.json").read_text())[
+            "hyperparams"
+        ]["n_envs"]
+        == 256
+    )
 
 
 def test_the_recipe_is_the_preys_without_its_mixture():
     recipe = prey_recipe(5_000, {"arena_half_width": 150.0})
     assert recipe["n_timesteps"] == 5_000 and recipe["mixture"] == {}
+    assert recipe["n_envs"] * recipe["n_steps"] == 64 * 256  # the prey recipe's samples
     assert recipe["env_kwargs"]["arena_half_width"] == 150.0
     assert recipe["env_kwargs"]["terminate_on_capture"] is True  # the prey recipe's own
 
