@@ -84,16 +84,19 @@ def test_the_side_by_side_benchmark_measures_the_tree_it_names():
     figures = against.measure(against.ROOT, cpu, anchor=False)
     assert figures["file"].startswith(str(against.ROOT / "hunting_env"))
     assert figures["single"] > 0 and figures["batched"] > 0 and figures["mpe"] is None
+    assert figures["ppo"] > 0 and figures["ppo_memory"] > 0  # the recipes' vector envs
     table = against.markdown(
         {
             "cpu": cpu, "rounds": 1, "backend": figures["backend"],
             "this": figures, "other": figures, "mpe_steps_per_s": 1.0, "single_ratio": 1.0,
-            "batched_ratio": 1.0, "single_over_mpe": figures["single"],
+            "batched_ratio": 1.0, "ppo_ratio": 1.0, "ppo_memory_ratio": None,
+            "single_over_mpe": figures["single"],
             "other_single_over_mpe": figures["single"],
         },
         "57e9161",
     )  # fmt: skip
     assert "| 1.00x |" in table and "Side by side with 57e9161" in table
+    assert "vector env of `ppo_memory.yml` (agent-steps/s) |" in table and "| – |" in table
 
 
 def test_the_side_by_side_benchmark_removes_the_worktree_it_made():

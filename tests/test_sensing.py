@@ -128,3 +128,33 @@ def test_the_remembered_actions_are_the_pursuers_own_latest_first(backend):
     assert np.array_equal(plain.reset(), BatchedHunting(cfg, num_envs=4, seed=0).reset()[..., :-6])
     with pytest.raises(ValueError, match="sensing_noise names the field 'LAST_ACTION_0_TURN'"):
         cfg.replace(sensing_noise={"LAST_ACTION_0_TURN": 0.1})
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"obs_version": 1, "obs_history": 4, "sensing_delay_max": 3, "sensing_dropout_max": 0.5},
+        {"obs_history": 2, "obs_last_actions": 3, "sensing_delay": 2, "sensing_dropout": 0.3},
+        {"obs_version": 1, "obs_last_actions": 1, "sensing_dropout": 0.8},
+        {"obs_version": 1, "obs_history": 2, "sensing_delay_max": 3, "obstacle_count": 4,
+         "obs_obstacles": 2, "robot_radius": 0.5},
+    ],
+    ids=["memory_recipe", "history_and_actions", "dropout", "world"],
+)  # fmt: skip
+def test_the_compiled_sensing_and_version_1_fields_are_the_numpy_ones_bit_for_bit(changes):
+    """The numba backend senses, and makes version 1's fields, in compiled loops
+    (``sensing.sense_one``, ``extension.version_1_fields_one``); the numpy backend in numpy:
+    the observations are the same bits, through auto-resets."""
+    cfg = HuntingConfig(n_pursuers=4, max_cycles=60, **changes)
+    runs = {}
+    for backend in ("numpy", "numba"):
+        sim = BatchedHunting(cfg, num_envs=5, seed=3, backend=backend, autoreset=True)
+        observed = [sim.reset().copy()]
+        rng = np.random.default_rng(0)
+        for _ in range(150):
+            observed.append(sim.step(rng.uniform(-1.2, 1.2, (5, 4, 2))).obs.copy())
+        runs[backend] = np.array(observed)
+        if backend == "numba":
+            assert sim._sensing.compiled  # the compiled loop did run
+    assert np.array_equal(runs["numpy"], runs["numba"])
+    assert runs["numpy"].std(axis=0).max() > 0.1  # the episodes moved and ended

@@ -6,8 +6,10 @@
 Each round runs one fresh process per tree, pinned to the same CPU, one after the other: the
 default single-env step (``hunting_env.parallel_env(n_pursuers=3, prey_mode="reactive")``,
 random actions), the batched core (``BatchedHunting``, B = 4096, n = 4, reactive prey, the
-compiled step), and MPE's ``simple_tag_v3`` (the anchor, the ``bench`` extra) in this tree's
-process. The rounds alternate which tree goes first; each figure is the best of its rounds
+compiled step), the SB3 vector envs of the recipes ``ppo.yml`` and ``ppo_memory.yml`` (their
+mixtures of 16 configurations, random actions; where the tree has them), and MPE's
+``simple_tag_v3`` (the anchor, the ``bench`` extra) in this tree's process. The rounds
+alternate which tree goes first; each figure is the best of its rounds
 (the least disturbed by the rest of the machine), and the ratios compare the two trees
 measured in the same run. Only names both trees have are used: ``hunting_env.parallel_env``,
 ``BatchedHunting`` and ``HuntingConfig``.
@@ -56,6 +58,22 @@ sim = BatchedHunting(cfg, num_envs=4096, seed=0)
 sim.reset()
 batch_actions = np.random.default_rng(0).uniform(-1, 1, (4096, 4, 2))
 batched = best(lambda: sim.step(batch_actions), 40, 3) * 4096 * 4
+def recipe_rate(name):  # agent-steps/s of a recipe's SB3 vector env; None where it is missing
+    try:
+        import yaml
+        from hunting_env.envs.vec_env import HuntingVecEnv
+        from hunting_env.training.hyperparams import HYPERPARAMS_DIR, mixture_configs
+        recipe = yaml.safe_load((HYPERPARAMS_DIR / f"{name}.yml").read_text())["default"]
+    except (ImportError, OSError):
+        return None
+    base = HuntingConfig.from_scenario("mixed", **recipe["env_kwargs"])
+    venv = HuntingVecEnv(mixture_configs(base, recipe["mixture"]), num_episodes=recipe["n_envs"])
+    venv.seed(0)
+    venv.reset()
+    moves = np.random.default_rng(0).uniform(-1, 1, (venv.num_envs, 2)).astype(np.float32)
+    return best(lambda: venv.step(moves), 300, 3) * venv.num_envs
+
+recipes = {name: recipe_rate(name) for name in ("ppo", "ppo_memory")}
 mpe = None
 if sys.argv[2] == "anchor":
     from mpe2 import simple_tag_v3
@@ -65,7 +83,7 @@ if sys.argv[2] == "anchor":
     with np.errstate(all="ignore"):
         mpe = best(lambda: tag.step(tag_actions), 1000, 3)
 print(json.dumps({"file": hunting_env.__file__, "backend": sim.backend, "single": single,
-                  "batched": batched, "mpe": mpe}))
+                  "batched": batched, "mpe": mpe, **recipes}))
 """
 )
 
@@ -119,10 +137,7 @@ def compare(other: Path, rounds: int) -> dict:
         order = ["this", "other"] if k % 2 == 0 else ["other", "this"]
         for name in order:
             runs[name].append(measure(trees[name], cpu, anchor=name == "this"))
-    best = {
-        name: {key: max(r[key] for r in runs[name]) for key in ("single", "batched")}
-        for name in trees
-    }
+    best = {name: {key: _best(r.get(key) for r in runs[name]) for key in FIGURES} for name in trees}
     mpe = max(r["mpe"] for r in runs["this"])
     return {
         "cpu": cpu,
@@ -131,11 +146,33 @@ def compare(other: Path, rounds: int) -> dict:
         "this": best["this"],
         "other": best["other"],
         "mpe_steps_per_s": mpe,
-        "single_ratio": best["this"]["single"] / best["other"]["single"],
-        "batched_ratio": best["this"]["batched"] / best["other"]["batched"],
+        **{f"{key}_ratio": _ratio(best["this"][key], best["other"][key]) for key in FIGURES},
         "single_over_mpe": best["this"]["single"] / mpe,
         "other_single_over_mpe": best["other"]["single"] / mpe,
     }
+
+
+FIGURES = ("single", "batched", "ppo", "ppo_memory")
+"""What each round measures: the single env, the batched core, and the vector envs of the
+recipes ``ppo.yml`` and ``ppo_memory.yml`` (their mixtures, 16 configurations of 4 episodes)."""
+
+
+def _best(values) -> float | None:
+    found = [value for value in values if value is not None]
+    return max(found) if found else None
+
+
+def _ratio(this: float | None, other: float | None) -> float | None:
+    return None if this is None or other is None else this / other
+
+
+def _row(label: str, result: dict, key: str, other: str) -> str:
+    this, then, ratio = result["this"][key], result["other"][key], result[f"{key}_ratio"]
+    if this is None:
+        return ""
+    then_text = "–" if then is None else f"{then:,.0f}"
+    ratio_text = "–" if ratio is None else f"{ratio:.2f}x"
+    return f"| {label} | {this:,.0f} | {then_text} | {ratio_text} |"
 
 
 def markdown(result: dict, label: str) -> str:
@@ -147,10 +184,10 @@ def markdown(result: dict, label: str) -> str:
             "",
             f"| | this tree | {label} | ratio |",
             "|---|---|---|---|",
-            f"| `ParallelEnv.step`, n = 3, reactive (steps/s) | {r['this']['single']:,.0f} | "
-            f"{r['other']['single']:,.0f} | {r['single_ratio']:.2f}x |",
-            f"| batched core, B = 4096, n = 4 (agent-steps/s) | {r['this']['batched']:,.0f} | "
-            f"{r['other']['batched']:,.0f} | {r['batched_ratio']:.2f}x |",
+            _row("`ParallelEnv.step`, n = 3, reactive (steps/s)", r, "single", label),
+            _row("batched core, B = 4096, n = 4 (agent-steps/s)", r, "batched", label),
+            _row("SB3 vector env of `ppo.yml` v5 (agent-steps/s)", r, "ppo", label),
+            _row("SB3 vector env of `ppo_memory.yml` (agent-steps/s)", r, "ppo_memory", label),
             f"| MPE `simple_tag_v3` in the same run (steps/s) | {r['mpe_steps_per_s']:,.0f} | | |",
             f"| single env over MPE | {r['single_over_mpe']:.1f}x | "
             f"{r['other_single_over_mpe']:.1f}x | |",

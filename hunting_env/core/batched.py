@@ -38,7 +38,8 @@ from hunting_env.model.sim import (
     is_captured,
     measure,
 )
-from hunting_env.observe.observation import OBS_DIM, extend, obs_fields, observation_bounds
+from hunting_env.observe.extension import extend
+from hunting_env.observe.observation import OBS_DIM, obs_fields, observation_bounds
 from hunting_env.observe.prey_observation import observe_prey, prey_observation_bounds
 from hunting_env.observe.sensing import Sensing
 from hunting_env.observe.state_vector import global_state, global_state_bounds
@@ -138,8 +139,9 @@ class BatchedHunting:
         previous, self._sensing = self._sensing, None
         if cfg.has_sensing:
             self._sensing = Sensing(
-                cfg, self.num_envs, obs_fields(cfg), self.obs_low, self.obs_high
-            )
+                cfg, self.num_envs, obs_fields(cfg), self.obs_low, self.obs_high,
+                compiled=self.backend == "numba",
+            )  # fmt: skip
             if previous is not None:  # the running episodes keep what they sensed
                 self._sensing.keep_memory_of(previous)
             elif getattr(self, "_obs", None) is not None:  # sensing switched on mid-episode
@@ -204,7 +206,8 @@ class BatchedHunting:
             world = observe_world(state.pursuers, state.obstacles, self.cfg)
         speeds, heading = state.pursuers[..., V], state.prey[:, THETA]
         turn = state.controls[:, -1, 1]
-        return extend(obs, self.measurement, speeds, heading, turn, self.cfg, world)
+        compiled = self.backend == "numba"
+        return extend(obs, self.measurement, speeds, heading, turn, self.cfg, world, compiled)
 
     def _observe_prey(self) -> None:
         if self.prey_is_agent:

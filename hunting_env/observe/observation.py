@@ -60,8 +60,6 @@ from hunting_env.model.comm import ALL, hears_one
 from hunting_env.model.compiled import field_positions, njit, pack
 from hunting_env.model.sim import Measurement
 from hunting_env.observe.world_observation import (
-    has_world_fields,
-    team_limits,
     world_bounds,
     world_fields,
 )
@@ -332,58 +330,3 @@ def observe_one(out, rel, trig, err_beta, speeds, n, q, low, high, graph, radius
         out[i, INV_TEAM_SIZE] = 1.0 / n
         for f in range(OBS_DIM):
             out[i, f] = min(max(out[i, f], low[f]), high[f])
-
-
-def extend(
-    obs: np.ndarray,
-    meas: Measurement,
-    speeds: np.ndarray,
-    prey_heading: np.ndarray,
-    prey_turn_rate: np.ndarray,
-    cfg: HuntingConfig,
-    world: np.ndarray | None = None,
-) -> np.ndarray:
-    """The observation of ``cfg`` from the version-0 one ``obs (B, n, OBS_DIM)``: the fields
-    its version adds, then the world's.
-
-    Args:
-        obs: the version-0 fields, as :func:`observe` (or the compiled step) computes them.
-        meas: the measurement they were computed from.
-        speeds: pursuer speeds ``(B, n)``.
-        prey_heading: the prey's heading ``theta_p`` ``(B,)``.
-        prey_turn_rate: the prey's turn rate ``omega_p`` over the last step ``(B,)``.
-        cfg: the configuration.
-        world: the sensed world fields ``(B, n, world_observation.sensed_fields(cfg))``
-            (``world_observation.observe_world``), where ``cfg`` has any.
-
-    Returns:
-        ``obs`` itself for version 0 without world fields; else a new float32 array.
-    """
-    if cfg.obs_version == 1:
-        obs = _version_1(obs, meas, speeds, prey_heading, prey_turn_rate, cfg)
-    if not has_world_fields(cfg):
-        return obs
-    parts = [obs] if world is None else [obs, world]
-    if cfg.is_mixed_team:
-        parts.append(np.broadcast_to(team_limits(cfg), obs.shape[:-1] + (3,)))
-    return np.concatenate(parts, axis=-1)
-
-
-def _version_1(obs, meas, speeds, prey_heading, prey_turn_rate, cfg) -> np.ndarray:
-    rel = meas.rel
-    out = np.empty(obs.shape[:-1] + (OBS_DIM_V1,), dtype=np.float32)
-    out[..., :OBS_DIM] = obs
-    turn = prey_turn_rate / cfg.prey_omega_max if cfg.prey_omega_max > 0 else 0.0 * prey_turn_rate
-    out[..., PREY_TURN_RATE] = np.clip(turn, -1.0, 1.0)[:, None]
-    prey_alpha = prey_heading[:, None] - rel.beta
-    out[..., PREY_HEADING_SIN] = np.sin(prey_alpha)
-    out[..., PREY_HEADING_COS] = np.cos(prey_alpha)
-    out[..., FINE_ERR_R] = np.tanh(meas.err_r / (2.0 * cfg.capture_tol_r))
-    out[..., FINE_ERR_BETA] = np.tanh(meas.err_beta / (2.0 * cfg.capture_tol_beta))
-    speed = speeds / cfg.pursuer_speed_scale
-    out[..., CROSS_VELOCITY] = speed * np.sin(rel.alpha)
-    out[..., ALONG_VELOCITY] = speed * np.cos(rel.alpha)
-    # The new fields lie in [-1, 1]; rounding to float32 can step one a hair past.
-    tail = out[..., OBS_DIM:]
-    np.clip(tail, -1.0, 1.0, out=tail)
-    return out

@@ -33,7 +33,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hunting_env.model.noise import counter_uniform, named_stream
+from hunting_env.model.compiled import AVAILABLE, njit
+from hunting_env.model.noise import counter_uniform, counter_uniform_one, named_stream
 from hunting_env.observe.observation import measured_fields
 
 if TYPE_CHECKING:  # the configuration stands above; it is only named in annotations
@@ -74,6 +75,7 @@ class Sensing:
         fields: tuple[str, ...],
         low: np.ndarray,
         high: np.ndarray,
+        compiled: bool = False,
     ) -> None:
         self.cfg = cfg
         measured = len(measured_fields(cfg))  # the past observations and actions follow
@@ -83,6 +85,8 @@ class Sensing:
             if name in fields:  # a version-1 field's noise waits for a version-1 task
                 self.sigma[fields.index(name)] = sigma
         self.noisy_fields = np.flatnonzero(self.sigma > 0.0)
+        # without noise, a step is one compiled loop (sense_one) where numba is there
+        self.compiled = compiled and AVAILABLE and self.noisy_fields.size == 0
         self.depth = cfg.sensing_delay_range[1] + 1  # the delay line's length
         shape = (self.depth, num_envs, cfg.n_pursuers, measured)
         self._line = np.zeros(shape, dtype=np.float32)  # the last delay + 1 noisy observations
@@ -129,6 +133,15 @@ class Sensing:
         """The observations ``(B, n, d)`` of the new ``sim.HuntingState`` from the exact ones,
         after the pursuers' actions ``(B, n, 2)``."""
         keys, steps = state.noise_key, state.step
+        if self.compiled:
+            width = self._last.shape[-1] + 2 * self.cfg.obs_last_actions
+            out = np.empty(self._last.shape[:2] + (width + self._history[0, 0].size,), np.float32)
+            lose = self.cfg.sensing_dropout_range[1] > 0.0
+            sense_one(
+                self._line, self._last, self._history, self._actions, obs, keys, steps,
+                self._delay, self._dropout, lose, np.asarray(actions, dtype=np.float64), out,
+            )  # fmt: skip
+            return out
         slots = np.arange(obs.shape[0])
         depth = self.depth
         self._line[steps % depth, slots] = self._noisy(obs, keys, steps)
@@ -176,3 +189,44 @@ class Sensing:
         cell = (np.arange(n, dtype=np.int64)[:, None] * width + columns[None, :])[None]
         counters = steps.astype(np.int64)[:, None, None] * (n * width) + cell
         return counter_uniform(keys[:, None, None], counters, stream)
+
+
+@njit
+def sense_one(line, last, history, remembered, obs, keys, steps, delays, dropouts, lose, actions,
+              out):  # fmt: skip
+    """:meth:`Sensing.step` without noise, every episode in one loop: the delay line ``line``,
+    the last measurements ``last``, the past observations ``history`` and the remembered
+    actions ``remembered`` are updated in place from the exact observations ``obs (B, n, d)``
+    and the actions ``(B, n, 2)``; the observation is written into ``out``. The dropout draws
+    are those of the numpy form (the same counters and stream)."""
+    depth = line.shape[0]
+    batch, n, measured = last.shape
+    past, kept = history.shape[2], remembered.shape[2]
+    for b in range(batch):
+        step = steps[b]
+        slot, late = step % depth, (step - delays[b]) % depth
+        for i in range(n):
+            for f in range(measured):
+                line[slot, b, i, f] = obs[b, i, f]
+            for j in range(past - 1, 0, -1):
+                history[b, i, j, :] = history[b, i, j - 1, :]
+            if past > 0:
+                history[b, i, 0, :] = last[b, i, :]
+            lost = (
+                lose and counter_uniform_one(keys[b], step * n + i, _DROPOUT_STREAM) < dropouts[b]
+            )
+            if not lost:  # a lost measurement keeps what was observed last
+                last[b, i, :] = line[late, b, i, :]
+            for j in range(kept - 1, 0, -1):
+                remembered[b, i, j, :] = remembered[b, i, j - 1, :]
+            if kept > 0:
+                remembered[b, i, 0, 0] = min(max(actions[b, i, 0], -1.0), 1.0)
+                remembered[b, i, 0, 1] = min(max(actions[b, i, 1], -1.0), 1.0)
+            out[b, i, :measured] = last[b, i, :]
+            at = measured
+            for j in range(past):
+                out[b, i, at : at + measured] = history[b, i, j, :]
+                at += measured
+            for j in range(kept):
+                out[b, i, at], out[b, i, at + 1] = remembered[b, i, j, 0], remembered[b, i, j, 1]
+                at += 2

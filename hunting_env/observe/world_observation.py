@@ -41,7 +41,7 @@ LIMIT_FIELDS = ("A_MAX", "OMEGA_MAX", "V_MAX")
 
 def has_world_fields(cfg: HuntingConfig) -> bool:
     """Whether ``cfg`` observes any of :func:`world_fields` (without building their names,
-    which ``observation.extend`` would do at every step)."""
+    which ``extension.extend`` would do at every step)."""
     return cfg.obs_obstacles > 0 or cfg.arena_half_width > 0.0 or cfg.is_mixed_team
 
 
