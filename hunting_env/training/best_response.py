@@ -135,7 +135,9 @@ def markdown(rows: list[dict[str, Any]], args: Any, changes: dict[str, Any]) -> 
 
 
 def build_parser() -> CommandParser:
-    parser = CommandParser("hunting-env evaluate --best-response", description=__doc__)
+    parser = CommandParser(
+        "hunting-env evaluate --best-response", description=__doc__.split("\n")[0]
+    )
     parser.add_argument("--best-response", action="append", default=[], metavar="NAME=TEAM",
                         help="a frozen team: a policy name or a team's run folder")  # fmt: skip
     parser.add_argument("--budget", type=int, default=10_000_000, help="prey steps per prey")

@@ -177,6 +177,12 @@ def build_parser() -> CommandParser:
         "--learned-prey NAME=GLOB; see python -m hunting_env.training.crossplay --help)",
     )
     parser.add_argument(
+        "--best-response",
+        metavar="NAME=TEAM",
+        help="measure a frozen team's worst case against preys trained to beat it instead "
+        "(--budget, --seeds; see python -m hunting_env.training.best_response --help)",
+    )
+    parser.add_argument(
         "--policy",
         action="append",
         default=[],
