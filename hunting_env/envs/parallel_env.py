@@ -30,10 +30,12 @@ class HuntingParallelEnv(ParallelEnv):
     Import                ``from hunting_env import hunting_v1; env = hunting_v1.parallel_env()``
     Agents                ``pursuer_0 ... pursuer_{n-1}`` (``n = 3`` by default), then
                           ``prey_0`` with ``prey_mode="agent"``
-    Action shape          ``(2,)`` per pursuer; ``(1,)`` for ``prey_0``
+    Action shape          ``(2,)`` per pursuer; ``(1,)`` for ``prey_0`` (``(2,)`` with
+                          ``prey_action="turn_and_speed"``)
     Action values         ``Box(-1, 1, (2,), float32)``; ``Box(-1, 1, (1,), float32)``
     Observation shape     ``(d,)`` per pursuer: ``d = 12`` (v0), ``19`` (v1), plus the
                           world's fields where configured; ``(2 + 7 n,)`` for ``prey_0``
+                          (``(30,)`` at every ``n`` with ``prey_obs_version=1``)
     Observation values    ``Box``, bounded; layout in ``hunting_env.observe.observation``
     State shape           ``(d n + 1,)``, plus ``n^2`` on a communication graph
     ====================  ==========================================================
