@@ -64,6 +64,21 @@ def test_a_pool_size_keeps_the_latest_rounds_only(tmp_path):
     assert rounds[2]["prey_opponents"] == ["cooperative", str(folder / "rounds" / "3" / "pursuers")]
 
 
+def test_the_pursuers_pool_keeps_every_scripted_prey_named(tmp_path):
+    train(*ROUND, "--rounds", "2", "--scripted-preys", "straight,random", "--out", str(tmp_path))
+    folder = tmp_path / "reactive" / "ppo_selfplay_s0"
+    rounds = json.loads((folder / "selfplay.json").read_text())["rounds"]
+    assert rounds[0]["pursuers_opponents"] == ["straight", "random"]
+    assert rounds[1]["pursuers_opponents"] == ["straight", "random", str(folder / "rounds/1/prey")]
+    assert rounds[1]["prey_opponents"][0] == "cooperative"  # the team's pool is as it was
+    refused = subprocess.run(
+        [sys.executable, "-m", "hunting_env.cli", "train", *ROUND, "--scripted-preys", "fast"],
+        capture_output=True,
+        text=True,
+    )
+    assert refused.returncode == 2 and "--scripted-preys ['fast']: allowed" in refused.stderr
+
+
 def test_a_pool_gives_each_episode_one_member():
     members = [
         lambda obs, k=k: np.full((len(obs), 1), float(k), dtype=np.float32) for k in range(3)

@@ -5,7 +5,8 @@ past rounds (``hunting-env train --side both``).
 
 Round ``k`` trains the pursuers for ``--round-timesteps`` agent-steps (rounded down to whole
 rollouts, one at least) against a pool of the
-prey's snapshots of rounds ``1 .. k-1`` and the scripted reactive prey (eq. 26), then the prey
+prey's snapshots of rounds ``1 .. k-1`` and the scripted reactive prey (eq. 26; every prey
+that ``--scripted-preys straight,reactive,reactive_noisy,random`` names), then the prey
 for as many against a pool of the team's snapshots of rounds ``1 .. k`` and the cooperative
 law, so that neither side fits only the other's latest policy (``baselines.registry.Pool``:
 each episode meets one member; ``--pool-size K`` keeps only the other side's latest ``K``
@@ -41,7 +42,8 @@ from hunting_env.training.starting_points import check_starting_point
 from hunting_env.training.train_args import Args, run_dir
 
 SCRIPTED_OPPONENTS = {"pursuers": "cooperative", "prey": "reactive"}
-"""The scripted member of each side's pool of opponents."""
+"""The scripted member of each side's pool of opponents (the pursuers' by default:
+``--scripted-preys`` names every scripted prey of theirs)."""
 SNAPSHOT_FILES = ("model.zip", "vecnormalize.pkl", "run.json")
 
 
@@ -103,9 +105,10 @@ def train_turn(
     arguments and its run folder."""
     opponent = OPPONENT[side]
     init = {"pursuers": args.init, "prey": args.init_prey}[side]
+    scripted = args.scripted_preys if opponent == "prey" else SCRIPTED_OPPONENTS[opponent]
     turn = dataclasses.replace(
         sides[side],
-        **{opponent: ",".join([SCRIPTED_OPPONENTS[opponent], *past])},
+        **{opponent: ",".join([scripted, *past])},
         timesteps=last[f"{side}_steps"] + args.round_timesteps,
         resume=k > 1,
         init=init if k == 1 else "",

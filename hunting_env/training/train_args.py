@@ -68,6 +68,9 @@ class Args:
     pool_size: int = 0
     """With --side both: how many of the other side's latest rounds each pool keeps (beside the
     scripted opponent); 0 for every past round."""
+    scripted_preys: str = "reactive"
+    """With --side both: the scripted preys in the pursuers' pool, comma-separated (straight,
+    reactive, reactive_noisy, random), kept there every round beside the learned preys."""
     pursuers: str = "cooperative"
     """With --side prey: the pursuer team, a policy name or a trained run's folder."""
     prey: str = ""
@@ -117,6 +120,14 @@ def parse_args(argv: list[str] | None = None) -> Args:
             "--side both builds each side's recipe from hunting_env/training/hyperparams (ppo.yml, "
             "ppo_prey.yml); --hyperparams is not used there: drop it"
         )
+    if args.scripted_preys != "reactive" and args.side != "both":
+        parser.error("--scripted-preys is the pursuers' pool in self-play: use it with --side both")
+    if args.side == "both":
+        from hunting_env.model.prey import prey_behaviour_names
+
+        unknown = [p for p in args.scripted_preys.split(",") if p not in prey_behaviour_names()]
+        if unknown:
+            parser.error(f"--scripted-preys {unknown}: allowed {', '.join(prey_behaviour_names())}")
     if args.init_prey and args.side != "both":
         parser.error("--init-prey is the prey's start in self-play: use it with --side both")
     if args.prey and args.side != "pursuers":
