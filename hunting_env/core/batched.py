@@ -38,7 +38,7 @@ from hunting_env.model.sim import (
     is_captured,
     measure,
 )
-from hunting_env.observe.extension import extend
+from hunting_env.observe.extension import extend, version_1_params
 from hunting_env.observe.observation import OBS_DIM, obs_fields, observation_bounds
 from hunting_env.observe.prey_observation import observe_prey, prey_observation_bounds
 from hunting_env.observe.sensing import Sensing
@@ -136,6 +136,9 @@ class BatchedHunting:
         packed, limits = compiled_step.kernel_params(cfg), np.array(cfg.body_limits)
         self._step_params = StepParams(cfg, packed, limits, low, high, sensed_fields(cfg))
         self._world_fields = has_world_fields(cfg)
+        # version 1's fields in the compiled loop (numba), their parameters packed once
+        numba_v1 = self.backend == "numba" and cfg.obs_version == 1
+        self._v1_params = version_1_params(cfg) if numba_v1 else None
         previous, self._sensing = self._sensing, None
         if cfg.has_sensing:
             self._sensing = Sensing(
@@ -206,8 +209,9 @@ class BatchedHunting:
             world = observe_world(state.pursuers, state.obstacles, self.cfg)
         speeds, heading = state.pursuers[..., V], state.prey[:, THETA]
         turn = state.controls[:, -1, 1]
-        compiled = self.backend == "numba"
-        return extend(obs, self.measurement, speeds, heading, turn, self.cfg, world, compiled)
+        return extend(
+            obs, self.measurement, speeds, heading, turn, self.cfg, world, self._v1_params
+        )
 
     def _observe_prey(self) -> None:
         if self.prey_is_agent:

@@ -38,6 +38,11 @@ V1_PARAMS = ("prey_omega_max", "capture_tol_r", "capture_tol_beta", "pursuer_spe
 W = field_positions("Version1Param", V1_PARAMS)
 
 
+def version_1_params(cfg: HuntingConfig) -> np.ndarray:
+    """``cfg``'s :data:`V1_PARAMS`, packed for :func:`version_1_fields_one`."""
+    return pack(cfg, V1_PARAMS)
+
+
 def extend(
     obs: np.ndarray,
     meas: Measurement,
@@ -46,7 +51,7 @@ def extend(
     prey_turn_rate: np.ndarray,
     cfg: HuntingConfig,
     world: np.ndarray | None = None,
-    compiled: bool = False,
+    compiled_params: np.ndarray | None = None,
 ) -> np.ndarray:
     """The observation of ``cfg`` from the version-0 one ``obs (B, n, OBS_DIM)``: the fields
     its version adds, then the world's.
@@ -61,18 +66,19 @@ def extend(
         cfg: the configuration.
         world: the sensed world fields ``(B, n, world_observation.sensed_fields(cfg))``
             (``world_observation.observe_world``), where ``cfg`` has any.
-        compiled: make version 1's fields with :func:`version_1_fields_one` (numba).
+        compiled_params: :func:`version_1_params` of ``cfg``, packed once by the caller:
+            make version 1's fields with :func:`version_1_fields_one` (numba).
 
     Returns:
         ``obs`` itself for version 0 without world fields; else a new float32 array.
     """
     if cfg.obs_version == 1:
-        if compiled and AVAILABLE:
+        if compiled_params is not None and AVAILABLE:
             out = np.empty(obs.shape[:-1] + (OBS_DIM_V1,), dtype=np.float32)
             rel = meas.rel
             version_1_fields_one(
                 out, obs, rel.beta, rel.alpha, meas.err_r, meas.err_beta, speeds,
-                prey_heading, prey_turn_rate, pack(cfg, V1_PARAMS),
+                prey_heading, prey_turn_rate, compiled_params,
             )  # fmt: skip
             obs = out
         else:
@@ -132,4 +138,4 @@ def version_1_fields_one(out, obs, beta, alpha, err_r, err_beta, speeds, heading
                 out[b, i, f] = min(max(out[b, i, f], np.float32(-1.0)), np.float32(1.0))
 
 
-__all__ = ["V1_PARAMS", "extend", "version_1_fields", "version_1_fields_one"]
+__all__ = ["V1_PARAMS", "extend", "version_1_fields", "version_1_fields_one", "version_1_params"]

@@ -79,7 +79,9 @@ SENSING_TASKS = {
 }
 """The sensing suite (``--suite sensing``): measurements that arrive late (``sensing_delay``
 control periods) or not at all (``sensing_dropout``), each a scenario with its changes."""
-ARENA_OBSTACLES = {"obstacle_count": 8, "obs_obstacles": 3}
+ARENA_OBSTACLES = {
+    name: WORLD_SCENARIOS["obstacles"][name] for name in ("obstacle_count", "obs_obstacles")
+}
 FAST_PREY = {20.0: {}, 24.0: {"capture_hold_time": 0.3}, 26.0: {"capture_hold_time": 0.3}}
 """The adversary suite's prey speeds and what each changes besides: above 23.8 m/s no team can
 hold a ring for the default 1 s (``model.reach.ring_hold_speed_bound``), so the faster preys
