@@ -34,6 +34,10 @@ FORWARDED = {
     ),
     "evaluate": ("hunting_env.training.evaluate", "evaluate policies on the scenario suite"),
     "bench": ("hunting_env.benchmarks.throughput", "throughput against the anchors"),
+    "benchmark": (
+        "hunting_env.leaderboard.command",
+        "the benchmark's tiers: --list, play one (--tier), build the leaderboard (--report)",
+    ),
 }
 
 

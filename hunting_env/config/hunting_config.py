@@ -32,6 +32,7 @@ from hunting_env.config.sections import (
     TeamConfig,
     WorldConfig,
 )
+from hunting_env.config.tasks import TASKS
 from hunting_env.model.comm import graph_code
 from hunting_env.model.prey import TURN_AND_SPEED
 
@@ -235,9 +236,16 @@ class HuntingConfig(
 
     @classmethod
     def from_scenario(cls, name: str, **changes: Any) -> HuntingConfig:
-        """The named scenario of :data:`SCENARIOS`, with ``changes`` applied."""
+        """The named scenario of :data:`SCENARIOS` or benchmark task of
+        ``hunting_env.config.tasks.TASKS``, with ``changes`` applied."""
+        if name in TASKS:
+            changes = {**TASKS[name].changes, **changes}
+            name = TASKS[name].scenario
         if name not in SCENARIOS:
-            raise ValueError(f"unknown scenario {name!r}; allowed: {sorted(SCENARIOS)}")
+            raise ValueError(
+                f"unknown scenario {name!r}; allowed: {sorted(SCENARIOS)} or a benchmark task "
+                f"({', '.join(TASKS)})"
+            )
         _check_names(changes)
         return cls(**{**SCENARIOS[name], **changes})
 

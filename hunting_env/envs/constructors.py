@@ -7,12 +7,26 @@ from typing import Any
 from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
+from hunting_env.config.suites import get_task
 from hunting_env.envs.parallel_env import HuntingParallelEnv
 
 
-def parallel_env(**kwargs: Any) -> HuntingParallelEnv:
-    """The native parallel environment; keyword arguments as :class:`HuntingParallelEnv`."""
-    return HuntingParallelEnv(**kwargs)
+def parallel_env(task: str | None = None, **kwargs: Any) -> HuntingParallelEnv:
+    """The native parallel environment; keyword arguments as :class:`HuntingParallelEnv`.
+
+    ``task`` names a benchmark task (``hunting_env.config.tasks.TASKS``, e.g.
+    ``parallel_env(task="noisy-sensing-x5")``): its configuration, with ``kwargs``' fields
+    applied on top."""
+    return HuntingParallelEnv(**_with_task(task, kwargs))
+
+
+def _with_task(task: str | None, kwargs: dict[str, Any]) -> dict[str, Any]:
+    if task is None:
+        return kwargs
+    if "config" in kwargs or "scenario" in kwargs:
+        raise ValueError(f"task={task!r} is a configuration: pass no config or scenario with it")
+    get_task(task)
+    return {**kwargs, "scenario": task}
 
 
 class _HuntingAEC(parallel_to_aec_wrapper):
@@ -23,9 +37,10 @@ class _HuntingAEC(parallel_to_aec_wrapper):
         return super().observe(agent).copy()
 
 
-def env(**kwargs: Any):
-    """The AEC form, as ``parallel_to_aec`` derives it (with order enforcement)."""
-    return OrderEnforcingWrapper(_HuntingAEC(HuntingParallelEnv(**kwargs)))
+def env(task: str | None = None, **kwargs: Any):
+    """The AEC form, as ``parallel_to_aec`` derives it (with order enforcement); ``task`` as
+    in :func:`parallel_env`."""
+    return OrderEnforcingWrapper(_HuntingAEC(HuntingParallelEnv(**_with_task(task, kwargs))))
 
 
 raw_env = env

@@ -36,6 +36,7 @@ from pathlib import Path
 from hunting_env import HuntingConfig
 from hunting_env.config.command_line import CommandParser, fail
 from hunting_env.config.scenarios import WORLD_SCENARIOS
+from hunting_env.config.tasks import ARENA_OBSTACLES, FAST_PREY
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import HOLD_SECONDS, EpisodeScores, play
 from hunting_env.training.atomic import write_text
@@ -79,13 +80,6 @@ SENSING_TASKS = {
 }
 """The sensing suite (``--suite sensing``): measurements that arrive late (``sensing_delay``
 control periods) or not at all (``sensing_dropout``), each a scenario with its changes."""
-ARENA_OBSTACLES = {
-    name: WORLD_SCENARIOS["obstacles"][name] for name in ("obstacle_count", "obs_obstacles")
-}
-FAST_PREY = {20.0: {}, 24.0: {"capture_hold_time": 0.3}, 26.0: {"capture_hold_time": 0.3}}
-"""The adversary suite's prey speeds and what each changes besides: above 23.8 m/s no team can
-hold a ring for the default 1 s (``model.reach.ring_hold_speed_bound``), so the faster preys
-count a ring held for 0.3 s."""
 ADVERSARY_TASKS = {
     f"arena{world} prey {speed:g} m/s{', 0.3 s hold' if own else ''}": (
         "arena",

@@ -28,6 +28,9 @@ class Args:
     """Algorithm: ppo, sac or recurrent_ppo (--backend sb3); mappo or ippo (--backend torchrl)."""
     scenario: str = "mixed"
     """Scenario name (hunting_env.HuntingConfig.from_scenario)."""
+    task: str = ""
+    """A benchmark task by name (hunting-env benchmark --list) instead of --scenario: the
+    recipe trains on the task's configuration (a recipe's mixture varies its own fields)."""
     seed: int = 0
     """Seed of the run (model, environments, sampling); below 1,000,000."""
     seeds: list[int] = field(default_factory=list)
@@ -100,6 +103,14 @@ def parse_args(argv: list[str] | None = None) -> Args:
     )  # fmt: skip
     add_dataclass_options(parser, Args)
     args = Args(**vars(parser.parse_args(argv)))
+    if args.task:
+        if args.scenario != Args.scenario:
+            parser.error("--task is a scenario with its changes: give --task or --scenario")
+        from hunting_env.config.tasks import TASKS
+
+        if args.task not in TASKS:
+            parser.error(f"--task {args.task!r}; allowed: {', '.join(TASKS)}")
+        args.scenario = args.task
     if args.backend not in BACKENDS:
         parser.error(f"--backend {args.backend!r}; allowed: {', '.join(BACKENDS)}")
     allowed = ALGOS_OF_BACKEND[args.backend]

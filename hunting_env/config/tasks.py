@@ -1,0 +1,228 @@
+"""The benchmark's tasks and suites, as data (docs/benchmark/README.md).
+
+A task is a frozen configuration (a scenario and its changes) with its test seeds, its episode
+count and its metrics; a suite is a versioned list of tasks: the tiers ``easy``, ``medium`` and
+``hard``, and the tracks ``sensing``, ``adversary``, ``world`` and ``generalisation``. A task's
+name is also a configuration's name: ``HuntingConfig.from_scenario``,
+``hunting_env.parallel_env(task=...)`` and ``hunting-env train --task`` take it.
+
+A change to a task, a suite's list or a default that a task's configuration inherits changes
+the suite's content hash (``hunting_env.config.suites.suite_hash``), which a test pins: such a
+change comes with a new suite version, so that results of two versions are never compared.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from hunting_env.config.scenarios import SENSOR_NOISE, WORLD_SCENARIOS
+
+TEST_SEED = 10_000_000
+"""The benchmark's test episodes are seeded from here on: disjoint from training seeds (below
+1,000,000), from the validation episodes (2,000,000 on) and from the evaluation suite's
+(1,000,000 on), which earlier choices among runs have seen."""
+METRICS = ("capture", "clean_capture", "hold", "capture_time", "collisions")
+"""What a task reports: the capture rate, capture without any contact, the fraction of the
+10 s after capture the ring is held, the capture time, and the contacts per episode."""
+
+
+@dataclass(frozen=True)
+class Task:
+    """One benchmark task: a scenario with its changes, and how it is played."""
+
+    scenario: str
+    """The scenario it starts from (``hunting_env.config.scenarios.SCENARIOS``)."""
+    changes: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    """``HuntingConfig`` fields set on the scenario."""
+    summary: str = ""
+    """One line on what the task tests."""
+    episodes: int = 100
+    """Seeded test episodes (one for a deterministic task)."""
+    test_seed: int = TEST_SEED
+    """The first test episode's seed."""
+    metrics: tuple[str, ...] = METRICS
+
+
+def task(scenario: str, summary: str, episodes: int = 100, **changes: Any) -> Task:
+    """A :class:`Task` with its changes frozen."""
+    return Task(scenario, MappingProxyType(dict(changes)), summary, episodes)
+
+
+ARENA_OBSTACLES = {
+    name: WORLD_SCENARIOS["obstacles"][name] for name in ("obstacle_count", "obs_obstacles")
+}
+"""The obstacles scenario's 8 obstacles (and 3 observed), for the arena."""
+FAST_PREY = {20.0: {}, 24.0: {"capture_hold_time": 0.3}, 26.0: {"capture_hold_time": 0.3}}
+"""The fast preys' speeds and what each changes besides: above 23.8 m/s no team can hold a
+ring for the default 1 s (``model.reach.ring_hold_speed_bound``), so the faster preys count a
+ring held for 0.3 s."""
+
+
+def _noise(factor: float) -> dict[str, float]:
+    """``factor`` times the ``noisy_sensing`` scenario's noise on every measured field."""
+    return {name: factor * sigma for name, sigma in SENSOR_NOISE.items()}
+
+
+def _fast_prey_tasks() -> dict[str, Task]:
+    tasks = {}
+    for world, obstacles in (("arena", {}), ("arena-obstacles", ARENA_OBSTACLES)):
+        for speed, own in FAST_PREY.items():
+            hold = f", a {own['capture_hold_time']:g} s hold" if own else ""
+            tasks[f"{world}-prey-{speed:g}"] = task(
+                "arena",
+                f"the reactive prey at {speed:g} m/s ({speed / 20:g}x the team's top speed) in "
+                f"the 300 m arena{' with 8 obstacles' if obstacles else ''}{hold}",
+                prey_speed=speed, **obstacles, **own,
+            )  # fmt: skip
+    return tasks
+
+
+TASKS: dict[str, Task] = {
+    # the paper and the scripted law's home ground
+    "paper-case-a": task("paper_case_a", "the paper's case A: a straight prey", episodes=1),
+    "paper-case-b": task("paper_case_b", "the paper's case B: a reactive prey", episodes=1),
+    "straight": task("straight", "a straight prey from random starts"),
+    "reactive": task("reactive", "the reactive prey from random starts"),
+    "reactive-n8": task("reactive", "the reactive prey, eight pursuers", n_pursuers=8),
+    "reactive-delay-1": task("reactive", "measurements 0.1 s old", sensing_delay=1),
+    "reactive-prey-12": task("reactive", "the reactive prey at 12 m/s", prey_speed=12.0),
+    "straight-delay-3": task(
+        "straight", "a straight prey, measurements 0.3 s old", sensing_delay=3
+    ),
+    "straight-obstacles": task(
+        "obstacles", "a straight prey among 8 obstacles", prey_mode="straight"
+    ),
+    "obstacles": task("obstacles", "8 obstacles, contacts counted"),
+    "arena": task("arena", "the walled 300 m arena"),
+    "ring-comm": task("ring_comm", "six pursuers, each hearing its two neighbours"),
+    "mixed-team": task("mixed_team", "two fast and two slow robots"),
+    # beyond the law, within reach of learning
+    "reactive-noisy": task("reactive_noisy", "a prey that turns at random besides fleeing"),
+    "random": task("random", "a prey that turns at random"),
+    "six-pursuers": task("six_pursuers", "the reactive prey, six pursuers"),
+    "fast-prey": task("fast_prey", "the noisy prey at 14 m/s"),
+    "reactive-noisy-n8": task("reactive_noisy", "the noisy prey, eight pursuers", n_pursuers=8),
+    "reactive-delay-2": task("reactive", "measurements 0.2 s old", sensing_delay=2),
+    "reactive-delay-3": task("reactive", "measurements 0.3 s old", sensing_delay=3),
+    "delayed": task("delayed", "measurements 0.3 s old, a fifth of them lost"),
+    "reactive-dropout-0.8": task("reactive", "four measurements in five lost", sensing_dropout=0.8),
+    "noisy-sensing": task("noisy_sensing", "noisy sensors on every measured field"),
+    "reactive-prey-16": task("reactive", "the reactive prey at 16 m/s", prey_speed=16.0),
+    "random-n7": task("random", "the random prey, seven pursuers", n_pursuers=7),
+    "fast-prey-delay-2": task(
+        "fast_prey", "the 14 m/s noisy prey, measurements 0.2 s old", sensing_delay=2
+    ),  # fmt: skip
+    "ring-comm-delay-2": task(
+        "ring_comm", "the ring of six, measurements 0.2 s old", sensing_delay=2
+    ),  # fmt: skip
+    "reactive-noisy-delay-2": task(
+        "reactive_noisy", "the noisy prey, measurements 0.2 s old", sensing_delay=2
+    ),
+    "noisy-sensing-x5": task(
+        "reactive", "five times the noisy sensors' noise", sensing_noise=_noise(5.0)
+    ),
+    # where every reference fails most of the time
+    "noisy-sensing-x7": task(
+        "reactive", "seven times the noisy sensors' noise", sensing_noise=_noise(7.0)
+    ),
+    "mixed-team-prey-14.5": task("mixed_team", "the mixed team, a 14.5 m/s prey", prey_speed=14.5),
+    "reactive-prey-19": task("reactive", "the reactive prey at 19 m/s", prey_speed=19.0),
+    **_fast_prey_tasks(),
+}
+"""Every benchmark task by name."""
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A versioned list of tasks."""
+
+    version: int
+    tasks: tuple[str, ...]
+    summary: str
+
+
+TIERS = ("easy", "medium", "hard")
+"""The tiers, calibrated against the references (docs/benchmark/README.md, "Calibration"):
+easy, the scripted law captures at least 90%; medium, the law below 90% and the best reference
+at least 95%; hard, the best reference below 60% on every task, each task shown solvable."""
+SUITES: dict[str, Suite] = {
+    "easy": Suite(
+        1,
+        (
+            "paper-case-a",
+            "paper-case-b",
+            "straight",
+            "reactive",
+            "reactive-prey-12",
+            "reactive-delay-1",
+            "straight-delay-3",
+            "straight-obstacles",
+        ),  # fmt: skip
+        "the scripted law's home ground: the paper's cases, the reactive prey, a little delay",
+    ),
+    "medium": Suite(
+        1,
+        (
+            "reactive-noisy",
+            "random",
+            "six-pursuers",
+            "fast-prey",
+            "reactive-noisy-n8",
+            "reactive-delay-2",
+            "delayed",
+            "reactive-noisy-delay-2",
+            "arena",
+            "ring-comm",
+        ),  # fmt: skip
+        "beyond the law, within reach of learning: erratic preys, larger teams, late sensing",
+    ),
+    "hard": Suite(
+        1,
+        ("noisy-sensing-x7", "mixed-team-prey-14.5", "arena-prey-20", "arena-obstacles-prey-20"),
+        "where every reference fails most of the time, yet some policy succeeds",
+    ),
+    "sensing": Suite(
+        1,
+        (
+            "reactive-delay-1",
+            "reactive-delay-2",
+            "reactive-delay-3",
+            "delayed",
+            "reactive-dropout-0.8",
+            "noisy-sensing",
+            "noisy-sensing-x5",
+            "noisy-sensing-x7",
+            "reactive-noisy-delay-2",
+            "fast-prey-delay-2",
+            "ring-comm-delay-2",
+        ),  # fmt: skip
+        "late, lost and noisy measurements",
+    ),
+    "adversary": Suite(
+        1,
+        ("reactive-prey-16", "reactive-prey-19", *(name for name in TASKS if "-prey-2" in name)),
+        "preys as fast as the team and faster, in the open and in the arena",
+    ),
+    "world": Suite(
+        1,
+        (
+            "obstacles",
+            "arena",
+            "ring-comm",
+            "mixed-team",
+            "mixed-team-prey-14.5",
+            "arena-obstacles-prey-20",
+        ),  # fmt: skip
+        "obstacles, walls, local communication and a mixed team",
+    ),
+    "generalisation": Suite(
+        1,
+        ("reactive-n8", "reactive-noisy-n8", "random-n7", "reactive-prey-12", "reactive-prey-16"),
+        "team sizes and prey speeds outside the training mixture (3-6 pursuers, 10 and 14 m/s)",
+    ),
+}
+"""Every suite by name: the tiers, then the tracks."""
+
+__all__ = ["METRICS", "SUITES", "TASKS", "TEST_SEED", "TIERS", "Suite", "Task", "task"]

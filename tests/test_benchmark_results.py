@@ -1,0 +1,146 @@
+"""The benchmark's results files, their schema, the leaderboard and the command."""
+
+import json
+
+import numpy as np
+import pytest
+
+from hunting_env.config.suites import get_suite_tasks, suite_hash
+from hunting_env.config.tasks import TASKS
+from hunting_env.leaderboard.aggregate import method_summary
+from hunting_env.leaderboard.command import main as benchmark
+from hunting_env.leaderboard.report import build_report
+from hunting_env.leaderboard.results import (
+    ResultsError,
+    load_results,
+    make_result,
+    validate,
+    write_result,
+)
+from hunting_env.training.stats import wilson_interval
+
+
+def fake_result(suite, method, rates, seed=None):
+    """A valid result of ``method`` capturing each task of ``suite`` at the given rates."""
+    tasks = {}
+    for name, rate in zip(get_suite_tasks(suite), rates, strict=True):
+        n = TASKS[name].episodes
+        k = round(rate * n)
+        low, high = wilson_interval(k, n)
+        tasks[name] = {
+            "episodes": n, "test_seed": TASKS[name].test_seed, "capture": k / n,
+            "capture_low": low, "capture_high": high, "clean_capture": k / n,
+            "hold": 1.0 if k else None, "capture_time": 9.0 if k else None,
+            "collisions": 0.0, "outcomes": "1" * k + "0" * (n - k),
+        }  # fmt: skip
+    return make_result(suite, method, tasks, seed)
+
+
+HARD = get_suite_tasks("hard")
+FIRST = HARD[0]
+
+
+def rates(suite, default, **by_index):
+    """A rate for each task of ``suite``: ``default``, or ``by_index["t<k>"]`` for task k."""
+    return [by_index.get(f"t{k}", default) for k in range(len(get_suite_tasks(suite)))]
+
+
+def write_all(folder, results):
+    names = [f"{r['suite']}_{r['method']}_{r['instance']['seed']}.json" for r in results]
+    return [write_result(r, folder / name) for r, name in zip(results, names, strict=True)]
+
+
+def test_a_result_carries_its_suite_and_validates():
+    result = fake_result("hard", "law", rates("hard", 0.1))
+    assert result["suite_hash"] == suite_hash("hard") and result["full_protocol"]
+    validate(json.loads(json.dumps(result)))
+
+
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        (lambda r: r.pop("suite_hash"), "'suite_hash' is a required property"),
+        (lambda r: r["tasks"][FIRST].update(capture=1.5), f"tasks/{FIRST}/capture"),
+        (lambda r: r["tasks"][FIRST].update(outcomes="01"), "outcomes do not match"),
+        (lambda r: r["tasks"].pop(FIRST), "are not suite 'hard'"),
+        (lambda r: r.update(method="a b"), "method"),
+    ],
+)
+def test_a_damaged_result_is_refused_by_name(damage, message):
+    result = fake_result("hard", "law", rates("hard", 0.1))
+    damage(result)
+    with pytest.raises(ResultsError, match=message):
+        validate(result, "law.json")
+
+
+def test_results_of_two_suite_versions_are_never_mixed(tmp_path):
+    old = fake_result("hard", "law", rates("hard", 0.1))
+    new = fake_result("hard", "ppo", rates("hard", 0.5), seed=0)
+    old.update(suite_version=2, suite_hash="0123456789abcdef")
+    files = write_all(tmp_path, [old, new])
+    with pytest.raises(ResultsError, match="different suite versions are never compared"):
+        load_results(files)
+    assert benchmark(["--report", *map(str, files), "--out", str(tmp_path / "board")]) == 2
+
+
+def test_repeated_and_quick_check_results_are_refused(tmp_path):
+    one = fake_result("hard", "ppo", rates("hard", 0.5), seed=0)
+    with pytest.raises(ResultsError, match="a second result"):
+        load_results(write_all(tmp_path, [one]) * 2)
+    quick = dict(one, full_protocol=False)
+    (tmp_path / "quick.json").write_text(json.dumps(quick))
+    with pytest.raises(ResultsError, match="fewer episodes than the protocol"):
+        load_results([tmp_path / "quick.json"])
+
+
+def test_the_summary_is_the_iqm_with_an_interval():
+    seeds = [fake_result("medium", "ppo", rates, seed=s) for s, rates in enumerate(
+        [[1, 1, 1, 1, 0.9, 0.8, 0.5, 0.2], [1, 1, 1, 0.9, 0.9, 0.7, 0.4, 0.1],
+         [1, 1, 1, 1, 1, 1, 0.6, 0.3]])]  # fmt: skip
+    row = method_summary(seeds, reps=500)
+    scores = np.array([[t["capture"] for t in r["tasks"].values()] for r in seeds]).ravel()
+    middle = np.sort(scores)[len(scores) // 4 : len(scores) - len(scores) // 4]
+    assert row["iqm"] == pytest.approx(middle.mean())
+    assert row["iqm_low"] <= row["iqm"] <= row["iqm_high"] and row["iqm_low"] < row["iqm_high"]
+    single = method_summary([fake_result("medium", "law", [0.5] * 8)], reps=500)
+    assert single["iqm"] == pytest.approx(0.5) and single["iqm_low"] < 0.5 < single["iqm_high"]
+
+
+def test_the_leaderboard_ranks_compares_and_calibrates(tmp_path):
+    results = [
+        fake_result("hard", "cooperative", rates("hard", 0.1, t1=0.0)),
+        fake_result("hard", "ppo", rates("hard", 0.4, t0=0.9, t1=0.0), seed=0),
+        fake_result("hard", "ppo", rates("hard", 0.5, t0=0.8, t1=0.0), seed=1),
+        fake_result("easy", "cooperative", rates("easy", 1.0, t3=0.95, t4=0.92)),
+    ]
+    document = build_report(write_all(tmp_path, results), tmp_path / "board", figures=True)
+    board = (tmp_path / "board" / "leaderboard.md").read_text().split("## hard")[1]
+    assert board.index("| ppo | 2 (0, 1)") < board.index("| cooperative | 1 (–)")
+    assert document["suites"]["hard"]["improvement_over_law"]["ppo"] > 0.5
+    checks = {c["suite"]: c for c in document["calibration"]}
+    assert checks["easy"]["ok"] and not checks["hard"]["ok"]
+    hard = {row["task"]: row for row in checks["hard"]["tasks"]}
+    assert not hard[HARD[0]]["meets_rule"]  # ppo captures 85% there
+    assert not hard[HARD[1]]["meets_rule"] and not hard[HARD[1]]["solvable"]  # nobody above 0%
+    assert all(hard[task]["meets_rule"] for task in HARD[2:])
+    for suite in ("hard", "easy"):
+        assert (tmp_path / "board" / f"profile_{suite}.png").stat().st_size > 1000
+    assert "**no**" in (tmp_path / "board" / "calibration.md").read_text()
+
+
+def test_the_command_lists_plays_and_writes_valid_results(tmp_path, capsys):
+    assert benchmark(["--list"]) == 0
+    listing = capsys.readouterr().out
+    for suite in ("easy", "medium", "hard", "sensing", "adversary", "world", "generalisation"):
+        assert f"{suite} (" in listing and suite_hash(suite) in listing
+    out = tmp_path / "pp"
+    assert benchmark(["--tier", "hard", "--policy", "pure_pursuit", "--episodes", "2",
+                      "--out", str(out)]) == 0  # fmt: skip
+    result = json.loads((out / "pure_pursuit.json").read_text())
+    validate(result)
+    assert not result["full_protocol"]
+    assert [t["episodes"] for t in result["tasks"].values()] == [2] * len(HARD)
+    with pytest.raises(SystemExit) as exit_status:
+        benchmark(["--tier", "hard"])
+    assert exit_status.value.code == 2
+    assert "--policy or --learned" in capsys.readouterr().err

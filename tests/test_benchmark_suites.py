@@ -1,0 +1,95 @@
+"""The benchmark's suites as data: pinned content hashes, every task made by name through every
+API and passing the checkers, and ``train --task``."""
+
+import dataclasses
+
+import gymnasium as gym
+import pytest
+from gymnasium.utils.env_checker import check_env
+from pettingzoo.test import api_test, parallel_api_test
+
+import hunting_env
+from hunting_env import HuntingConfig, hunting_v1
+from hunting_env.config.scenarios import SCENARIOS
+from hunting_env.config.suites import get_suite_tasks, suite_content, suite_hash, task_config
+from hunting_env.config.tasks import SUITES, TASKS, TIERS
+from hunting_env.training.train_args import parse_args
+
+PINNED = {
+    "easy": "8afc1a652fc99751",
+    "medium": "f6a8a20b2f865b84",
+    "hard": "ac5ef3629d8e9d53",
+    "sensing": "2ccd473cf62f28f8",
+    "adversary": "2c318bc0e619bb7c",
+    "world": "2313a431e4a52bd7",
+    "generalisation": "07a270cdf78f504a",
+}
+"""The suites' content hashes. A change here comes with a new suite version (docs/benchmark):
+results of two versions are never compared."""
+
+
+def test_suite_hashes_are_pinned():
+    assert {name: suite_hash(name) for name in SUITES} == PINNED
+
+
+def test_any_change_to_a_task_changes_the_hash(monkeypatch):
+    before = {name: suite_hash(name) for name in ("easy", "medium")}
+    content = suite_content("easy")
+    assert content["tasks"][2]["config"]["capture_tol_r"] == HuntingConfig().capture_tol_r
+    # a default the task inherits from its scenario
+    monkeypatch.setitem(SCENARIOS, "straight", {**SCENARIOS["straight"], "capture_tol_r": 2.0})
+    assert suite_hash("easy") != before["easy"]
+    assert suite_hash("medium") == before["medium"]
+    monkeypatch.undo()
+    assert suite_hash("easy") == before["easy"]
+    # how the task is played
+    monkeypatch.setitem(TASKS, "straight", dataclasses.replace(TASKS["straight"], episodes=99))
+    assert suite_hash("easy") != before["easy"]
+
+
+def test_the_tiers_and_tracks_name_known_tasks_once():
+    assert TIERS == ("easy", "medium", "hard")
+    for name, suite in SUITES.items():
+        assert suite.tasks and len(set(suite.tasks)) == len(suite.tasks), name
+        assert set(suite.tasks) <= set(TASKS)
+    tier_tasks = [t for tier in TIERS for t in get_suite_tasks(tier)]
+    assert len(tier_tasks) == len(set(tier_tasks)), "a task belongs to one tier at most"
+
+
+def test_a_task_is_its_scenario_with_its_changes():
+    cfg = task_config("arena-obstacles-prey-24")
+    assert (cfg.prey_speed, cfg.arena_half_width, cfg.obstacle_count) == (24.0, 150.0, 8)
+    assert cfg.capture_hold_time == 0.3
+    assert dict(task_config("noisy-sensing-x7").sensing_noise)["ERR_R"] == pytest.approx(0.14)
+    assert HuntingConfig.from_scenario("reactive-delay-2") == HuntingConfig.from_scenario(
+        "reactive", sensing_delay=2
+    )
+
+
+@pytest.mark.parametrize("name", list(TASKS))
+def test_every_task_passes_the_checkers(name):
+    env = hunting_env.parallel_env(task=name)
+    assert env.config == task_config(name)
+    parallel_api_test(env, num_cycles=60)
+    api_test(hunting_v1.env(task=name), num_cycles=30)
+    check_env(gym.make("hunting_env/HuntingCentralized-v1", scenario=name).unwrapped)
+
+
+def test_an_unknown_task_is_refused_by_name():
+    with pytest.raises(ValueError, match="unknown task 'hardest'.*noisy-sensing-x5"):
+        hunting_env.parallel_env(task="hardest")
+    with pytest.raises(ValueError, match="pass no config or scenario"):
+        hunting_env.parallel_env(task="reactive", scenario="straight")
+    with pytest.raises(ValueError, match="unknown scenario 'hardest'"):
+        HuntingConfig.from_scenario("hardest")
+
+
+def test_train_takes_a_task_by_name(capsys):
+    args = parse_args(["--task", "mixed-team-prey-14.5"])
+    assert args.scenario == "mixed-team-prey-14.5"
+    with pytest.raises(SystemExit):
+        parse_args(["--task", "hardest"])
+    assert "--task 'hardest'; allowed: paper-case-a" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        parse_args(["--task", "reactive", "--scenario", "straight"])
+    assert "give --task or --scenario" in capsys.readouterr().err
