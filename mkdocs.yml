@@ -22,6 +22,10 @@ nav:
   - Baselines and the reproduction: baselines.md
   - Training and evaluation: training.md
   - Multi-agent algorithms: marl.md
+  - The benchmark:
+      - Tiers and protocol: benchmark/README.md
+      - Leaderboard: benchmark/leaderboard.md
+      - Calibration: benchmark/calibration.md
   - Speed: speed.md
   - Layout: architecture.md
   - API reference: api.md

@@ -136,7 +136,7 @@ def test_the_command_lists_plays_and_writes_valid_results(tmp_path, capsys):
     out = tmp_path / "pp"
     assert benchmark(["--tier", "hard", "--policy", "pure_pursuit", "--episodes", "2",
                       "--out", str(out)]) == 0  # fmt: skip
-    result = json.loads((out / "pure_pursuit.json").read_text())
+    result = json.loads((out / "results" / "pure_pursuit.json").read_text())
     validate(result)
     assert not result["full_protocol"]
     assert [t["episodes"] for t in result["tasks"].values()] == [2] * len(HARD)

@@ -83,3 +83,29 @@ def test_the_shipped_self_play_team_reproduces_its_recorded_actions_and_its_roun
     # the team trained in every round, against the scripted prey and every earlier round's prey
     assert policy.record["timesteps"] == rounds[-1]["pursuers_steps"]
     assert len(rounds[-1]["pursuers_opponents"]) == len(rounds)
+
+
+def test_the_shipped_fast_prey_replays_its_actions_and_plays_every_team_size():
+    from hunting_env import HuntingConfig
+    from hunting_env.baselines import make_policy
+    from hunting_env.paper.episodes import play
+    from hunting_env.training import SHIPPED_FAST_PREY
+    from hunting_env.training.ship import record_actions
+
+    prey = LearnedPolicy(SHIPPED_FAST_PREY)
+    assert prey.side == "prey"
+    assert prey.prey_settings == {
+        "prey_obs_version": 1, "prey_obs_nearest": 3, "prey_action": "turn_and_speed"
+    }  # fmt: skip
+    assert (
+        prey.record["config"]["prey_speed"] == 20.0 and prey.record["args"]["scenario"] == "arena"
+    )
+    record = np.load(SHIPPED_FAST_PREY / "recorded_actions.npz")
+    assert record["actions"].shape == (8, 2)
+    assert np.allclose(prey(record["observations"]), record["actions"], atol=1e-5)
+    again = record_actions(prey)
+    assert np.allclose(again["observations"][:4], record["observations"][:4], atol=1e-6)
+    for n in range(3, 9):  # one policy, one observation size, every team size
+        cfg = HuntingConfig.from_scenario("arena", n_pursuers=n, prey_speed=20.0)
+        scores = play(cfg, make_policy("cooperative", cfg), 2, seed=5, prey_policy=prey)
+        assert scores.success.shape == (2,) and np.isfinite(scores.formation_error).all()

@@ -3,14 +3,14 @@
     hunting-env benchmark --list
     hunting-env benchmark --tier hard --policy cooperative --out runs/benchmark/cooperative
     hunting-env benchmark --tier hard --learned ppo=runs/train/mixed/ppo_s* --out runs/benchmark/ppo
-    hunting-env benchmark --report runs/benchmark/*/*.json --out docs/benchmark
+    hunting-env benchmark --report runs/benchmark/*/results/*.json --out runs/leaderboard
 
 ``--tier`` takes a tier (easy, medium, hard) or a track (sensing, adversary, world,
 generalisation). Each instance (a scripted policy, or each training run a glob matches) writes
-one results file, ``<out>/<method>.json`` or ``<out>/<method>_s<seed>.json``, with the table and
-figures of its suite beside them. ``--report`` reads results files of any suites and methods
-and writes the leaderboard (``leaderboard.md``, ``calibration.md``, ``leaderboard.json``, the
-figures); it refuses results of one suite played at different versions.
+one results file, ``<out>/results/<method>.json`` or ``<out>/results/<method>_s<seed>.json``,
+and the suite's table and figures go to ``<out>``. ``--report`` reads results files of any
+suites and methods and writes the leaderboard (``leaderboard.md``, ``calibration.md``,
+``leaderboard.json``, the figures); it refuses results of one suite played at two versions.
 """
 
 from __future__ import annotations
@@ -95,7 +95,7 @@ def play_command(args) -> int:
         tasks = play_suite(args.tier, make, args.episodes or None, progress=True)
         result = make_result(args.tier, method, tasks, seed, run)
         name = method if seed is None else f"{method}_s{seed}"
-        files.append(write_result(result, out / f"{name}.json"))
+        files.append(write_result(result, out / "results" / f"{name}.json"))
         mean = sum(s["capture"] for s in tasks.values()) / len(tasks)
         print(f"{name}: mean capture {mean:.0%} over {len(tasks)} tasks of {args.tier} in "
               f"{time.perf_counter() - started:.0f} s -> {files[-1]}")  # fmt: skip

@@ -7,7 +7,8 @@ version 1, recipe version 5, any team size); ``SHIPPED_POLICY_V1`` is the one sh
 be checked. ``SHIPPED_PREY``
 is a prey trained against the cooperative law (``train --side prey``; three pursuers), and
 ``SHIPPED_SELFPLAY_TEAM`` and ``SHIPPED_SELFPLAY_PREY`` are the two sides of a self-play run
-(``train --side both``; three pursuers). ``SHIPPED_MEMORY_TEAM`` is a PPO team that observes
+(``train --side both``; three pursuers), and ``SHIPPED_FAST_PREY`` a prey as fast as the team
+that plays every team size. ``SHIPPED_MEMORY_TEAM`` is a PPO team that observes
 its last four observations and was trained on late and lost measurements (recipe
 ``ppo_memory.yml``, any team size).
 """
@@ -28,6 +29,10 @@ SHIPPED_SELFPLAY_TEAM = Path(__file__).parent / "shipped" / "selfplay_team_v1"
 ``SHIPPED_POLICY``."""
 SHIPPED_SELFPLAY_PREY = Path(__file__).parent / "shipped" / "selfplay_prey_v1"
 """The prey of the shipped self-play run (its last round), started from ``SHIPPED_PREY``."""
+SHIPPED_FAST_PREY = Path(__file__).parent / "shipped" / "prey_fast_v1"
+"""A prey as fast as the team (20 m/s, ``prey_action="turn_and_speed"``) trained in the walled
+arena against ``SHIPPED_SELFPLAY_TEAM`` (``evaluate --best-response``, 3 M prey steps); it
+observes ``prey_obs_version=1``, so it plays every team size."""
 SHIPPED_MEMORY_TEAM = Path(__file__).parent / "shipped" / "ppo_memory_v1"
 """The shipped team with memory (recipe ``ppo_memory.yml`` version 1: ``obs_history`` 4, sensing
 delay 0-3 periods and dropout 0-0.5 drawn per training episode)."""

@@ -7,8 +7,8 @@ The folder gets the run's ``model.zip``, ``vecnormalize.pkl`` and ``run.json``, 
 ``recorded_actions.npz``: the observations of a seeded episode of the run's observation version
 (``reactive`` prey, three pursuers, every 25th step of the first 200) and the actions the policy
 took on them, which the tests replay. For a prey's run (``train --side prey``) the episode is
-the same with the prey as the agent ``prey_0`` and the cooperative law for the pursuers, and
-the observations ``(8, 2 + 7 n)`` are the prey's.
+the same with the prey as the agent ``prey_0`` and the cooperative law for the pursuers, in the
+prey run's own scenario (whose world it observes), and the observations are the prey's.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines import CooperativeLyapunovPolicy
 from hunting_env.baselines.memory import has_memory, start_episodes
 from hunting_env.config.command_line import CommandParser
+from hunting_env.observe.prey_observation import prey_observed_by
 from hunting_env.training.policy import LearnedPolicy
 
 RECORD_SEED = 1_000_000
@@ -38,9 +39,13 @@ def record_actions(policy: LearnedPolicy) -> dict[str, np.ndarray]:
     memory = has_memory(policy)
     steps = range(max(RECORD_STEPS) + 1) if memory else RECORD_STEPS
     settings = getattr(policy, "observation_settings", {"obs_version": policy.obs_version})
+    # a prey is recorded in its own run's scenario, whose world (walls, obstacles) it observes
+    scenario = policy.record["args"].get("scenario", "reactive") if prey else "reactive"
     cfg = HuntingConfig.from_scenario(
-        "reactive", **settings, prey_mode="agent" if prey else "reactive"
+        scenario, **settings, prey_mode="agent" if prey else "reactive"
     )
+    if prey:  # a prey observes and acts as it trained (its observation version, its action)
+        cfg = prey_observed_by(policy, cfg)
     sim = BatchedHunting(cfg, num_envs=1, seed=RECORD_SEED, backend="numpy")
     obs = sim.reset()
     start_episodes(policy, np.ones(1, dtype=bool))
