@@ -330,8 +330,12 @@ class HuntingVecEnv(SlotMethods, VecEnv):
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         """Attributes of a slot: this env's (``render_mode``, ``num_episodes``, ``learner``),
-        or its configuration's (``config``, ``n``, or any config field's value)."""
+        or its configuration's (``config``, ``n``, or any config field's value), or
+        ``config_index``: the position of its configuration in the list the env was built with
+        (the configuration itself may differ from it, fitted to the pursuers' observation)."""
         groups = [self._slot_group[k] for k in self._indices(indices)]
+        if attr_name == "config_index":
+            return [int(g) for g in groups]
         if attr_name in field_names():
             return [getattr(self.configs[g], attr_name) for g in groups]
         if attr_name == "config":

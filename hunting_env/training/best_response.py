@@ -68,21 +68,43 @@ def train_best_responses(
     folder = Path(args.out) / name
     folder.mkdir(parents=True, exist_ok=True)
     recipe = folder / "ppo_prey.yml"
-    write_text(recipe, yaml.safe_dump({"default": prey_recipe(args.budget, changes)}))
+    params = {"default": prey_recipe(args.budget, changes)}
+    runs = [folder / args.scenario / f"ppo_prey_s{seed}" for seed in args.seeds]
+    done = {seed: _finished_seconds(run, team, params) for seed, run in zip(args.seeds, runs)}
+    todo = [seed for seed, seconds in done.items() if seconds is None]
+    if len(todo) < len(args.seeds):
+        print(f"{name}: reusing the finished best responses of seeds "
+              f"{[seed for seed in args.seeds if seed not in todo]} in {folder}")  # fmt: skip
+    write_text(recipe, yaml.safe_dump(params))
     started = time.perf_counter()
-    status = train_main(
+    status = todo and train_main(
         [
             "--side", "prey", "--pursuers", team, "--scenario", args.scenario,
             "--hyperparams", str(recipe), "--timesteps", str(args.budget),
             "--eval-freq", str(max(args.budget // 5, 1)), "--eval-episodes", "8",
-            "--out", str(folder), "--seeds", *map(str, args.seeds), "--jobs", str(args.jobs),
+            "--out", str(folder), "--seeds", *map(str, todo), "--jobs", str(args.jobs),
             "--no-progress-bar",
         ]
     )  # fmt: skip
     if status:
         raise ValueError(f"training the best responses to {name} failed (exit code {status})")
-    runs = [folder / args.scenario / f"ppo_prey_s{seed}" for seed in args.seeds]
-    return runs, time.perf_counter() - started
+    return runs, time.perf_counter() - started + sum(s for s in done.values() if s)
+
+
+def _finished_seconds(run: Path, team: str, params: dict) -> float | None:
+    """The training wall-clock of a finished best response at ``run`` trained against
+    ``team`` with the recipe ``params`` (an interrupted table goes on from it); ``None`` when
+    there is none."""
+    import yaml
+
+    recipe = run.parent.parent / "ppo_prey.yml"
+    try:
+        record = json.loads((run / "run.json").read_text())
+        same_recipe = yaml.safe_load(recipe.read_text()) == params
+    except (OSError, ValueError):
+        return None
+    finished = (run / "model.zip").is_file() and record["args"].get("pursuers") == team
+    return float(record.get("train_seconds", 0.0)) if finished and same_recipe else None
 
 
 def score_team(

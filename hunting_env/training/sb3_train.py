@@ -163,9 +163,7 @@ def training_callbacks(
         TimedEvalCallback(
             eval_env,
             # each slot's scenario, so that the log keeps a success rate per scenario
-            slot_scenarios=[
-                scenario_names[validation.index(c)] for c in eval_env.get_attr("config")
-            ],
+            slot_scenarios=[scenario_names[k] for k in eval_env.get_attr("config_index")],
             clock_offset=float(previous.get("train_seconds", 0.0)),
             n_eval_episodes=eval_env.num_envs,
             eval_freq=max(eval_freq // per_call, rollout_calls),
