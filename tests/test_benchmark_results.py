@@ -94,15 +94,18 @@ def test_repeated_and_quick_check_results_are_refused(tmp_path):
 
 
 def test_the_summary_is_the_iqm_with_an_interval():
-    seeds = [fake_result("medium", "ppo", rates, seed=s) for s, rates in enumerate(
-        [[1, 1, 1, 1, 0.9, 0.8, 0.5, 0.2], [1, 1, 1, 0.9, 0.9, 0.7, 0.4, 0.1],
-         [1, 1, 1, 1, 1, 1, 0.6, 0.3]])]  # fmt: skip
+    per_seed = [[1, 1, 1, 1, 0.9, 0.8, 0.5, 0.2], [1, 1, 1, 0.9, 0.9, 0.7, 0.4, 0.1],
+                [1, 1, 1, 1, 1, 1, 0.6, 0.3]]  # fmt: skip
+    size = len(get_suite_tasks("medium"))
+    seeds = [
+        fake_result("medium", "ppo", (r * size)[:size], seed=s) for s, r in enumerate(per_seed)
+    ]
     row = method_summary(seeds, reps=500)
     scores = np.array([[t["capture"] for t in r["tasks"].values()] for r in seeds]).ravel()
     middle = np.sort(scores)[len(scores) // 4 : len(scores) - len(scores) // 4]
     assert row["iqm"] == pytest.approx(middle.mean())
     assert row["iqm_low"] <= row["iqm"] <= row["iqm_high"] and row["iqm_low"] < row["iqm_high"]
-    single = method_summary([fake_result("medium", "law", [0.5] * 8)], reps=500)
+    single = method_summary([fake_result("medium", "law", rates("medium", 0.5))], reps=500)
     assert single["iqm"] == pytest.approx(0.5) and single["iqm_low"] < 0.5 < single["iqm_high"]
 
 

@@ -74,3 +74,44 @@ def test_a_team_is_needed(capsys):
         cli(["evaluate", "--best-response", "law"])
     assert exit_code.value.code == 2
     assert "--best-response NAME=TEAM is needed" in capsys.readouterr().err
+
+
+def test_an_interrupted_table_goes_on_from_its_finished_preys(report, capsys):
+    out, data = report
+    model = out / "law" / "reactive" / "ppo_prey_s0" / "model.zip"
+    before = model.stat().st_mtime_ns
+    argv = [
+        "evaluate", "--best-response", "law=cooperative", "--budget", "2048",
+        "--seeds", "0", "1", "--jobs", "1", "--episodes", "6", "--seed-base", "9100000",
+        "--set", "prey_action=turn_and_speed", "--set", "prey_v_max=14", "--out", str(out),
+    ]  # fmt: skip
+    assert cli(argv) == 0
+    assert "reusing the finished best responses of seeds [0, 1]" in capsys.readouterr().out
+    assert model.stat().st_mtime_ns == before
+    again = json.loads((out / "best_response.json").read_text())
+    assert again["rows"][0]["best_responses"] == data["rows"][0]["best_responses"]
+
+
+def test_a_best_response_trains_against_a_team_with_memory(tmp_path):
+    from hunting_env.training import SHIPPED_MEMORY_TEAM
+
+    argv = [
+        "evaluate", "--best-response", f"memory={SHIPPED_MEMORY_TEAM}", "--budget", "2048",
+        "--seeds", "0", "--jobs", "1", "--episodes", "4", "--out", str(tmp_path),
+    ]  # fmt: skip
+    assert cli(argv) == 0
+    (row,) = json.loads((tmp_path / "best_response.json").read_text())["rows"]
+    assert row["team"] == "memory" and len(row["best_responses"]) == 1
+
+
+def test_a_prey_learners_slots_name_their_configurations_position():
+    from hunting_env.envs.vec_env import HuntingVecEnv
+    from hunting_env.training import SHIPPED_MEMORY_TEAM
+    from hunting_env.training.resolve import team_policy
+
+    configs = [HuntingConfig.from_scenario(s, prey_mode="agent") for s in ("straight", "reactive")]
+    teams = [team_policy(str(SHIPPED_MEMORY_TEAM), c) for c in configs]
+    env = HuntingVecEnv(configs, num_episodes=2, learner="prey", pursuers=teams)
+    assert env.get_attr("config_index") == [0, 0, 1, 1]
+    fitted = env.get_attr("config")
+    assert fitted[0].obs_history == 4 and fitted[0] not in configs  # fitted to the team

@@ -20,17 +20,21 @@ def performance_profile(suite: str, methods: dict[str, list[dict]], path: Path) 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
     from rliable import library as rly
     from rliable import plot_utils
 
     scores = {name: capture_matrix(runs) for name, runs in methods.items()}
     profiles, intervals = rly.create_performance_profile(scores, TAUS, reps=500)
+    palette = plt.get_cmap("tab10")
+    colors = {name: palette(k % 10) for k, name in enumerate(scores)}
     figure, axes = plt.subplots(figsize=(7, 4))
     plot_utils.plot_performance_profiles(
-        profiles, TAUS, performance_profile_cis=intervals, ax=axes,
+        profiles, TAUS, performance_profile_cis=intervals, ax=axes, colors=colors,
         xlabel=r"capture rate $\tau$", ylabel=r"fraction of scores $> \tau$",
     )  # fmt: skip
-    axes.legend(list(scores), fontsize=7, loc="lower left")
+    handles = [Line2D([], [], color=colors[name], label=name) for name in scores]
+    axes.legend(handles=handles, fontsize=7, loc="upper right")
     axes.set_title(f"{suite}: performance profile")
     figure.tight_layout()
     figure.savefig(path, dpi=110)
