@@ -147,3 +147,16 @@ def test_the_command_lists_plays_and_writes_valid_results(tmp_path, capsys):
         benchmark(["--tier", "hard"])
     assert exit_status.value.code == 2
     assert "--policy or --learned" in capsys.readouterr().err
+
+
+def test_the_intervals_are_the_same_from_run_to_run():
+    """rliable's bootstrap draws from NumPy's global state: the interval is seeded anyway."""
+    from hunting_env.training.stats import iqm_interval
+
+    scores = np.random.default_rng(1).random((3, 10))
+    first = iqm_interval(scores, reps=500)
+    np.random.seed(123)  # whatever state the caller left
+    assert iqm_interval(scores, reps=500) == first
+    state = np.random.get_state()[1].copy()
+    iqm_interval(scores, reps=500)
+    assert (np.random.get_state()[1] == state).all()  # and the caller's state is left alone

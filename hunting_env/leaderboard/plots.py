@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env.leaderboard.aggregate import capture_matrix
+from hunting_env.training.stats import seeded_global_rng
 
 TAUS = np.linspace(0.0, 1.0, 41)
 """The capture rates at which the profile is drawn."""
@@ -25,7 +26,8 @@ def performance_profile(suite: str, methods: dict[str, list[dict]], path: Path) 
     from rliable import plot_utils
 
     scores = {name: capture_matrix(runs) for name, runs in methods.items()}
-    profiles, intervals = rly.create_performance_profile(scores, TAUS, reps=500)
+    with seeded_global_rng(0):  # rliable's bootstrap draws from NumPy's global state
+        profiles, intervals = rly.create_performance_profile(scores, TAUS, reps=500)
     palette = plt.get_cmap("tab10")
     colors = {name: palette(k % 10) for k, name in enumerate(scores)}
     figure, axes = plt.subplots(figsize=(7, 4))

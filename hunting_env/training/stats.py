@@ -4,6 +4,7 @@ bootstrap interval (Agarwal et al., 2021), which is what rliable exists for."""
 
 from __future__ import annotations
 
+import contextlib
 import warnings
 from collections.abc import Sequence
 
@@ -27,6 +28,19 @@ def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float,
     return (low, 1.0 if successes == trials else min(1.0, centre + half))
 
 
+@contextlib.contextmanager
+def seeded_global_rng(seed: int):
+    """NumPy's global random state seeded with ``seed`` inside, restored after: rliable's
+    stratified bootstrap draws its indices from ``np.random.choice`` and ignores the
+    ``random_state`` it is given, so only this makes its intervals the same from run to run."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        yield
+    finally:
+        np.random.set_state(state)
+
+
 def iqm_interval(
     run_scores: Sequence[float] | np.ndarray, seed: int = 0, reps: int = BOOTSTRAP_REPS
 ) -> tuple[float, float, float]:
@@ -38,7 +52,7 @@ def iqm_interval(
     scores = np.asarray(run_scores, dtype=np.float64)
     if scores.ndim == 1:
         scores = scores[:, None]
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), seeded_global_rng(seed):
         # arch (under rliable) deprecates the RandomState that keeps the interval reproducible
         warnings.filterwarnings("ignore", "random_state is deprecated", FutureWarning)
         point, interval = rly.get_interval_estimates(
@@ -65,4 +79,4 @@ def mean_interval(
     return float(values.mean()), float(low), float(high)
 
 
-__all__ = ["iqm_interval", "mean_interval", "wilson_interval"]
+__all__ = ["iqm_interval", "mean_interval", "seeded_global_rng", "wilson_interval"]
