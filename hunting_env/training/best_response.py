@@ -23,7 +23,6 @@ from __future__ import annotations
 import copy
 import json
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -59,8 +58,8 @@ def prey_recipe(budget: int, changes: dict[str, Any]) -> dict[str, Any]:
 def train_best_responses(
     name: str, team: str, args: Any, changes: dict[str, Any]
 ) -> tuple[list[Path], float]:
-    """Train one best-response prey per seed against ``team``; returns their run folders and
-    the wall-clock of the training in seconds."""
+    """Train one best-response prey per seed against ``team`` (reusing those already
+    finished); returns their run folders and their training wall-clock, summed over seeds."""
     import yaml
 
     from hunting_env.training.train import main as train_main
@@ -76,7 +75,6 @@ def train_best_responses(
         print(f"{name}: reusing the finished best responses of seeds "
               f"{[seed for seed in args.seeds if seed not in todo]} in {folder}")  # fmt: skip
     write_text(recipe, yaml.safe_dump(params))
-    started = time.perf_counter()
     status = todo and train_main(
         [
             "--side", "prey", "--pursuers", team, "--scenario", args.scenario,
@@ -88,7 +86,8 @@ def train_best_responses(
     )  # fmt: skip
     if status:
         raise ValueError(f"training the best responses to {name} failed (exit code {status})")
-    return runs, time.perf_counter() - started + sum(s for s in done.values() if s)
+    seconds = [_finished_seconds(run, team, params) for run in runs]
+    return runs, sum(s or 0.0 for s in seconds)
 
 
 def _finished_seconds(run: Path, team: str, params: dict) -> float | None:
@@ -144,7 +143,7 @@ def markdown(rows: list[dict[str, Any]], args: Any, changes: dict[str, Any]) -> 
         f"scripted prey, and against a best-response prey trained against it for "
         f"{args.budget:,} prey steps (seeds {', '.join(map(str, args.seeds))}).",
         "",
-        "| team | scripted prey | best response per seed | worst | mean | training |",
+        "| team | scripted prey | best response per seed | worst | mean | training, all seeds |",
         "|---|---|---|---|---|---|",
     ]
     for row in rows:
