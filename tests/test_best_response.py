@@ -13,16 +13,18 @@ from hunting_env.paper.episodes import play
 from hunting_env.training.best_response import prey_recipe
 from hunting_env.training.policy import LearnedPolicy
 
+LAW_TABLE = [
+    "evaluate", "--best-response", "law=cooperative", "--budget", "2048",
+    "--seeds", "0", "1", "--jobs", "1", "--episodes", "6", "--seed-base", "9100000",
+    "--set", "prey_action=turn_and_speed", "--set", "prey_v_max=14",
+]  # fmt: skip
+"""The law's table, two tiny best responses: the command the module's tests share."""
+
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("best_response")
-    argv = [
-        "evaluate", "--best-response", "law=cooperative", "--budget", "2048",
-        "--seeds", "0", "1", "--jobs", "1", "--episodes", "6", "--seed-base", "9100000",
-        "--set", "prey_action=turn_and_speed", "--set", "prey_v_max=14", "--out", str(out),
-    ]  # fmt: skip
-    assert cli(argv) == 0
+    assert cli([*LAW_TABLE, "--out", str(out)]) == 0
     return out, json.loads((out / "best_response.json").read_text())
 
 
@@ -80,12 +82,7 @@ def test_an_interrupted_table_goes_on_from_its_finished_preys(report, capsys):
     out, data = report
     model = out / "law" / "reactive" / "ppo_prey_s0" / "model.zip"
     before = model.stat().st_mtime_ns
-    argv = [
-        "evaluate", "--best-response", "law=cooperative", "--budget", "2048",
-        "--seeds", "0", "1", "--jobs", "1", "--episodes", "6", "--seed-base", "9100000",
-        "--set", "prey_action=turn_and_speed", "--set", "prey_v_max=14", "--out", str(out),
-    ]  # fmt: skip
-    assert cli(argv) == 0
+    assert cli([*LAW_TABLE, "--out", str(out)]) == 0
     assert "reusing the finished best responses of seeds [0, 1]" in capsys.readouterr().out
     assert model.stat().st_mtime_ns == before
     again = json.loads((out / "best_response.json").read_text())

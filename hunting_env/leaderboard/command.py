@@ -15,7 +15,6 @@ suites and methods and writes the leaderboard (``leaderboard.md``, ``calibration
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 from pathlib import Path
@@ -55,6 +54,7 @@ def build_parser() -> CommandParser:
 
 def _instances(args) -> list[tuple[str, int | None, str | None, object]]:
     """(method, seed, run folder, factory) for every instance the options name."""
+    from hunting_env.training.run_record import read_record
     from hunting_env.training.scoring import load_policies
 
     table = load_policies(args.policy, args.learned)
@@ -67,8 +67,8 @@ def _instances(args) -> list[tuple[str, int | None, str | None, object]]:
             if runs is None:
                 instances.append((name, None, None, make))
                 continue
-            record = json.loads((Path(runs[k]) / "run.json").read_text())
-            instances.append((name, int(record["args"]["seed"]), _run_name(runs[k]), make))
+            seed = int(read_record(Path(runs[k]) / "run.json").args["seed"])
+            instances.append((name, seed, _run_name(runs[k]), make))
     return instances
 
 

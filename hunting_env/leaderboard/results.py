@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from hunting_env.config.suites import get_suite_tasks, suite_hash
-from hunting_env.config.tasks import METRICS, SUITES
+from hunting_env.config.tasks import METRICS, SUITES, TASKS
 
 SCHEMA_VERSION = 1
 _RATE = {"type": "number", "minimum": 0, "maximum": 1}
@@ -78,7 +78,7 @@ def make_result(
     """A results document for one instance of ``method`` on ``suite``, validated."""
     from hunting_env import __version__
 
-    full = all(tasks[name]["episodes"] >= _episodes(name) for name in get_suite_tasks(suite))
+    full = all(tasks[name]["episodes"] >= TASKS[name].episodes for name in get_suite_tasks(suite))
     result = {
         "schema_version": SCHEMA_VERSION,
         "package_version": __version__,
@@ -93,12 +93,6 @@ def make_result(
     }
     validate(result)
     return result
-
-
-def _episodes(task: str) -> int:
-    from hunting_env.config.tasks import TASKS
-
-    return TASKS[task].episodes
 
 
 def validate(result: Any, source: str = "result") -> None:

@@ -150,7 +150,7 @@ def build_model(args: Args, run: dict, algo_kwargs: dict, env, out: Path):
 
 
 def training_callbacks(
-    args: Args, run, algo_kwargs, config, validation, eval_env, out, total, previous, model, resumed
+    args: Args, run, algo_kwargs, config, eval_env, out, total, previous, model, resumed
 ) -> list:
     """The run's callbacks: validation with its wall-clock and atomic checkpoints, and the
     tolerance curriculum where the hyperparameter file has one."""
@@ -255,7 +255,7 @@ def train(args: Args) -> Path:
         json.loads(record_path.read_text()) if resumed is not None and record_path.is_file() else {}
     )
     callbacks = training_callbacks(
-        args, run, algo_kwargs, config, validation, eval_env, out, total, previous, model, resumed
+        args, run, algo_kwargs, config, eval_env, out, total, previous, model, resumed
     )
     start, start_steps = time.perf_counter(), model.num_timesteps
     ends = {whole_rollouts(end, rollout, start_steps) for end in stage_ends(run["stages"], total)}
