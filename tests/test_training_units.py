@@ -62,7 +62,8 @@ def test_the_curriculum_sets_the_training_envs_tolerances_before_each_rollout():
 
     from hunting_env import HuntingConfig
     from hunting_env.envs.vec_env import HuntingVecEnv
-    from hunting_env.training.curriculum import ToleranceCurriculum, ToleranceCurriculumCallback
+    from hunting_env.training.callbacks import ToleranceCurriculumCallback
+    from hunting_env.training.curriculum import ToleranceCurriculum
 
     venv = HuntingVecEnv([HuntingConfig(n_pursuers=3), HuntingConfig(n_pursuers=4)], num_episodes=1)
     model = sb3.PPO("MlpPolicy", venv, n_steps=8, batch_size=56, n_epochs=1, seed=0)

@@ -38,7 +38,19 @@ from torchrl.envs import EnvBase
 
 from hunting_env import HuntingConfig
 from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
+from hunting_env.observe.observation import obs_dim, obs_fields
 from hunting_env.paper.episodes import play
+from hunting_env.training.atomic import write_text
+from hunting_env.training.benchmarl_experiment import (
+    Settings,
+    ToleranceCurriculumCallback,
+    algorithm_config,
+    batched_policy,
+    experiment_config,
+    export_actor,
+    model_config,
+)
+from hunting_env.training.curriculum import ToleranceCurriculum
 
 TASK_DEFAULTS: dict[str, Any] = {
     "n_pursuers": 3,
@@ -138,88 +150,6 @@ class HuntingTask(Task):
         return HuntingClass
 
 
-def algorithm_config(name: str):
-    """BenchMARL's own configuration of an algorithm (its YAML defaults)."""
-    from benchmarl.algorithms import IppoConfig, MaddpgConfig, MappoConfig, MasacConfig
-
-    configs = {"mappo": MappoConfig, "ippo": IppoConfig, "masac": MasacConfig}
-    configs["maddpg"] = MaddpgConfig
-    return configs[name].get_from_yaml()
-
-
-def experiment_config(frames: int, out: Path, quick: bool, on_policy: bool, recipe: bool):
-    """BenchMARL's default experiment, on the CPU, with a budget of ``frames`` and the CSV
-    logger; ``recipe`` gives the on-policy algorithms the batch shapes of ``mappo.yml``
-    (:func:`recipe_settings`); ``quick`` shrinks the batches so that an experiment of a few
-    hundred frames runs."""
-    from benchmarl.experiment import ExperimentConfig
-
-    config = ExperimentConfig.get_from_yaml()
-    if recipe:
-        recipe_settings(config)
-    config.max_n_frames = frames
-    config.loggers = ["csv"]
-    config.render = False
-    config.save_folder = str(out)
-    config.checkpoint_at_end = True
-    # about ten evaluations; BenchMARL wants a multiple of the frames collected per batch
-    per_batch = config.collected_frames_per_batch(on_policy)
-    config.evaluation_interval = max(frames // 10 // per_batch, 1) * per_batch
-    if quick:
-        config.on_policy_collected_frames_per_batch = 100
-        config.on_policy_n_envs_per_worker = 2
-        config.on_policy_minibatch_size = 50
-        config.on_policy_n_minibatch_iters = 2
-        config.off_policy_collected_frames_per_batch = 100
-        config.off_policy_n_envs_per_worker = 2
-        config.off_policy_n_optimizer_steps = 2
-        config.off_policy_train_batch_size = 32
-        config.off_policy_memory_size = 1000
-        config.evaluation_episodes = 2
-        config.evaluation_interval = 200
-    return config
-
-
-def recipe_settings(config) -> None:
-    """The experiment settings of ``hunting_env/training/hyperparams/mappo.yml`` in BenchMARL's
-    terms (a frame is one step of one episode, three agent-steps): 96 episodes x 256 steps per batch
-    (73,728 agent-steps), minibatches of 1,365 frames (4,096 agent-steps), 5 passes over the
-    batch, learning rate 3e-4. BenchMARL's defaults (6,000 frames per batch, 45 passes of 400)
-    take about 29 s per batch on one core of the development machine, 675 updates per 18,000
-    agent-steps, which no budget of this machine could carry to tens of millions of steps."""
-    config.lr = 3e-4
-    config.on_policy_collected_frames_per_batch = 96 * 256
-    config.on_policy_n_envs_per_worker = 96
-    config.on_policy_minibatch_size = 1365
-    config.on_policy_n_minibatch_iters = 5
-
-
-def model_config(recipe: bool):
-    """BenchMARL's MLP (its defaults: 256 x 256, tanh), or ``mappo.yml``'s 64 x 64 (tanh)."""
-    from benchmarl.models.mlp import MlpConfig
-
-    model = MlpConfig.get_from_yaml()
-    if recipe:
-        model.num_cells = [64, 64]
-        model.activation_class = torch.nn.Tanh
-    return model
-
-
-def batched_policy(policy):
-    """A BenchMARL policy as a batched policy: observations ``(B, n, d)`` to actions."""
-    from tensordict import TensorDict
-    from torchrl.envs.utils import ExplorationType, set_exploration_type
-
-    def act(obs: np.ndarray) -> np.ndarray:
-        obs = torch.as_tensor(np.array(obs, dtype=np.float32))  # a copy: obs may be read-only
-        td = TensorDict({PURSUER_GROUP: {"observation": obs}}, batch_size=obs.shape[:1])
-        with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
-            actions = policy(td).get((PURSUER_GROUP, "action"))
-        return actions.clamp(-1.0, 1.0).numpy()
-
-    return act
-
-
 def play_suite(act, config: dict[str, Any], episodes: int) -> dict[str, np.ndarray]:
     """Every ``EpisodeScores`` field of every episode of the suite's scenarios, as
     ``hunting-env evaluate`` plays them (its seeds and its hold window), keyed
@@ -234,54 +164,83 @@ def play_suite(act, config: dict[str, Any], episodes: int) -> dict[str, np.ndarr
 
 
 def run(
-    algo: str,
-    seed: int,
-    frames: int,
-    out: Path,
-    episodes: int,
-    quick: bool,
-    recipe: bool,
-    reward_scale: float | None = None,
+    algo: str, seed: int, frames: int, out: Path, episodes: int, quick: bool, settings: Settings
 ) -> Path:
-    """Train one BenchMARL experiment on ``HuntingTask.MIXED`` and play the suite."""
+    """Train one BenchMARL experiment on ``HuntingTask.MIXED``, export its actor (``model.pt``,
+    ``benchmarl_policy.py``) and play the suite; the run's record is ``run.json``."""
     from benchmarl.experiment import Experiment
 
     folder = out / f"{algo}_s{seed}"
     folder.mkdir(parents=True, exist_ok=True)
     on_policy = algo in ("mappo", "ippo")
-    task = HuntingTask.MIXED.get_task(
-        config={} if reward_scale is None else {"reward_scale": reward_scale}
-    )
+    task_config = {} if settings.reward_scale is None else {"reward_scale": settings.reward_scale}
+    n = TASK_DEFAULTS["n_pursuers"]
+    callbacks = [] if settings.curriculum is None else [
+        ToleranceCurriculumCallback(settings.curriculum, n)
+    ]  # fmt: skip
+    model = model_config(settings.recipe)
     experiment = Experiment(
-        task=task,
-        algorithm_config=algorithm_config(algo),
-        model_config=model_config(recipe),
-        critic_model_config=model_config(recipe),
+        task=HuntingTask.MIXED.get_task(config=task_config),
+        algorithm_config=algorithm_config(algo, settings),
+        model_config=model,
+        critic_model_config=model_config(settings.recipe),
         seed=seed,
-        config=experiment_config(frames, folder, quick, on_policy, recipe and on_policy),
+        config=experiment_config(frames, folder, quick, on_policy, settings.recipe and on_policy),
+        callbacks=callbacks,
     )
     start = time.perf_counter()
     experiment.run()
     seconds = time.perf_counter() - start
+    cfg = HuntingConfig.from_scenario("mixed", **TASK_DEFAULTS)
+    squash = "clip" if settings.tanh_normal is False else "tanh"
+    network = export_actor(experiment.policy, model, obs_dim(cfg), folder / "model.pt", squash)
     suite = play_suite(batched_policy(experiment.policy), TASK_DEFAULTS, episodes)
     np.savez(folder / "suite.npz", **suite)
     record = {
         "algo": algo,
         "seed": seed,
         "frames": experiment.total_frames,
-        "agent_steps": experiment.total_frames * TASK_DEFAULTS["n_pursuers"],
+        "agent_steps": experiment.total_frames * n,
         "train_seconds": seconds,
         "task": {"scenario": "mixed", **TASK_DEFAULTS},
-        "settings": "recipe" if recipe else "benchmarl defaults",
-        "reward_scale": reward_scale,
+        **settings.record(),
         "success": {name: float(suite[f"{name}/success"].mean()) for name in SUITE_SCENARIOS},
+        # what playing the exported actor needs (hunting_env.training.run_record)
+        "args": {"algo": algo, "seed": seed, "scenario": "mixed", "backend": "benchmarl"},
+        "config": dataclasses.asdict(cfg),
+        "observation_fields": list(obs_fields(cfg)),
+        "obs_size": obs_dim(cfg),
+        "network": network,
     }
-    (folder / "run.json").write_text(json.dumps(record, indent=2))
-    print(json.dumps(record))
+    write_text(folder / "run.json", json.dumps(record, indent=2, default=_plain))
+    print(json.dumps(record, default=_plain))
     return folder
 
 
-def main(argv: list[str] | None = None) -> int:
+def _plain(value: Any) -> Any:
+    """The JSON form of a record's dataclass fields (the curriculum)."""
+    return dataclasses.asdict(value)
+
+
+def settings_from_args(args: argparse.Namespace) -> Settings:
+    """The run's :class:`Settings` from the command line."""
+    curriculum = None
+    if args.tolerance_curriculum is not None:
+        factor, until = args.tolerance_curriculum
+        value = {"start_factor": float(factor), "until": int(float(until))}
+        curriculum = ToleranceCurriculum.from_hyperparams(value, "--tolerance-curriculum")
+    return Settings(
+        recipe=args.recipe,
+        reward_scale=args.reward_scale,
+        entropy_coef=args.entropy_coef,
+        lmbda=args.lmbda,
+        scale_mapping=args.scale_mapping,
+        tanh_normal=args.tanh_normal,
+        curriculum=curriculum,
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m hunting_env.training.benchmarl_task", description=__doc__.split("\n")[0]
     )
@@ -299,19 +258,66 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--reward-scale", type=float, default=None, help="the task's reward_scale (none: 1)"
     )
+    parser.add_argument(
+        "--entropy-coef", type=float, default=None, help="MAPPO/IPPO entropy bonus (none: 0)"
+    )
+    parser.add_argument(
+        "--lmbda", type=float, default=None, help="MAPPO/IPPO GAE lambda (none: 0.9)"
+    )
+    parser.add_argument(
+        "--tanh-normal",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="MAPPO/IPPO actor: a tanh-squashed Gaussian, or (--no-tanh-normal) a Gaussian whose "
+        "actions the environment clips (none: BenchMARL's, tanh)",
+    )
+    parser.add_argument(
+        "--scale-mapping",
+        default=None,
+        help="MAPPO/IPPO actor's scale mapping, e.g. biased_softplus_0.5 (none: "
+        "biased_softplus_1.0, an initial scale of 1)",
+    )
+    parser.add_argument(
+        "--tolerance-curriculum",
+        nargs=2,
+        metavar=("FACTOR", "UNTIL"),
+        default=None,
+        help="capture tolerances FACTOR times the task's at first, the task's from agent-step "
+        "UNTIL on (mappo.yml: 3 10000000; none: the task's throughout)",
+    )
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
     args = parser.parse_args(argv)
     if args.reward_scale is not None and not args.reward_scale > 0:
         parser.error(f"--reward-scale {args.reward_scale}: allowed a number > 0")
+    if args.entropy_coef is not None and not args.entropy_coef >= 0:
+        parser.error(f"--entropy-coef {args.entropy_coef}: allowed a number >= 0")
+    if args.lmbda is not None and not 0 <= args.lmbda <= 1:
+        parser.error(f"--lmbda {args.lmbda}: allowed a number in [0, 1]")
     if args.frames < 1 or args.episodes < 1 or min(args.seed) < 0:
         parser.error("--frames and --episodes must be >= 1, --seed >= 0")
+    if args.scale_mapping is not None:
+        from tensordict.nn.utils import mappings
+
+        try:
+            mappings(args.scale_mapping)
+        except (KeyError, NotImplementedError, ValueError):
+            parser.error(
+                f"--scale-mapping {args.scale_mapping!r}: allowed biased_softplus_<scale>, "
+                "softplus, exp, relu, biased_softplus"
+            )
+    try:
+        settings = settings_from_args(args)
+    except ValueError as exc:
+        parser.error(str(exc))
     torch.set_num_threads(1)
     for algo in args.algo:
         for seed in args.seed:
             folder = Path(args.out) / ("" if args.reward_scale is None else "reward_scaled")
-            run(
-                algo, seed, args.frames, folder, args.episodes, args.quick, args.recipe,
-                args.reward_scale,
-            )  # fmt: skip
+            run(algo, seed, args.frames, folder, args.episodes, args.quick, settings)
     return 0
 
 

@@ -1,4 +1,5 @@
-"""The callbacks of a training run: validation with its wall-clock, and atomic checkpoints."""
+"""The callbacks of an SB3 training run: validation with its wall-clock, atomic checkpoints and the
+tolerance curriculum."""
 
 from __future__ import annotations
 
@@ -8,9 +9,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
 
 from hunting_env.training.atomic import save_with
+from hunting_env.training.curriculum import ToleranceCurriculum
 
 
 class TimedEvalCallback(EvalCallback):
@@ -107,4 +109,39 @@ class AtomicCheckpoints(CheckpointCallback):
             env = self.model.get_vec_normalize_env()
             if self.save_vecnormalize and env is not None:
                 save_with(env.save, self._checkpoint_path("vecnormalize_", extension="pkl"))
+        return True
+
+
+class ToleranceCurriculumCallback(BaseCallback):
+    """Sets the training env's capture tolerances from :class:`ToleranceCurriculum` before
+    every rollout (``HuntingVecEnv.set_attr``, which reaches every episode at its next step).
+
+    Args:
+        curriculum: the schedule.
+        base: the task's own tolerances, by field name.
+    """
+
+    def __init__(self, curriculum: ToleranceCurriculum, base: dict[str, float]) -> None:
+        super().__init__()
+        self.curriculum = curriculum
+        self.base = dict(base)
+        self.factor = None
+
+    def _apply(self) -> None:
+        factor = self.curriculum.factor(self.model.num_timesteps)
+        if factor == self.factor:
+            return
+        tolerances = self.curriculum.tolerances(self.base, self.model.num_timesteps)
+        for name, value in tolerances.items():
+            self.training_env.set_attr(name, value)
+        self.factor = factor
+        self.logger.record("curriculum/tolerance_factor", factor)
+
+    def _on_training_start(self) -> None:
+        self._apply()
+
+    def _on_rollout_start(self) -> None:
+        self._apply()
+
+    def _on_step(self) -> bool:
         return True

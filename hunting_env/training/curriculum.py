@@ -19,10 +19,13 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from stable_baselines3.common.callbacks import BaseCallback
-
 TOLERANCES = ("capture_tol_r", "capture_tol_beta")
 """The config fields the curriculum scales."""
+
+
+def tolerances_of(config: Any) -> dict[str, float]:
+    """A config's own capture tolerances, by :data:`TOLERANCES` name."""
+    return {name: getattr(config, name) for name in TOLERANCES}
 
 
 @dataclass(frozen=True)
@@ -59,39 +62,11 @@ class ToleranceCurriculum:
         remaining = max(0.0, 1.0 - agent_steps / self.until)
         return 1.0 + (self.start_factor - 1.0) * remaining
 
-
-class ToleranceCurriculumCallback(BaseCallback):
-    """Sets the training env's capture tolerances from :class:`ToleranceCurriculum` before
-    every rollout (``HuntingVecEnv.set_attr``, which reaches every episode at its next step).
-
-    Args:
-        curriculum: the schedule.
-        base: the task's own tolerances, by field name.
-    """
-
-    def __init__(self, curriculum: ToleranceCurriculum, base: dict[str, float]) -> None:
-        super().__init__()
-        self.curriculum = curriculum
-        self.base = dict(base)
-        self.factor = None
-
-    def _apply(self) -> None:
-        factor = self.curriculum.factor(self.model.num_timesteps)
-        if factor == self.factor:
-            return
-        for name in TOLERANCES:
-            value = self.base[name] * factor
-            if name == "capture_tol_beta":
-                value = min(value, math.pi)  # a bearing tolerance beyond pi means nothing
-            self.training_env.set_attr(name, value)
-        self.factor = factor
-        self.logger.record("curriculum/tolerance_factor", factor)
-
-    def _on_training_start(self) -> None:
-        self._apply()
-
-    def _on_rollout_start(self) -> None:
-        self._apply()
-
-    def _on_step(self) -> bool:
-        return True
+    def tolerances(self, base: dict[str, float], agent_steps: int) -> dict[str, float]:
+        """The capture tolerances at ``agent_steps``, from the task's own ``base`` (by
+        :data:`TOLERANCES` name); a bearing tolerance stops at pi, beyond which it means
+        nothing."""
+        factor = self.factor(agent_steps)
+        scaled = {name: base[name] * factor for name in TOLERANCES}
+        scaled["capture_tol_beta"] = min(scaled["capture_tol_beta"], math.pi)
+        return scaled

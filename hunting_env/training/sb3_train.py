@@ -40,12 +40,12 @@ from hunting_env import HuntingConfig
 from hunting_env.envs.vec_env import HuntingVecEnv
 from hunting_env.observe.observation import obs_fields
 from hunting_env.training.atomic import save_with, write_text
-from hunting_env.training.callbacks import AtomicCheckpoints, TimedEvalCallback
-from hunting_env.training.curriculum import (
-    TOLERANCES,
-    ToleranceCurriculum,
+from hunting_env.training.callbacks import (
+    AtomicCheckpoints,
+    TimedEvalCallback,
     ToleranceCurriculumCallback,
 )
+from hunting_env.training.curriculum import ToleranceCurriculum, tolerances_of
 from hunting_env.training.hyperparams import (
     HYPERPARAMS_DIR,
     HyperparamError,
@@ -180,8 +180,7 @@ def training_callbacks(
     ]
     curriculum = ToleranceCurriculum.from_hyperparams(run.get("tolerance_curriculum"), "run")
     if curriculum is not None:
-        base = {name: getattr(config, name) for name in TOLERANCES}
-        callbacks.append(ToleranceCurriculumCallback(curriculum, base))
+        callbacks.append(ToleranceCurriculumCallback(curriculum, tolerances_of(config)))
     if resumed is not None:
         callbacks[0].continue_log(model.num_timesteps)
     return callbacks

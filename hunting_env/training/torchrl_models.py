@@ -22,7 +22,6 @@ from tensordict.nn import TensorDictModule
 from torch import nn
 from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor
 
-from hunting_env.baselines.decode import check_observations
 from hunting_env.envs.torchrl_env import PURSUER_GROUP
 from hunting_env.training.run_record import (
     CheckpointError,
@@ -30,6 +29,7 @@ from hunting_env.training.run_record import (
     read_record,
     run_files,
 )
+from hunting_env.training.torch_weights import load_actor, run_observations
 from hunting_env.training.torchrl_memory import RecurrentActorNetwork, RecurrentActorPolicy
 from hunting_env.training.torchrl_networks import ACTIVATIONS, actor_network, initialise
 
@@ -118,12 +118,7 @@ class TorchRLPolicy:
             if "memory" in net
             else actor_network(self.obs_size, net)
         )
-        try:
-            saved = torch.load(model_path, map_location="cpu", weights_only=True)
-            self.network.load_state_dict(saved["actor"])
-        except Exception as exc:  # a truncated or foreign file fails in many ways inside torch
-            raise CheckpointError(f"{model_path} cannot be loaded: {exc}") from None
-        self.network.eval()
+        load_actor(self.network, model_path)
         self.deterministic = deterministic
         self.name = f"{record.scenario}/{self.run.name}"
         self.obs_version = record.obs_version
@@ -137,13 +132,7 @@ class TorchRLPolicy:
             self.episodes_started = self._recurrent.episodes_started
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        obs = check_observations(obs, sizes={self.obs_size}).astype(np.float32)
-        if obs.shape[-1] != self.obs_size:
-            raise ValueError(
-                f"{self.run} was trained on observations of size {self.obs_size} (observation "
-                f"version {self.obs_version}); got {obs.shape[-1]}: make the task with "
-                f"obs_version={self.obs_version}"
-            )
+        obs = run_observations(obs, self.obs_size, self.run, self.obs_version)
         if self._recurrent is not None:
             return self._recurrent(obs)
         if self.deterministic:

@@ -1,0 +1,107 @@
+"""A BenchMARL run's exported actor (hunting_env/training/benchmarl_policy.py) plays in this
+environment, without BenchMARL: through ``load_run``, the evaluation and the benchmark."""
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from hunting_env import HuntingConfig
+from hunting_env.observe.observation import obs_dim, obs_fields
+from hunting_env.training.benchmarl_policy import BenchMARLPolicy, actor_mlp
+from hunting_env.training.policy import load_run
+from hunting_env.training.run_record import CheckpointError
+
+NETWORK = {"num_cells": [16, 16], "activation": "tanh", "squash": "tanh"}
+
+
+def write_run(folder, seed=0, network=NETWORK, gain=1.0):
+    """A run folder as ``benchmarl_task.run`` writes it, with random weights (``gain`` times
+    PyTorch's initial ones)."""
+    cfg = HuntingConfig.from_scenario("mixed", n_pursuers=3, obs_version=1)
+    torch.manual_seed(seed)
+    actor = actor_mlp(obs_dim(cfg), network)
+    with torch.no_grad():
+        for parameter in actor.parameters():
+            parameter.mul_(gain)
+    folder.mkdir(parents=True)
+    torch.save({"actor": actor.state_dict()}, folder / "model.pt")
+    record = {
+        "algo": "mappo",
+        "args": {"algo": "mappo", "seed": seed, "scenario": "mixed", "backend": "benchmarl"},
+        "config": dataclasses.asdict(cfg),
+        "observation_fields": list(obs_fields(cfg)),
+        "obs_size": obs_dim(cfg),
+        "network": network,
+    }
+    (folder / "run.json").write_text(json.dumps(record))
+    return actor
+
+
+def test_a_benchmarl_run_loads_and_acts_with_the_tanh_of_its_location(tmp_path):
+    actor = write_run(tmp_path / "mappo_s0")
+    policy = load_run(tmp_path / "mappo_s0")
+    assert isinstance(policy, BenchMARLPolicy) and policy.obs_version == 1
+    obs = np.random.default_rng(0).normal(size=(4, 5, 19)) * 3  # any team size
+    with torch.no_grad():
+        expected = torch.tanh(actor(torch.tensor(obs, dtype=torch.float32))[..., :2]).numpy()
+    actions = policy(obs)
+    assert actions.shape == (4, 5, 2) and np.abs(actions).max() <= 1.0
+    np.testing.assert_allclose(actions, expected, atol=1e-6)
+
+
+def test_an_unsquashed_benchmarl_run_clips_its_location(tmp_path):
+    actor = write_run(tmp_path / "mappo_s0", network={**NETWORK, "squash": "clip"}, gain=4.0)
+    obs = np.random.default_rng(1).normal(size=(8, 3, 19)) * 5
+    with torch.no_grad():
+        location = actor(torch.tensor(obs, dtype=torch.float32))[..., :2].numpy()
+    actions = load_run(tmp_path / "mappo_s0")(obs)
+    np.testing.assert_allclose(actions, np.clip(location, -1.0, 1.0), atol=1e-6)
+    assert (np.abs(location) < 1).any() and (np.abs(location) > 1).any()  # both kinds of entry
+
+
+def test_a_benchmarl_run_refuses_observations_of_another_size(tmp_path):
+    write_run(tmp_path / "mappo_s0")
+    policy = load_run(tmp_path / "mappo_s0")
+    with pytest.raises(ValueError, match="trained on observations of size 19"):
+        policy(np.zeros((2, 3, 12)))  # observation version 0's size
+    with pytest.raises(ValueError, match=r"allowed: \(\.\.\., 12\) or \(\.\.\., 19\)"):
+        policy(np.zeros((2, 3, 13)))
+
+
+def test_a_damaged_benchmarl_run_is_refused_by_name(tmp_path):
+    write_run(tmp_path / "mappo_s0")
+    (tmp_path / "mappo_s0" / "model.pt").write_bytes(b"not a model")
+    with pytest.raises(CheckpointError, match="model.pt cannot be loaded"):
+        load_run(tmp_path / "mappo_s0")
+    write_run(tmp_path / "ippo_s0")
+    record = json.loads((tmp_path / "ippo_s0" / "run.json").read_text())
+    del record["network"]
+    (tmp_path / "ippo_s0" / "run.json").write_text(json.dumps(record))
+    with pytest.raises(CheckpointError, match="not a BenchMARL run record"):
+        load_run(tmp_path / "ippo_s0")
+
+
+def test_the_benchmark_plays_a_benchmarl_run(tmp_path, monkeypatch):
+    from hunting_env.leaderboard.command import main
+
+    write_run(tmp_path / "runs" / "mappo_s3", seed=3)
+    monkeypatch.chdir(tmp_path)
+    argv = ["--tier", "easy", "--learned", "benchmarl_mappo=runs/mappo_s*", "--episodes", "2"]
+    assert main([*argv, "--out", "out"]) == 0
+    result = json.loads((tmp_path / "out" / "results" / "benchmarl_mappo_s3.json").read_text())
+    assert result["instance"] == {"seed": 3, "run": "runs/mappo_s3"}
+    assert result["method"] == "benchmarl_mappo" and not result["full_protocol"]
+    assert {task["episodes"] for task in result["tasks"].values()} <= {1, 2}  # a paper case: 1
+
+
+def test_a_benchmarl_run_without_an_exported_actor_says_which_runs_play(tmp_path):
+    write_run(tmp_path / "maddpg_s0")
+    record = json.loads((tmp_path / "maddpg_s0" / "run.json").read_text())
+    record["network"] = None  # MADDPG's deterministic actor is not exported
+    (tmp_path / "maddpg_s0" / "run.json").write_text(json.dumps(record))
+    (tmp_path / "maddpg_s0" / "model.pt").unlink()
+    with pytest.raises(CheckpointError, match="has no exported actor; MAPPO's, IPPO's"):
+        load_run(tmp_path / "maddpg_s0")
