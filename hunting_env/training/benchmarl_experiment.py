@@ -22,7 +22,7 @@ from benchmarl.experiment.callback import Callback
 from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
 from hunting_env.training.atomic import save_with
 from hunting_env.training.benchmarl_policy import ACTIVATIONS, actor_mlp
-from hunting_env.training.curriculum import ToleranceCurriculum, tolerances_of
+from hunting_env.training.curriculum import ToleranceCurriculum
 
 ON_POLICY = ("mappo", "ippo")
 
@@ -169,10 +169,7 @@ class ToleranceCurriculumCallback(Callback):
 
     def apply(self, agent_steps: int) -> None:
         """The task's own tolerances scaled for ``agent_steps``."""
-        self.env.reconfigure(
-            [cfg.replace(**self.curriculum.tolerances(tolerances_of(cfg), agent_steps))
-             for cfg in self.base]
-        )  # fmt: skip
+        self.env.reconfigure(self.curriculum.configs_at(self.base, agent_steps))
 
 
 def batched_policy(policy):

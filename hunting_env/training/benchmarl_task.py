@@ -42,6 +42,7 @@ from hunting_env.observe.observation import obs_dim, obs_fields
 from hunting_env.paper.episodes import play
 from hunting_env.training.atomic import write_text
 from hunting_env.training.benchmarl_experiment import (
+    ON_POLICY,
     Settings,
     ToleranceCurriculumCallback,
     algorithm_config,
@@ -172,7 +173,7 @@ def run(
 
     folder = out / f"{algo}_s{seed}"
     folder.mkdir(parents=True, exist_ok=True)
-    on_policy = algo in ("mappo", "ippo")
+    on_policy = algo in ON_POLICY
     task_config = {} if settings.reward_scale is None else {"reward_scale": settings.reward_scale}
     n = TASK_DEFAULTS["n_pursuers"]
     callbacks = [] if settings.curriculum is None else [
@@ -212,14 +213,9 @@ def run(
         "obs_size": obs_dim(cfg),
         "network": network,
     }
-    write_text(folder / "run.json", json.dumps(record, indent=2, default=_plain))
-    print(json.dumps(record, default=_plain))
+    write_text(folder / "run.json", json.dumps(record, indent=2))
+    print(json.dumps(record))
     return folder
-
-
-def _plain(value: Any) -> Any:
-    """The JSON form of a record's dataclass fields (the curriculum)."""
-    return dataclasses.asdict(value)
 
 
 def settings_from_args(args: argparse.Namespace) -> Settings:

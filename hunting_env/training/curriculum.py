@@ -70,3 +70,7 @@ class ToleranceCurriculum:
         scaled = {name: base[name] * factor for name in TOLERANCES}
         scaled["capture_tol_beta"] = min(scaled["capture_tol_beta"], math.pi)
         return scaled
+
+    def configs_at(self, configs: list, agent_steps: int) -> list:
+        """Each of the task's own ``configs`` with its tolerances scaled for ``agent_steps``."""
+        return [cfg.replace(**self.tolerances(tolerances_of(cfg), agent_steps)) for cfg in configs]

@@ -42,7 +42,7 @@ from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
 from hunting_env.observe.observation import obs_fields
 from hunting_env.paper.episodes import play
 from hunting_env.training.atomic import write_text
-from hunting_env.training.curriculum import ToleranceCurriculum, tolerances_of
+from hunting_env.training.curriculum import ToleranceCurriculum
 from hunting_env.training.hyperparams import mixture_configs, validation_configs, whole_rollouts
 from hunting_env.training.run_record import CheckpointError
 from hunting_env.training.torchrl_files import last_checkpoint, save_checkpoint, save_evaluations
@@ -198,11 +198,7 @@ class Trainer:
         """The capture tolerances of the curriculum at the current agent-step."""
         if self.curriculum is None:
             return
-        scaled = [  # the task's own tolerances, scaled
-            cfg.replace(**self.curriculum.tolerances(tolerances_of(cfg), self.agent_steps))
-            for cfg in self.train_configs
-        ]
-        self.env.reconfigure(scaled)
+        self.env.reconfigure(self.curriculum.configs_at(self.train_configs, self.agent_steps))
 
     # --- validation and files ------------------------------------------------------------------
     def validate(self, scenarios: list[str], episodes: int) -> list[float]:
