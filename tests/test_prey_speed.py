@@ -12,7 +12,7 @@ from torchrl.envs.utils import check_env_specs
 
 import hunting_env
 from hunting_env import BatchedHunting, HuntingConfig
-from hunting_env.baselines.prey_policies import PREY_POLICIES
+from hunting_env.baselines.prey_policies import PREY_POLICIES, scripted_prey
 from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
 from hunting_env.envs.vec_env import PreyVecEnv
 from hunting_env.model.dynamics import THETA, V, X, Y
@@ -103,6 +103,23 @@ def test_a_scripted_prey_policy_flees_at_full_speed():
         scripted.step(np.zeros((3, 3, 2)))
         agent.step(np.zeros((3, 3, 2)), prey_actions=policy(agent.prey_observations()))
     assert np.abs(scripted.state.bodies - agent.state.bodies).max() < 1e-3
+
+
+@pytest.mark.parametrize("prey_action, size", [("turn", 1), ("turn_and_speed", 2)])
+def test_every_scripted_prey_and_a_pool_of_them_give_the_preys_action(prey_action, size):
+    cfg = HuntingConfig(prey_mode="agent", prey_action=prey_action)
+    sim = BatchedHunting(cfg, num_envs=8, seed=2)
+    sim.reset()
+    names = sorted(PREY_POLICIES)
+    pool = scripted_prey(",".join(names), cfg)  # self-play's pool of scripted preys
+    for policy in [*(PREY_POLICIES[name](cfg) for name in names), pool]:
+        action = policy(sim.prey_observations())
+        assert action.shape == (8, size) and action.dtype == np.float32
+        if size == 2:  # each flees at its top speed
+            assert (action[:, 0] == 1.0).all()
+    for _ in range(5):
+        sim.step(np.zeros((8, 3, 2)), prey_actions=pool(sim.prey_observations()))
+    assert (sim.state.bodies[:, -1, V] == cfg.prey_speed).all()
 
 
 def test_the_parallel_and_aec_envs_pass_pettingzoos_checkers():

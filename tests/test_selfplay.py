@@ -197,3 +197,36 @@ def test_self_play_checks_both_starting_points_before_training(tmp_path):
     with pytest.raises(SystemExit) as refused:
         main([*args, "--hyperparams", "mine.yml"])
     assert refused.value.code == 2
+
+
+def test_self_play_trains_both_sides_with_the_changes_set(tmp_path):
+    # a prey that controls its speed, against every scripted prey: the straight one included
+    train(*ROUND, "--rounds", "1", "--set", "prey_action=turn_and_speed", "--set",
+          "prey_speed=12", "--scripted-preys", "straight,reactive,reactive_noisy,random",
+          "--out", str(tmp_path))  # fmt: skip
+    folder = tmp_path / "reactive" / "ppo_selfplay_s0" / "rounds" / "1"
+    for side in ("pursuers", "prey"):
+        record = json.loads((folder / side / "run.json").read_text())
+        assert record["config"]["prey_action"] == "turn_and_speed"
+        assert record["config"]["prey_speed"] == 12  # the recipes' mixed speeds are set aside
+        assert "prey_speed" not in record["hyperparams"]["mixture"]
+    prey = LearnedPolicy(folder / "prey")
+    assert prey.action_size == 2  # acceleration and turn rate
+    assert prey.prey_settings["prey_action"] == "turn_and_speed"
+    assert prey(np.zeros((5, prey.obs_size), dtype=np.float32)).shape == (5, 2)
+
+
+def test_a_started_team_keeps_its_curriculum_when_asked(tmp_path):
+    from hunting_env.training import SHIPPED_POLICY
+    from hunting_env.training.train import main
+
+    with pytest.raises(SystemExit) as refused:  # nothing started: the option means nothing
+        main([*ROUND, "--init-curriculum", "--out", str(tmp_path)])
+    assert refused.value.code == 2
+    train(*ROUND, "--rounds", "1", "--out", str(tmp_path), "--init", str(SHIPPED_POLICY),
+          "--init-curriculum")  # fmt: skip
+    folder = tmp_path / "reactive" / "ppo_selfplay_s0"
+    recipe = (folder / "ppo_pursuers.yml").read_text()
+    assert "tolerance_curriculum" in recipe and "until: 1333" in recipe  # a third of 4,000
+    record = json.loads((folder / "rounds" / "1" / "pursuers" / "run.json").read_text())
+    assert record["args"]["init_curriculum"] and record["args"]["init"] == str(SHIPPED_POLICY)

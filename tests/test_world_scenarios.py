@@ -147,7 +147,8 @@ def test_the_contacts_split_into_obstacles_walls_and_pursuers():
 
 
 def test_evaluate_sets_a_field_in_every_scenario(tmp_path):
-    from hunting_env.training.evaluate import config_changes, main
+    from hunting_env.config.command_line import config_changes
+    from hunting_env.training.evaluate import main
 
     assert config_changes(["sensing_delay=2", "v_max=[20, 15, 15]"]) == {
         "sensing_delay": 2, "v_max": [20, 15, 15]

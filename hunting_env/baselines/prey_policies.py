@@ -132,7 +132,7 @@ class StraightPrey:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = check_prey_observations(obs, self.config)
-        return np.zeros((obs.shape[0], 1), dtype=np.float32)
+        return _as_action(np.zeros(obs.shape[0]), self.config)
 
 
 @dataclass

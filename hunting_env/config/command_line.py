@@ -141,7 +141,22 @@ def add_dataclass_options(parser: argparse.ArgumentParser, cls: type) -> None:
             )
         elif kind == "list[int]":
             parser.add_argument(flag, type=int, nargs="+", default=[], help=help)
+        elif kind == "list[str]":  # once per value: --set A=1 --set B=2
+            parser.add_argument(flag, action="append", default=[], metavar="FIELD=VALUE", help=help)
         elif spec.name == "out":  # the output folder, checked as it is parsed
             parser.add_argument(flag, type=folder_type(flag), default=spec.default, help=help)
         else:
             parser.add_argument(flag, type=kinds[kind], default=spec.default, help=help)
+
+
+def config_changes(settings: list[str]) -> dict:
+    """``--set FIELD=VALUE`` options as ``HuntingConfig`` changes, each value read as YAML."""
+    import yaml
+
+    changes = {}
+    for setting in settings:
+        name, sep, value = setting.partition("=")
+        if not sep or not name:
+            raise ValueError(f"--set {setting!r}: expected FIELD=VALUE")
+        changes[name.strip()] = yaml.safe_load(value)
+    return changes

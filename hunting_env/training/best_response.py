@@ -27,12 +27,12 @@ from pathlib import Path
 from typing import Any
 
 from hunting_env import HuntingConfig
-from hunting_env.config.command_line import CommandParser, fail
+from hunting_env.config.command_line import CommandParser, config_changes, fail
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import play
 from hunting_env.training.atomic import write_text
 from hunting_env.training.hyperparams import HYPERPARAMS_DIR
-from hunting_env.training.scoring import config_changes, rate_interval
+from hunting_env.training.scoring import rate_interval
 from hunting_env.training.train_args import EVAL_SEED
 
 ROLLOUT_SHAPE = {"n_envs": 256, "n_steps": 64}

@@ -27,11 +27,11 @@ from pathlib import Path
 import numpy as np
 
 from hunting_env import HuntingConfig
-from hunting_env.config.command_line import CommandParser, fail
+from hunting_env.config.command_line import CommandParser, config_changes, fail
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import play
 from hunting_env.training.atomic import save_with, write_text
-from hunting_env.training.scoring import config_changes, load_policies, summarise
+from hunting_env.training.scoring import load_policies, summarise
 from hunting_env.training.train_args import EVAL_SEED
 
 SCRIPTED_PREY = ("straight", "reactive", "reactive_noisy", "random")

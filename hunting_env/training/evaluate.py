@@ -34,7 +34,7 @@ import sys
 from pathlib import Path
 
 from hunting_env import HuntingConfig
-from hunting_env.config.command_line import CommandParser, fail
+from hunting_env.config.command_line import CommandParser, config_changes, fail
 from hunting_env.config.scenarios import WORLD_SCENARIOS
 from hunting_env.config.tasks import ARENA_OBSTACLES, FAST_PREY
 from hunting_env.observe.observation import fit_policy
@@ -43,7 +43,6 @@ from hunting_env.training.atomic import write_text
 from hunting_env.training.curves import learning_curves
 from hunting_env.training.eval_report import markdown, plot, success_figure  # noqa: F401
 from hunting_env.training.scoring import (  # noqa: F401  (re-exported)
-    config_changes,
     load_policies,
     rate_interval,
     summarise,

@@ -125,6 +125,16 @@ def validation_configs(names: list[str], env_kwargs: dict[str, Any]) -> list[Any
     return [HuntingConfig.from_scenario(name, **task) for name in names]
 
 
+def with_changes(params: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """The recipe ``params`` with the config ``changes`` (``--set FIELD=VALUE``) in its
+    ``env_kwargs``, and the fields they set taken out of its ``mixture``: a change holds for
+    every training and validation configuration."""
+    if not changes:
+        return params
+    mixture = {k: v for k, v in params["mixture"].items() if k not in changes}
+    return {**params, "env_kwargs": {**params["env_kwargs"], **changes}, "mixture": mixture}
+
+
 def split(params: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
     """Run settings (RUN_KEYS) and the algorithm's own keyword arguments."""
     run = {k: v for k, v in params.items() if k in RUN_KEYS}

@@ -97,16 +97,3 @@ def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
         table[name] = [lambda cfg, p=p: p for p in instances]
         table[name + "@runs"] = paths
     return table
-
-
-def config_changes(settings: list[str]) -> dict:
-    """``--set FIELD=VALUE`` options as ``HuntingConfig`` changes, each value read as YAML."""
-    import yaml
-
-    changes = {}
-    for setting in settings:
-        name, sep, value = setting.partition("=")
-        if not sep or not name:
-            raise ValueError(f"--set {setting!r}: expected FIELD=VALUE")
-        changes[name.strip()] = yaml.safe_load(value)
-    return changes

@@ -18,6 +18,10 @@ The team size is the scenario's (three pursuers by default): the prey observes e
 so a prey policy is tied to one team size, and the pursuers' recipe is used with its mixture
 of team sizes cut to that one (and without its prey behaviours, since the prey is the agent),
 its tolerance curriculum ending by a third of the rounds' budget.
+``--set FIELD=VALUE`` changes the task for both sides (``--set prey_action=turn_and_speed``: a
+prey that controls its speed, met by the team's pool of scripted preys at their top speed).
+A started team (``--init``) trains at the task's tolerances, unless ``--init-curriculum`` keeps
+the curriculum for it (for a task it does not capture yet).
 ``--init RUN`` and ``--init-prey RUN`` start the team and the prey from trained policies (the
 shipped ones, say) instead of from scratch; round 1 loads them, later rounds go on from there.
 Writes ``<out>/<scenario>/<algo>_selfplay_s<seed>/``.
@@ -35,6 +39,7 @@ from pathlib import Path
 import yaml
 
 from hunting_env import HuntingConfig
+from hunting_env.config.command_line import config_changes
 from hunting_env.training.atomic import write_text
 from hunting_env.training.hyperparams import HYPERPARAMS_DIR
 from hunting_env.training.sb3_train import train
@@ -137,7 +142,7 @@ def self_play(args: Args) -> Path:
         else {"started_from": started_from, "rounds": []}
     )
     folder.mkdir(parents=True, exist_ok=True)
-    n = HuntingConfig.from_scenario(args.scenario).n_pursuers
+    n = HuntingConfig.from_scenario(args.scenario, **config_changes(args.set)).n_pursuers
     sides = {
         "pursuers": dataclasses.replace(
             args,
@@ -145,7 +150,11 @@ def self_play(args: Args) -> Path:
             out=str(folder / "pursuers"),
             hyperparams=str(
                 pursuers_recipe(
-                    args.algo, n, args.rounds * args.round_timesteps, folder, bool(args.init)
+                    args.algo,
+                    n,
+                    args.rounds * args.round_timesteps,
+                    folder,
+                    started=bool(args.init) and not args.init_curriculum,
                 )
             ),
             seeds=[],

@@ -38,12 +38,18 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives import ClipPPOLoss, ValueEstimators
 
 from hunting_env import HuntingConfig
+from hunting_env.config.command_line import config_changes
 from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
 from hunting_env.observe.observation import obs_fields
 from hunting_env.paper.episodes import play
 from hunting_env.training.atomic import write_text
 from hunting_env.training.curriculum import ToleranceCurriculum
-from hunting_env.training.hyperparams import mixture_configs, validation_configs, whole_rollouts
+from hunting_env.training.hyperparams import (
+    mixture_configs,
+    validation_configs,
+    whole_rollouts,
+    with_changes,
+)
 from hunting_env.training.run_record import CheckpointError
 from hunting_env.training.torchrl_files import last_checkpoint, save_checkpoint, save_evaluations
 from hunting_env.training.torchrl_memory import (
@@ -266,7 +272,9 @@ def train(args) -> Path:
 
     from hunting_env.training.train_args import run_dir
 
-    params = load_settings(args.algo, args.scenario, args.hyperparams)
+    params = with_changes(
+        load_settings(args.algo, args.scenario, args.hyperparams), config_changes(args.set)
+    )
     torch.set_num_threads(args.threads)
     out = run_dir(args)
     trainer = Trainer(args, params)

@@ -31,6 +31,10 @@ class Args:
     task: str = ""
     """A benchmark task by name (hunting-env benchmark --list) instead of --scenario: the
     recipe trains on the task's configuration (a recipe's mixture varies its own fields)."""
+    set: list[str] = field(default_factory=list)
+    """FIELD=VALUE, a HuntingConfig field (a YAML value) for every training and validation
+    configuration, once per field: it overrides the recipe's env_kwargs and takes the field
+    out of the recipe's mixture (--set prey_speed=16 --set prey_action=turn_and_speed)."""
     seed: int = 0
     """Seed of the run (model, environments, sampling); below 1,000,000."""
     seeds: list[int] = field(default_factory=list)
@@ -82,6 +86,10 @@ class Args:
     init: str = ""
     """Start from this trained run's policy (a run folder or a shipped policy of the same side
     and sizes), then train it with this run's recipe; with --side both, the team's start."""
+    init_curriculum: bool = False
+    """With --side both and --init: keep the pursuers' tolerance curriculum for the started
+    team (wide tolerances first, the task's by a third of the rounds' budget), for a task it
+    does not capture yet; without, a started team trains at the task's tolerances."""
     init_prey: str = ""
     """With --side both: the prey's start, a trained prey's run folder (see --init)."""
 
@@ -111,6 +119,13 @@ def parse_args(argv: list[str] | None = None) -> Args:
         if args.task not in TASKS:
             parser.error(f"--task {args.task!r}; allowed: {', '.join(TASKS)}")
         args.scenario = args.task
+    try:
+        from hunting_env import HuntingConfig
+        from hunting_env.config.command_line import config_changes
+
+        HuntingConfig.from_scenario(args.scenario, **config_changes(args.set))
+    except ValueError as exc:
+        parser.error(str(exc))
     if args.backend not in BACKENDS:
         parser.error(f"--backend {args.backend!r}; allowed: {', '.join(BACKENDS)}")
     allowed = ALGOS_OF_BACKEND[args.backend]
@@ -139,6 +154,9 @@ def parse_args(argv: list[str] | None = None) -> Args:
         unknown = [p for p in args.scripted_preys.split(",") if p not in prey_behaviour_names()]
         if unknown:
             parser.error(f"--scripted-preys {unknown}: allowed {', '.join(prey_behaviour_names())}")
+    if args.init_curriculum and not (args.side == "both" and args.init):
+        parser.error("--init-curriculum is for a started self-play team: use it with --side both "
+                     "and --init")  # fmt: skip
     if args.init_prey and args.side != "both":
         parser.error("--init-prey is the prey's start in self-play: use it with --side both")
     if args.prey and args.side != "pursuers":
