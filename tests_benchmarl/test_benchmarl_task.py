@@ -72,8 +72,9 @@ def test_each_algorithm_runs_an_experiment_of_a_few_hundred_frames(tmp_path, alg
     assert exported == (algo != "maddpg")  # a Gaussian actor is exported, MADDPG's is not
 
 
-def quick_experiment(tmp_path, algo="mappo", callbacks=(), tanh_normal=None):
-    """A BenchMARL experiment of the task with tiny batches, built but not run."""
+def quick_experiment(tmp_path, algo="mappo", callbacks=(), **settings):
+    """A BenchMARL experiment of the task with tiny batches and the ``settings``
+    (``benchmarl_experiment.Settings``' fields), built but not run."""
     from benchmarl.experiment import Experiment
 
     from hunting_env.training.benchmarl_experiment import (
@@ -85,7 +86,7 @@ def quick_experiment(tmp_path, algo="mappo", callbacks=(), tanh_normal=None):
 
     return Experiment(
         task=HuntingTask.MIXED.get_task(config={}),
-        algorithm_config=algorithm_config(algo, Settings(tanh_normal=tanh_normal)),
+        algorithm_config=algorithm_config(algo, Settings(**settings)),
         model_config=model_config(True),
         critic_model_config=model_config(True),
         seed=0,
@@ -118,6 +119,28 @@ def test_the_exported_actor_acts_as_benchmarls_deterministic_policy(tmp_path, al
     assert np.abs(expected).max() > 0.99  # the comparison covers saturated actions
 
 
+@pytest.mark.parametrize("algo", ["mappo", "ippo"])
+def test_normalized_advantages_are_the_one_change_to_benchmarls_algorithm(tmp_path, algo):
+    import dataclasses
+
+    from benchmarl.algorithms import Ippo, Mappo
+
+    from hunting_env.envs.torchrl_env import PURSUER_GROUP
+    from hunting_env.training.benchmarl_experiment import Settings, algorithm_config
+
+    plain = quick_experiment(tmp_path, algo)
+    normalized = quick_experiment(tmp_path, algo, normalize_advantage=True)
+    assert not plain.losses[PURSUER_GROUP].normalize_advantage
+    assert normalized.losses[PURSUER_GROUP].normalize_advantage
+    assert normalized.losses[PURSUER_GROUP].normalize_advantage_exclude_dims == (-1,)
+    assert isinstance(normalized.algorithm, {"mappo": Mappo, "ippo": Ippo}[algo])
+    # every setting of BenchMARL's configuration is the same
+    configs = [algorithm_config(algo, Settings(normalize_advantage=n)) for n in (False, True)]
+    assert dataclasses.asdict(configs[0]) == dataclasses.asdict(configs[1])
+    loss = normalized.losses[PURSUER_GROUP]
+    assert loss.clip_epsilon == plain.losses[PURSUER_GROUP].clip_epsilon
+
+
 def test_the_curriculum_widens_the_collectors_tolerances_and_narrows_them_by_agent_step(tmp_path):
     from hunting_env.training.benchmarl_experiment import ToleranceCurriculumCallback
     from hunting_env.training.curriculum import ToleranceCurriculum
@@ -142,9 +165,11 @@ def test_a_run_records_its_settings_and_plays_as_a_run_of_this_package(tmp_path)
 
     argv = ["--algo", "ippo", "--frames", "400", "--quick", "--episodes", "2", "--seed", "4"]
     tuned = ["--entropy-coef", "0.005", "--lmbda", "0.95", "--tolerance-curriculum", "3", "1e6"]
+    tuned.append("--normalize-advantage")
     assert main([*argv, *tuned, "--out", str(tmp_path)]) == 0
     record = json.loads((tmp_path / "ippo_s4" / "run.json").read_text())
     assert record["entropy_coef"] == 0.005 and record["lmbda"] == 0.95
+    assert record["normalize_advantage"] is True
     assert record["curriculum"] == {"start_factor": 3.0, "until": 1_000_000}
     policy = load_run(tmp_path / "ippo_s4")
     assert policy(np.zeros((2, 5, 19))).shape == (2, 5, 2)
@@ -157,6 +182,7 @@ def test_a_run_records_its_settings_and_plays_as_a_run_of_this_package(tmp_path)
         (["--entropy-coef", "-1"], "--entropy-coef -1.0: allowed a number >= 0"),
         (["--tolerance-curriculum", "30", "100"], "tolerance_curriculum="),
         (["--scale-mapping", "bogus"], "--scale-mapping 'bogus': allowed biased_softplus_<scale>"),
+        (["--algo", "masac", "--normalize-advantage"], "--normalize-advantage: allowed with"),
     ],
 )
 def test_bad_settings_are_refused_with_what_is_allowed(argv, message, capsys):

@@ -1,11 +1,12 @@
 """How a BenchMARL experiment on hunting-env is set up: its settings, the tolerance curriculum as a
 BenchMARL callback, and the trained policy as a batched policy.
 
-BenchMARL's algorithms run unchanged; what :class:`Settings` changes are the knobs BenchMARL
-itself exposes (its experiment's batch shapes and learning rate, its model's layers, its
-algorithm's entropy coefficient and GAE lambda) and what the task controls (the reward scale and
-the capture tolerances during training). Each is off by default, so ``Settings()`` is BenchMARL's
-own configuration; docs/marl.md, "BenchMARL", says which of them made its MAPPO and IPPO learn.
+What :class:`Settings` changes are the knobs BenchMARL itself exposes (its experiment's batch
+shapes and learning rate, its model's layers, its algorithm's entropy coefficient and GAE
+lambda), what the task controls (the reward scale and the capture tolerances during training),
+and one thing BenchMARL 1.5 hard-codes: its PPO loss does not normalise the advantages, which
+:class:`NormalizedAdvantage` turns on and changes nothing else. Each is off by default, so
+``Settings()`` is BenchMARL's own configuration; docs/marl.md, "BenchMARL", says what each did.
 """
 
 from __future__ import annotations
@@ -17,6 +18,14 @@ from typing import Any
 
 import numpy as np
 import torch
+from benchmarl.algorithms import (
+    Ippo,
+    IppoConfig,
+    MaddpgConfig,
+    Mappo,
+    MappoConfig,
+    MasacConfig,
+)
 from benchmarl.experiment.callback import Callback
 
 from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
@@ -45,6 +54,9 @@ class Settings:
             ``"biased_softplus_1.0"``; ``mappo.yml``'s actor starts at exp(-0.5) = 0.61).
         curriculum: the capture tolerances during training, as ``mappo.yml``'s
             ``tolerance_curriculum`` (:class:`ToleranceCurriculumCallback`).
+        normalize_advantage: whether the on-policy losses standardise each minibatch's
+            advantages, as ``mappo.yml`` and SB3 do (BenchMARL: no, and no option;
+            :class:`NormalizedAdvantage`).
     """
 
     recipe: bool = False
@@ -54,6 +66,7 @@ class Settings:
     tanh_normal: bool | None = None
     scale_mapping: str | None = None
     curriculum: ToleranceCurriculum | None = None
+    normalize_advantage: bool = False
 
     def record(self) -> dict[str, Any]:
         """The settings as a run record stores them."""
@@ -63,11 +76,53 @@ class Settings:
         return fields
 
 
+class NormalizedAdvantage:
+    """A BenchMARL PPO algorithm whose loss standardises the advantages of each minibatch
+    (``ClipPPOLoss.normalize_advantage``): BenchMARL 1.5's MAPPO and IPPO build the loss with
+    ``normalize_advantage=False`` and expose no option, so this sets the flag on the loss they
+    build. Mixed in before :class:`benchmarl.algorithms.Mappo` or ``Ippo``."""
+
+    def _get_loss(self, group, policy_for_loss, continuous):
+        loss, delay_value = super()._get_loss(group, policy_for_loss, continuous)
+        loss.normalize_advantage = True
+        # over the batch and the agents together, as mappo.yml's loss (the last axis has size 1)
+        loss.normalize_advantage_exclude_dims = (-1,)
+        return loss, delay_value
+
+
+class NormalizedMappo(NormalizedAdvantage, Mappo):
+    """BenchMARL's MAPPO with standardised advantages."""
+
+
+class NormalizedIppo(NormalizedAdvantage, Ippo):
+    """BenchMARL's IPPO with standardised advantages."""
+
+
+@dataclass
+class NormalizedMappoConfig(MappoConfig):
+    """:class:`benchmarl.algorithms.MappoConfig` for :class:`NormalizedMappo`."""
+
+    @staticmethod
+    def associated_class():
+        return NormalizedMappo
+
+
+@dataclass
+class NormalizedIppoConfig(IppoConfig):
+    """:class:`benchmarl.algorithms.IppoConfig` for :class:`NormalizedIppo`."""
+
+    @staticmethod
+    def associated_class():
+        return NormalizedIppo
+
+
+NORMALIZED = {"mappo": NormalizedMappoConfig, "ippo": NormalizedIppoConfig}
+
+
 def algorithm_config(name: str, settings: Settings = Settings()):
     """BenchMARL's own configuration of an algorithm (its YAML defaults), with the settings'
-    entropy bonus, GAE lambda, squashing and scale mapping for MAPPO and IPPO."""
-    from benchmarl.algorithms import IppoConfig, MaddpgConfig, MappoConfig, MasacConfig
-
+    entropy bonus, GAE lambda, squashing, scale mapping and advantage normalisation for MAPPO
+    and IPPO."""
     configs = {"mappo": MappoConfig, "ippo": IppoConfig, "masac": MasacConfig}
     configs["maddpg"] = MaddpgConfig
     config = configs[name].get_from_yaml()
@@ -79,6 +134,9 @@ def algorithm_config(name: str, settings: Settings = Settings()):
             "use_tanh_normal": settings.tanh_normal,
         }
         config = dataclasses.replace(config, **{k: v for k, v in changes.items() if v is not None})
+        if settings.normalize_advantage:
+            fields = dataclasses.fields(config)
+            config = NORMALIZED[name](**{f.name: getattr(config, f.name) for f in fields})
     return config
 
 

@@ -233,6 +233,7 @@ def settings_from_args(args: argparse.Namespace) -> Settings:
         scale_mapping=args.scale_mapping,
         tanh_normal=args.tanh_normal,
         curriculum=curriculum,
+        normalize_advantage=args.normalize_advantage,
     )
 
 
@@ -274,6 +275,12 @@ def build_parser() -> argparse.ArgumentParser:
         "biased_softplus_1.0, an initial scale of 1)",
     )
     parser.add_argument(
+        "--normalize-advantage",
+        action="store_true",
+        help="MAPPO/IPPO: standardise each minibatch's advantages, as mappo.yml does (BenchMARL "
+        "hard-codes no normalisation; the algorithm is otherwise BenchMARL's)",
+    )
+    parser.add_argument(
         "--tolerance-curriculum",
         nargs=2,
         metavar=("FACTOR", "UNTIL"),
@@ -293,6 +300,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--entropy-coef {args.entropy_coef}: allowed a number >= 0")
     if args.lmbda is not None and not 0 <= args.lmbda <= 1:
         parser.error(f"--lmbda {args.lmbda}: allowed a number in [0, 1]")
+    if args.normalize_advantage and not set(args.algo) <= set(ON_POLICY):
+        parser.error(f"--normalize-advantage: allowed with --algo {' or '.join(ON_POLICY)} only")
     if args.frames < 1 or args.episodes < 1 or min(args.seed) < 0:
         parser.error("--frames and --episodes must be >= 1, --seed >= 0")
     if args.scale_mapping is not None:
