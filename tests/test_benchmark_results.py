@@ -131,6 +131,18 @@ def test_the_leaderboard_ranks_compares_and_calibrates(tmp_path):
     assert "**no**" in (tmp_path / "board" / "calibration.md").read_text()
 
 
+def test_a_tie_in_iqm_is_ranked_by_the_mean(tmp_path):
+    results = [  # the same IQM (the one task at 0 is trimmed); read in this order
+        fake_result("easy", "dropped_one", rates("easy", 1.0, t0=0.0)),
+        fake_result("easy", "every_one", rates("easy", 1.0)),
+    ]
+    document = build_report(write_all(tmp_path, results), tmp_path / "board", figures=False)
+    rows = document["suites"]["easy"]["methods"]
+    assert rows["dropped_one"]["iqm"] == rows["every_one"]["iqm"] == 1.0
+    board = (tmp_path / "board" / "leaderboard.md").read_text()
+    assert board.index("| every_one |") < board.index("| dropped_one |")
+
+
 def test_the_command_lists_plays_and_writes_valid_results(tmp_path, capsys):
     assert benchmark(["--list"]) == 0
     listing = capsys.readouterr().out

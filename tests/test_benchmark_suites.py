@@ -20,7 +20,7 @@ PINNED = {
     "medium": "f6a8a20b2f865b84",
     "hard": "ac5ef3629d8e9d53",
     "sensing": "2ccd473cf62f28f8",
-    "adversary": "2c318bc0e619bb7c",
+    "adversary": "86d056d1edcea960",
     "world": "2313a431e4a52bd7",
     "generalisation": "07a270cdf78f504a",
 }
@@ -72,7 +72,33 @@ def test_every_task_passes_the_checkers(name):
     assert env.config == task_config(name)
     parallel_api_test(env, num_cycles=60)
     api_test(hunting_v1.env(task=name), num_cycles=30)
-    check_env(gym.make("hunting_env/HuntingCentralized-v1", scenario=name).unwrapped)
+    if TASKS[name].prey:  # the prey is an agent: its own Gymnasium view, not the team's
+        assert "prey_0" in env.possible_agents
+        check_env(gym.make("hunting_env/HuntingPrey-v1", scenario=name).unwrapped)
+    else:
+        check_env(gym.make("hunting_env/HuntingCentralized-v1", scenario=name).unwrapped)
+
+
+def test_a_learned_prey_task_is_played_by_its_shipped_prey():
+    from hunting_env.baselines import make_policy
+    from hunting_env.leaderboard.play import task_prey, task_scores
+    from hunting_env.training import SHIPPED_DIR
+    from hunting_env.training.policy import LearnedPolicy
+
+    learned = [name for name in get_suite_tasks("adversary") if TASKS[name].prey]
+    assert learned == ["reactive-learned-prey-speed", "arena-learned-prey-20"]
+    for name in learned:
+        spec, cfg = TASKS[name], task_config(name)
+        prey = LearnedPolicy(SHIPPED_DIR / spec.prey)
+        assert prey.side == "prey" and cfg.prey_mode == "agent"
+        assert prey.prey_settings == {key: getattr(cfg, key) for key in prey.prey_settings}
+        assert prey.record["config"]["prey_speed"] == cfg.prey_speed
+        assert task_prey(spec, cfg) is not None
+    assert task_prey(TASKS["reactive"], task_config("reactive")) is None
+    # the shipped team's exploit: the law, which it was not trained against, catches it at times
+    scores = task_scores(learned[0], lambda cfg: make_policy("cooperative", cfg), episodes=8)
+    scripted = task_scores("reactive", lambda cfg: make_policy("cooperative", cfg), episodes=8)
+    assert scores["capture"] < scripted["capture"] and scores["outcomes"] != scripted["outcomes"]
 
 
 def test_an_unknown_task_is_refused_by_name():

@@ -109,3 +109,37 @@ def test_the_shipped_fast_prey_replays_its_actions_and_plays_every_team_size():
         cfg = HuntingConfig.from_scenario("arena", n_pursuers=n, prey_speed=20.0)
         scores = play(cfg, make_policy("cooperative", cfg), 2, seed=5, prey_policy=prey)
         assert scores.success.shape == (2,) and np.isfinite(scores.formation_error).all()
+
+
+def test_the_shipped_speed_prey_replays_its_actions_and_stops_to_escape():
+    from hunting_env import BatchedHunting, HuntingConfig
+    from hunting_env.model.dynamics import V
+    from hunting_env.training import SHIPPED_POLICY, SHIPPED_SPEED_PREY
+    from hunting_env.training.resolve import team_policy
+    from hunting_env.training.ship import record_actions
+
+    prey = LearnedPolicy(SHIPPED_SPEED_PREY)
+    assert prey.side == "prey" and prey.record["args"]["pursuers"].endswith("shipped/ppo_v5")
+    assert prey.prey_settings["prey_action"] == "turn_and_speed"
+    record = np.load(SHIPPED_SPEED_PREY / "recorded_actions.npz")
+    assert record["actions"].shape == (8, 2)
+    assert np.allclose(prey(record["observations"]), record["actions"], atol=1e-5)
+    again = record_actions(prey)
+    assert np.allclose(again["observations"][:4], record["observations"][:4], atol=1e-6)
+    # against the team it was trained to beat it slows to a standstill and is never captured
+    cfg = HuntingConfig.from_scenario(
+        "reactive", prey_mode="agent", prey_action="turn_and_speed", prey_obs_version=1,
+        obs_version=1, max_cycles=300,
+    )  # fmt: skip
+    team = team_policy(str(SHIPPED_POLICY), cfg)
+    sim = BatchedHunting(cfg, num_envs=4, seed=9_100_000, autoreset=False)
+    sim.reset()
+    captured, speeds = np.zeros(4, dtype=bool), []
+    for _ in range(300):
+        result = sim.step(team(sim.observations()), prey_actions=prey(sim.prey_observations()))
+        captured |= result.terminated
+        speeds.append(sim.state.bodies[:, -1, V].copy())
+    assert not captured.any()
+    # it could run at 10 m/s, as the scripted preys do; it spends its time at a standstill
+    speeds = np.array(speeds)[100:]
+    assert (speeds < 1.0).mean() > 0.4 and speeds.mean() < 0.4 * cfg.prey_speed

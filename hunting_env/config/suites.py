@@ -36,7 +36,7 @@ def task_content(name: str) -> dict[str, Any]:
     (defaults included, so that a changed default changes the content)."""
     spec = get_task(name)
     config = dataclasses.asdict(task_config(name))
-    return {
+    content = {
         "name": name,
         "scenario": spec.scenario,
         "changes": dict(spec.changes),
@@ -45,6 +45,9 @@ def task_content(name: str) -> dict[str, Any]:
         "metrics": list(spec.metrics),
         "config": json.loads(json.dumps(config, sort_keys=True, default=list)),
     }
+    if spec.prey:  # only where there is one: the other tasks' contents stay as they were
+        content["prey"] = spec.prey
+    return content
 
 
 def suite_content(name: str) -> dict[str, Any]:

@@ -43,11 +43,22 @@ class Task:
     test_seed: int = TEST_SEED
     """The first test episode's seed."""
     metrics: tuple[str, ...] = METRICS
+    prey: str = ""
+    """A shipped learned prey by name (``hunting_env/training/shipped/<prey>``) that plays the
+    agent ``prey_0`` of the task's configuration (``prey_mode="agent"``, with that prey's
+    observation and action among the changes); empty for the scenario's own prey."""
 
 
-def task(scenario: str, summary: str, episodes: int = 100, **changes: Any) -> Task:
-    """A :class:`Task` with its changes frozen."""
-    return Task(scenario, MappingProxyType(dict(changes)), summary, episodes)
+def task(scenario: str, summary: str, episodes: int = 100, prey: str = "", **changes: Any) -> Task:
+    """A :class:`Task` with its changes frozen; a ``prey`` task makes its prey the agent."""
+    if prey:
+        changes = {"prey_mode": "agent", **changes}
+    return Task(scenario, MappingProxyType(dict(changes)), summary, episodes, prey=prey)
+
+
+LEARNED_PREY = {"prey_obs_version": 1, "prey_action": "turn_and_speed"}
+"""The observation and action of the shipped preys that play a task (``prey_fast_v1``,
+``prey_speed_v1``): one policy for every team size, its speed its own."""
 
 
 ARENA_OBSTACLES = {
@@ -130,6 +141,21 @@ TASKS: dict[str, Task] = {
     "mixed-team-prey-14.5": task("mixed_team", "the mixed team, a 14.5 m/s prey", prey_speed=14.5),
     "reactive-prey-19": task("reactive", "the reactive prey at 19 m/s", prey_speed=19.0),
     **_fast_prey_tasks(),
+    # learned preys (a task's ``prey``)
+    "reactive-learned-prey-speed": task(
+        "reactive",
+        "a learned prey that controls its speed up to 10 m/s (prey_speed_v1: it escapes by "
+        "stopping)",
+        prey="prey_speed_v1",
+        **LEARNED_PREY,
+    ),
+    "arena-learned-prey-20": task(
+        "arena",
+        "a learned prey as fast as the team, 20 m/s, in the 300 m arena (prey_fast_v1)",
+        prey="prey_fast_v1",
+        prey_speed=20.0,
+        **LEARNED_PREY,
+    ),
 }
 """Every benchmark task by name."""
 
@@ -201,9 +227,16 @@ SUITES: dict[str, Suite] = {
         "late, lost and noisy measurements",
     ),
     "adversary": Suite(
-        1,
-        ("reactive-prey-16", "reactive-prey-19", *(name for name in TASKS if "-prey-2" in name)),
-        "preys as fast as the team and faster, in the open and in the arena",
+        2,
+        (
+            "reactive-prey-16",
+            "reactive-prey-19",
+            *(name for name in TASKS if "-prey-2" in name and not TASKS[name].prey),
+            "reactive-learned-prey-speed",
+            "arena-learned-prey-20",
+        ),
+        "preys as fast as the team and faster, in the open and in the arena, and learned preys "
+        "(version 2 added the learned preys)",
     ),
     "world": Suite(
         1,

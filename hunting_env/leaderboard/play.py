@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from hunting_env.config.suites import get_suite_tasks, get_task, task_config
+from hunting_env.config.tasks import Task
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import play
 from hunting_env.training.stats import wilson_interval
@@ -21,6 +22,17 @@ PolicyFactory = Callable[[Any], Any]
 def _mean_or_none(values: np.ndarray) -> float | None:
     values = values[np.isfinite(values)]
     return float(values.mean()) if values.size else None
+
+
+def task_prey(spec: Task, cfg: Any):
+    """The learned prey that plays the task's ``prey_0`` (``Task.prey``, a shipped prey by
+    name), or ``None`` for the scenario's own prey."""
+    if not spec.prey:
+        return None
+    from hunting_env.training import SHIPPED_DIR
+    from hunting_env.training.resolve import prey_policy
+
+    return prey_policy(str(SHIPPED_DIR / spec.prey), cfg)
 
 
 def task_scores(name: str, make: PolicyFactory, episodes: int | None = None) -> dict[str, Any]:
@@ -35,7 +47,7 @@ def task_scores(name: str, make: PolicyFactory, episodes: int | None = None) -> 
     base = task_config(name)
     cfg, policy = fit_policy(make(base), base)
     started = time.perf_counter()
-    scores = play(cfg, policy, count, seed=spec.test_seed)
+    scores = play(cfg, policy, count, seed=spec.test_seed, prey_policy=task_prey(spec, cfg))
     captured = scores.success.astype(bool)
     low, high = wilson_interval(int(captured.sum()), captured.size)
     return {

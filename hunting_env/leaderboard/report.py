@@ -32,7 +32,8 @@ def suite_section(suite: str, methods: dict[str, list[dict]]) -> tuple[str, dict
     first = next(iter(methods.values()))[0]
     rows = {name: method_summary(runs) for name, runs in methods.items()}
     improvement = improvement_over_law(methods)
-    ranked = sorted(rows, key=lambda name: -rows[name]["iqm"])
+    # by IQM, ties (100% for many on easy tasks) broken by the plain mean over (seed, task)
+    ranked = sorted(rows, key=lambda name: (-rows[name]["iqm"], -rows[name]["mean"]))
     lines = [
         f"## {suite} (version {first['suite_version']}, hash `{first['suite_hash']}`)",
         "",

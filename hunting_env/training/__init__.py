@@ -15,6 +15,8 @@ its last four observations and was trained on late and lost measurements (recipe
 
 from pathlib import Path
 
+SHIPPED_DIR = Path(__file__).parent / "shipped"
+"""Where the shipped runs are, each in a folder of its name (a task's ``prey`` names one)."""
 SHIPPED_POLICY = Path(__file__).parent / "shipped" / "ppo_v5"
 """The shipped PPO run (``model.zip``, ``vecnormalize.pkl``, ``run.json``); load it with
 ``hunting_env.training.policy.LearnedPolicy(SHIPPED_POLICY)``."""
@@ -33,6 +35,10 @@ SHIPPED_FAST_PREY = Path(__file__).parent / "shipped" / "prey_fast_v1"
 """A prey as fast as the team (20 m/s, ``prey_action="turn_and_speed"``) trained in the walled
 arena against ``SHIPPED_SELFPLAY_TEAM`` (``evaluate --best-response``, 3 M prey steps); it
 observes ``prey_obs_version=1``, so it plays every team size."""
+SHIPPED_SPEED_PREY = Path(__file__).parent / "shipped" / "prey_speed_v1"
+"""A prey that controls its speed (``prey_action="turn_and_speed"``, up to the default
+10 m/s; ``prey_obs_version=1``), trained on ``reactive`` as the best response to
+``SHIPPED_POLICY`` (``evaluate --best-response``, 10 M prey steps): it escapes by stopping."""
 SHIPPED_MEMORY_TEAM = Path(__file__).parent / "shipped" / "ppo_memory_v1"
 """The shipped team with memory (recipe ``ppo_memory.yml`` version 1: ``obs_history`` 4, sensing
 delay 0-3 periods and dropout 0-0.5 drawn per training episode)."""
