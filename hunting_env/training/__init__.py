@@ -17,28 +17,28 @@ from pathlib import Path
 
 SHIPPED_DIR = Path(__file__).parent / "shipped"
 """Where the shipped runs are, each in a folder of its name (a task's ``prey`` names one)."""
-SHIPPED_POLICY = Path(__file__).parent / "shipped" / "ppo_v5"
+SHIPPED_POLICY = SHIPPED_DIR / "ppo_v5"
 """The shipped PPO run (``model.zip``, ``vecnormalize.pkl``, ``run.json``); load it with
 ``hunting_env.training.policy.LearnedPolicy(SHIPPED_POLICY)``."""
-SHIPPED_POLICY_V1 = Path(__file__).parent / "shipped" / "ppo_v1"
+SHIPPED_POLICY_V1 = SHIPPED_DIR / "ppo_v1"
 """The PPO run shipped before version 5 of the recipe (recipe version 3, seed 4)."""
-SHIPPED_POLICY_V0 = Path(__file__).parent / "shipped" / "ppo_mixed"
+SHIPPED_POLICY_V0 = SHIPPED_DIR / "ppo_mixed"
 """The first release's PPO run, trained on ``Hunting-v0`` observations."""
-SHIPPED_PREY = Path(__file__).parent / "shipped" / "prey_v1"
+SHIPPED_PREY = SHIPPED_DIR / "prey_v1"
 """The shipped prey's run, trained against the cooperative law (the prey as ``prey_0``)."""
-SHIPPED_SELFPLAY_TEAM = Path(__file__).parent / "shipped" / "selfplay_team_v1"
+SHIPPED_SELFPLAY_TEAM = SHIPPED_DIR / "selfplay_team_v1"
 """The pursuer team of the shipped self-play run (its last round), started from
 ``SHIPPED_POLICY``."""
-SHIPPED_SELFPLAY_PREY = Path(__file__).parent / "shipped" / "selfplay_prey_v1"
+SHIPPED_SELFPLAY_PREY = SHIPPED_DIR / "selfplay_prey_v1"
 """The prey of the shipped self-play run (its last round), started from ``SHIPPED_PREY``."""
-SHIPPED_FAST_PREY = Path(__file__).parent / "shipped" / "prey_fast_v1"
+SHIPPED_FAST_PREY = SHIPPED_DIR / "prey_fast_v1"
 """A prey as fast as the team (20 m/s, ``prey_action="turn_and_speed"``) trained in the walled
 arena against ``SHIPPED_SELFPLAY_TEAM`` (``evaluate --best-response``, 3 M prey steps); it
 observes ``prey_obs_version=1``, so it plays every team size."""
-SHIPPED_SPEED_PREY = Path(__file__).parent / "shipped" / "prey_speed_v1"
+SHIPPED_SPEED_PREY = SHIPPED_DIR / "prey_speed_v1"
 """A prey that controls its speed (``prey_action="turn_and_speed"``, up to the default
 10 m/s; ``prey_obs_version=1``), trained on ``reactive`` as the best response to
 ``SHIPPED_POLICY`` (``evaluate --best-response``, 10 M prey steps): it escapes by stopping."""
-SHIPPED_MEMORY_TEAM = Path(__file__).parent / "shipped" / "ppo_memory_v1"
+SHIPPED_MEMORY_TEAM = SHIPPED_DIR / "ppo_memory_v1"
 """The shipped team with memory (recipe ``ppo_memory.yml`` version 1: ``obs_history`` 4, sensing
 delay 0-3 periods and dropout 0-0.5 drawn per training episode)."""

@@ -37,7 +37,6 @@ import torch
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from hunting_env import HuntingConfig
-from hunting_env.config.command_line import config_changes
 from hunting_env.envs.vec_env import HuntingVecEnv
 from hunting_env.observe.observation import obs_fields
 from hunting_env.training.atomic import save_with, write_text
@@ -220,7 +219,7 @@ def train(args: Args) -> Path:
     prey = args.side == "prey"
     default_file = HYPERPARAMS_DIR / f"{args.algo}_prey.yml" if prey else None
     params = load_hyperparams(args.algo, args.scenario, args.hyperparams or default_file)
-    params = with_changes(params, config_changes(args.set))
+    params = with_changes(params, args.changes)
     run, algo_kwargs = split(params)
     env_kwargs = {**run["env_kwargs"], **({"prey_mode": "agent"} if prey else {})}
     config = HuntingConfig.from_scenario(args.scenario, **env_kwargs)

@@ -39,7 +39,6 @@ from pathlib import Path
 import yaml
 
 from hunting_env import HuntingConfig
-from hunting_env.config.command_line import config_changes
 from hunting_env.training.atomic import write_text
 from hunting_env.training.hyperparams import HYPERPARAMS_DIR
 from hunting_env.training.sb3_train import train
@@ -142,7 +141,7 @@ def self_play(args: Args) -> Path:
         else {"started_from": started_from, "rounds": []}
     )
     folder.mkdir(parents=True, exist_ok=True)
-    n = HuntingConfig.from_scenario(args.scenario, **config_changes(args.set)).n_pursuers
+    n = HuntingConfig.from_scenario(args.scenario, **args.changes).n_pursuers
     sides = {
         "pursuers": dataclasses.replace(
             args,

@@ -38,7 +38,6 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives import ClipPPOLoss, ValueEstimators
 
 from hunting_env import HuntingConfig
-from hunting_env.config.command_line import config_changes
 from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
 from hunting_env.observe.observation import obs_fields
 from hunting_env.paper.episodes import play
@@ -272,9 +271,7 @@ def train(args) -> Path:
 
     from hunting_env.training.train_args import run_dir
 
-    params = with_changes(
-        load_settings(args.algo, args.scenario, args.hyperparams), config_changes(args.set)
-    )
+    params = with_changes(load_settings(args.algo, args.scenario, args.hyperparams), args.changes)
     torch.set_num_threads(args.threads)
     out = run_dir(args)
     trainer = Trainer(args, params)

@@ -93,6 +93,13 @@ class Args:
     init_prey: str = ""
     """With --side both: the prey's start, a trained prey's run folder (see --init)."""
 
+    @property
+    def changes(self) -> dict:
+        """``--set`` as ``HuntingConfig`` changes, field name to value."""
+        from hunting_env.config.command_line import config_changes
+
+        return config_changes(self.set)
+
 
 RLLIB_EPILOG = (
     "With --backend rllib (in the RLlib environment, docs/marl.md) the command takes the "
@@ -121,9 +128,8 @@ def parse_args(argv: list[str] | None = None) -> Args:
         args.scenario = args.task
     try:
         from hunting_env import HuntingConfig
-        from hunting_env.config.command_line import config_changes
 
-        HuntingConfig.from_scenario(args.scenario, **config_changes(args.set))
+        HuntingConfig.from_scenario(args.scenario, **args.changes)
     except ValueError as exc:
         parser.error(str(exc))
     if args.backend not in BACKENDS:
