@@ -116,6 +116,20 @@ def test_the_self_play_recipe_keeps_the_recipes_slots_at_one_team_size(tmp_path)
     assert derived["tolerance_curriculum"]["until"] == 3_000_000
 
 
+def test_the_self_play_recipe_of_the_pursuers_may_be_named(tmp_path):
+    import yaml
+
+    from hunting_env.training.hyperparams import HYPERPARAMS_DIR
+    from hunting_env.training.selfplay import pursuers_recipe
+
+    named = pursuers_recipe("ppo", 3, 9_000_000, tmp_path, source="ppo_stopping")
+    derived = yaml.safe_load(named.read_text())["default"]
+    source = yaml.safe_load((HYPERPARAMS_DIR / "ppo_stopping.yml").read_text())["default"]
+    assert derived["mixture"]["prey_speed"] == source["mixture"]["prey_speed"] == [0, 3, 10, 14]
+    default = yaml.safe_load(pursuers_recipe("ppo", 3, 9_000_000, tmp_path).read_text())
+    assert default["default"]["mixture"]["prey_speed"] == [10, 14]
+
+
 def parameters(run):
     from stable_baselines3 import PPO
 
@@ -194,9 +208,18 @@ def test_self_play_checks_both_starting_points_before_training(tmp_path):
     assert main([*args, "--init-prey", str(SHIPPED_POLICY)]) == 2
     assert main([*args, "--init", str(SHIPPED_PREY)]) == 2
     assert not list(out.rglob("model.zip"))  # no round of either side was trained
-    with pytest.raises(SystemExit) as refused:
+    with pytest.raises(SystemExit) as refused:  # a pursuers' recipe that does not exist
         main([*args, "--hyperparams", "mine.yml"])
     assert refused.value.code == 2
+
+
+def test_self_play_trains_the_pursuers_on_the_recipe_named(tmp_path):
+    train(*ROUND, "--rounds", "1", "--hyperparams", "ppo_stopping", "--out", str(tmp_path))
+    folder = tmp_path / "reactive" / "ppo_selfplay_s0" / "rounds" / "1"
+    pursuers = json.loads((folder / "pursuers" / "run.json").read_text())["hyperparams"]
+    assert pursuers["mixture"]["prey_speed"] == [0, 3, 10, 14]  # the preys that stand too
+    prey = json.loads((folder / "prey" / "run.json").read_text())["hyperparams"]
+    assert prey["mixture"]["prey_speed"] == [10, 14]  # the prey's own recipe, ppo_prey.yml
 
 
 def test_self_play_trains_both_sides_with_the_changes_set(tmp_path):

@@ -143,3 +143,38 @@ def test_the_shipped_speed_prey_replays_its_actions_and_stops_to_escape():
     # it could run at 10 m/s, as the scripted preys do; it spends its time at a standstill
     speeds = np.array(speeds)[100:]
     assert (speeds < 1.0).mean() > 0.4 and speeds.mean() < 0.4 * cfg.prey_speed
+
+
+def test_the_shipped_speed_self_play_team_replays_its_actions_and_captures_the_stopping_prey():
+    from hunting_env import BatchedHunting, HuntingConfig
+    from hunting_env.training import SHIPPED_POLICY, SHIPPED_SELFPLAY_SPEED_TEAM, SHIPPED_SPEED_PREY
+    from hunting_env.training.resolve import team_policy
+    from hunting_env.training.ship import record_actions
+
+    policy = LearnedPolicy(SHIPPED_SELFPLAY_SPEED_TEAM)
+    assert policy.side == "pursuers" and policy.obs_version == 1
+    record = np.load(SHIPPED_SELFPLAY_SPEED_TEAM / "recorded_actions.npz")
+    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
+    again = record_actions(policy)
+    assert np.allclose(again["observations"][:4], record["observations"][:4], atol=1e-6)
+    selfplay = json.loads((SHIPPED_SELFPLAY_SPEED_TEAM / "selfplay.json").read_text())
+    rounds = selfplay["rounds"]
+    assert policy.record["timesteps"] == rounds[-1]["pursuers_steps"]
+    assert policy.record["hyperparams"]["mixture"]["prey_speed"][:2] == [0, 3]  # preys that stand
+    # the prey that stops escapes the shipped PPO team every time; this team captures it
+    cfg = HuntingConfig.from_scenario(
+        "reactive", prey_mode="agent", prey_action="turn_and_speed", prey_obs_version=1,
+        obs_version=1,
+    )  # fmt: skip
+    prey = LearnedPolicy(SHIPPED_SPEED_PREY)
+    captured = {}
+    for name, team_run in (("ppo", SHIPPED_POLICY), ("speed", SHIPPED_SELFPLAY_SPEED_TEAM)):
+        team = team_policy(str(team_run), cfg)
+        sim = BatchedHunting(cfg, num_envs=8, seed=9_100_000, autoreset=False)
+        sim.reset()
+        done = np.zeros(8, dtype=bool)
+        for _ in range(cfg.max_cycles):
+            result = sim.step(team(sim.observations()), prey_actions=prey(sim.prey_observations()))
+            done |= result.terminated
+        captured[name] = done.sum()
+    assert captured["ppo"] == 0 and captured["speed"] >= 3

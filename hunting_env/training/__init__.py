@@ -8,7 +8,9 @@ be checked. ``SHIPPED_PREY``
 is a prey trained against the cooperative law (``train --side prey``; three pursuers), and
 ``SHIPPED_SELFPLAY_TEAM`` and ``SHIPPED_SELFPLAY_PREY`` are the two sides of a self-play run
 (``train --side both``; three pursuers), and ``SHIPPED_FAST_PREY`` a prey as fast as the team
-that plays every team size. ``SHIPPED_MEMORY_TEAM`` is a PPO team that observes
+that plays every team size; ``SHIPPED_SPEED_PREY`` is a prey that controls its speed and
+``SHIPPED_SELFPLAY_SPEED_TEAM`` a self-play team trained against such preys.
+``SHIPPED_MEMORY_TEAM`` is a PPO team that observes
 its last four observations and was trained on late and lost measurements (recipe
 ``ppo_memory.yml``, any team size).
 """
@@ -39,6 +41,12 @@ SHIPPED_SPEED_PREY = SHIPPED_DIR / "prey_speed_v1"
 """A prey that controls its speed (``prey_action="turn_and_speed"``, up to the default
 10 m/s; ``prey_obs_version=1``), trained on ``reactive`` as the best response to
 ``SHIPPED_POLICY`` (``evaluate --best-response``, 10 M prey steps): it escapes by stopping."""
+SHIPPED_SELFPLAY_SPEED_TEAM = SHIPPED_DIR / "selfplay_team_speed_v1"
+"""A self-play team (three pursuers) against preys that control their speed
+(``prey_action="turn_and_speed"``, ``prey_obs_version=1``): started from ``SHIPPED_POLICY``
+retrained on the recipe ``ppo_stopping.yml`` (preys that stand and crawl besides the moving
+ones), then rounds of self-play against learned preys started from ``SHIPPED_SPEED_PREY`` and
+the four scripted ones (docs/environments/prey.md)."""
 SHIPPED_MEMORY_TEAM = SHIPPED_DIR / "ppo_memory_v1"
 """The shipped team with memory (recipe ``ppo_memory.yml`` version 1: ``obs_history`` 4, sensing
 delay 0-3 periods and dropout 0-0.5 drawn per training episode)."""

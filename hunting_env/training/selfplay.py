@@ -14,10 +14,12 @@ rounds). Each side is one ordinary run that goes on from round to round
 (``--resume``); after each round both are copied, whole, to ``rounds/<k>/``, and
 ``selfplay.json`` records the finished rounds, so ``--resume`` continues after the last one.
 
-The team size is the scenario's (three pursuers by default): the prey observes every pursuer,
-so a prey policy is tied to one team size, and the pursuers' recipe is used with its mixture
-of team sizes cut to that one (and without its prey behaviours, since the prey is the agent),
-its tolerance curriculum ending by a third of the rounds' budget.
+The team size is the scenario's (three pursuers by default): with the prey's first
+observation (``prey_obs_version=0``) the prey observes every pursuer, so a prey policy is tied
+to one team size. The pursuers' recipe (``hyperparams/<algo>.yml``, or ``--hyperparams``) is
+used with its mixture of team sizes cut to that one (and without its prey behaviours, since
+the prey is the agent), its tolerance curriculum ending by a third of the rounds' budget; the
+prey's is ``hyperparams/ppo_prey.yml``.
 ``--set FIELD=VALUE`` changes the task for both sides (``--set prey_action=turn_and_speed``: a
 prey that controls its speed, met by the team's pool of scripted preys at their top speed).
 A started team (``--init``) trains at the task's tolerances, unless ``--init-curriculum`` keeps
@@ -40,7 +42,7 @@ import yaml
 
 from hunting_env import HuntingConfig
 from hunting_env.training.atomic import write_text
-from hunting_env.training.hyperparams import HYPERPARAMS_DIR
+from hunting_env.training.hyperparams import recipe_path
 from hunting_env.training.sb3_train import train
 from hunting_env.training.starting_points import check_starting_point
 from hunting_env.training.train_args import Args, run_dir
@@ -52,14 +54,20 @@ SNAPSHOT_FILES = ("model.zip", "vecnormalize.pkl", "run.json")
 
 
 def pursuers_recipe(
-    algo: str, n_pursuers: int, budget: int, folder: Path, started: bool = False
+    algo: str,
+    n_pursuers: int,
+    budget: int,
+    folder: Path,
+    started: bool = False,
+    source: str | Path | None = None,
 ) -> Path:
-    """The pursuers' recipe (``hyperparams/<algo>.yml``, ``default``) for self-play: its mixture
+    """The pursuers' recipe (``source``, ``--hyperparams``, or ``hyperparams/<algo>.yml``; its
+    ``default`` section) for self-play: its mixture
     at one team size and without prey behaviours, with as many episodes per configuration as
     keep the recipe's number of pursuer slots, and its tolerance curriculum (if any) ending by a
     third of the pursuers' ``budget``, or none for a ``started`` team (``--init``: it already
     captures at the task's tolerances); written to ``folder``."""
-    recipe = yaml.safe_load((HYPERPARAMS_DIR / f"{algo}.yml").read_text())["default"]
+    recipe = yaml.safe_load(recipe_path(algo, source).read_text())["default"]
     before = recipe.get("mixture", {})
     mixture = {k: v for k, v in before.items() if k != "prey_mode"}
     mixture["n_pursuers"] = [n_pursuers]
@@ -154,6 +162,7 @@ def self_play(args: Args) -> Path:
                     args.rounds * args.round_timesteps,
                     folder,
                     started=bool(args.init) and not args.init_curriculum,
+                    source=args.hyperparams or None,
                 )
             ),
             seeds=[],

@@ -47,7 +47,8 @@ class Args:
     hyperparameter file."""
     hyperparams: str = ""
     """Hyperparameter file, or a shipped recipe's name (ppo_memory, ippo_gru:
-    hunting_env/training/hyperparams/<name>.yml); empty for <algo>.yml there."""
+    hunting_env/training/hyperparams/<name>.yml); empty for <algo>.yml there. With --side
+    both, the pursuers' recipe (the prey's is ppo_prey.yml)."""
     out: str = "runs/train"
     """Root folder of the runs."""
     eval_freq: int = 0
@@ -148,10 +149,12 @@ def parse_args(argv: list[str] | None = None) -> Args:
     if args.init and args.resume and args.side != "both":
         parser.error("--init starts a new run and --resume goes on with one: give one of them")
     if args.hyperparams and args.side == "both":
-        parser.error(
-            "--side both builds each side's recipe from hunting_env/training/hyperparams (ppo.yml, "
-            "ppo_prey.yml); --hyperparams is not used there: drop it"
-        )
+        from hunting_env.training.hyperparams import HyperparamError, load_hyperparams
+
+        try:  # the pursuers' recipe, checked before round 1
+            load_hyperparams(args.algo, args.scenario, args.hyperparams)
+        except HyperparamError as exc:
+            parser.error(f"--hyperparams: {exc}")
     if args.scripted_preys != "reactive" and args.side != "both":
         parser.error("--scripted-preys is the pursuers' pool in self-play: use it with --side both")
     if args.side == "both":
