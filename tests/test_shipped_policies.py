@@ -146,7 +146,8 @@ def test_the_shipped_speed_prey_replays_its_actions_and_stops_to_escape():
 
 
 def test_the_shipped_speed_self_play_team_replays_its_actions_and_captures_the_stopping_prey():
-    from hunting_env import BatchedHunting, HuntingConfig
+    from hunting_env import HuntingConfig
+    from hunting_env.paper.episodes import play
     from hunting_env.training import SHIPPED_POLICY, SHIPPED_SELFPLAY_SPEED_TEAM, SHIPPED_SPEED_PREY
     from hunting_env.training.resolve import team_policy
     from hunting_env.training.ship import record_actions
@@ -167,14 +168,8 @@ def test_the_shipped_speed_self_play_team_replays_its_actions_and_captures_the_s
         obs_version=1,
     )  # fmt: skip
     prey = LearnedPolicy(SHIPPED_SPEED_PREY)
-    captured = {}
-    for name, team_run in (("ppo", SHIPPED_POLICY), ("speed", SHIPPED_SELFPLAY_SPEED_TEAM)):
-        team = team_policy(str(team_run), cfg)
-        sim = BatchedHunting(cfg, num_envs=8, seed=9_100_000, autoreset=False)
-        sim.reset()
-        done = np.zeros(8, dtype=bool)
-        for _ in range(cfg.max_cycles):
-            result = sim.step(team(sim.observations()), prey_actions=prey(sim.prey_observations()))
-            done |= result.terminated
-        captured[name] = done.sum()
-    assert captured["ppo"] == 0 and captured["speed"] >= 3
+    captured = {
+        name: play(cfg, team_policy(str(run), cfg), 8, seed=9_100_000, prey_policy=prey).success
+        for name, run in (("ppo", SHIPPED_POLICY), ("speed", SHIPPED_SELFPLAY_SPEED_TEAM))
+    }
+    assert captured["ppo"].sum() == 0 and captured["speed"].sum() >= 3

@@ -42,7 +42,7 @@ import yaml
 
 from hunting_env import HuntingConfig
 from hunting_env.training.atomic import write_text
-from hunting_env.training.hyperparams import recipe_path
+from hunting_env.training.hyperparams import load_hyperparams
 from hunting_env.training.sb3_train import train
 from hunting_env.training.starting_points import check_starting_point
 from hunting_env.training.train_args import Args, run_dir
@@ -67,7 +67,7 @@ def pursuers_recipe(
     keep the recipe's number of pursuer slots, and its tolerance curriculum (if any) ending by a
     third of the pursuers' ``budget``, or none for a ``started`` team (``--init``: it already
     captures at the task's tolerances); written to ``folder``."""
-    recipe = yaml.safe_load(recipe_path(algo, source).read_text())["default"]
+    recipe = load_hyperparams(algo, "default", source)
     before = recipe.get("mixture", {})
     mixture = {k: v for k, v in before.items() if k != "prey_mode"}
     mixture["n_pursuers"] = [n_pursuers]

@@ -151,8 +151,8 @@ def parse_args(argv: list[str] | None = None) -> Args:
     if args.hyperparams and args.side == "both":
         from hunting_env.training.hyperparams import HyperparamError, load_hyperparams
 
-        try:  # the pursuers' recipe, checked before round 1
-            load_hyperparams(args.algo, args.scenario, args.hyperparams)
+        try:  # the pursuers' recipe, checked before round 1 (self-play reads its default)
+            load_hyperparams(args.algo, "default", args.hyperparams)
         except HyperparamError as exc:
             parser.error(f"--hyperparams: {exc}")
     if args.scripted_preys != "reactive" and args.side != "both":
