@@ -17,9 +17,9 @@ from hunting_env.training.run_record import CheckpointError
 NETWORK = {"num_cells": [16, 16], "activation": "tanh", "squash": "tanh"}
 
 
-def write_run(folder, seed=0, network=NETWORK, gain=1.0):
-    """A run folder as ``benchmarl_task.run`` writes it, with random weights (``gain`` times
-    PyTorch's initial ones)."""
+def write_run(folder, seed=0, network=NETWORK, gain=1.0, backend="benchmarl"):
+    """A run folder as ``benchmarl_task.run`` (or, ``backend="rllib"``, ``rllib_train.py``)
+    writes it, with random weights (``gain`` times PyTorch's initial ones)."""
     cfg = HuntingConfig.from_scenario("mixed", n_pursuers=3, obs_version=1)
     torch.manual_seed(seed)
     actor = actor_mlp(obs_dim(cfg), network)
@@ -30,7 +30,7 @@ def write_run(folder, seed=0, network=NETWORK, gain=1.0):
     torch.save({"actor": actor.state_dict()}, folder / "model.pt")
     record = {
         "algo": "mappo",
-        "args": {"algo": "mappo", "seed": seed, "scenario": "mixed", "backend": "benchmarl"},
+        "args": {"algo": "mappo", "seed": seed, "scenario": "mixed", "backend": backend},
         "config": dataclasses.asdict(cfg),
         "observation_fields": list(obs_fields(cfg)),
         "obs_size": obs_dim(cfg),
@@ -60,6 +60,17 @@ def test_an_unsquashed_benchmarl_run_clips_its_location(tmp_path):
     actions = load_run(tmp_path / "mappo_s0")(obs)
     np.testing.assert_allclose(actions, np.clip(location, -1.0, 1.0), atol=1e-6)
     assert (np.abs(location) < 1).any() and (np.abs(location) > 1).any()  # both kinds of entry
+
+
+def test_an_rllib_run_plays_through_the_same_exported_actor(tmp_path):
+    network = {**NETWORK, "squash": "clip"}
+    actor = write_run(tmp_path / "ppo_s0", network=network, gain=4.0, backend="rllib")
+    policy = load_run(tmp_path / "ppo_s0")
+    assert isinstance(policy, BenchMARLPolicy)
+    obs = np.random.default_rng(2).normal(size=(8, 4, 19)) * 5
+    with torch.no_grad():
+        location = actor(torch.tensor(obs, dtype=torch.float32))[..., :2].numpy()
+    np.testing.assert_allclose(policy(obs), np.clip(location, -1.0, 1.0), atol=1e-6)
 
 
 def test_a_benchmarl_run_refuses_observations_of_another_size(tmp_path):

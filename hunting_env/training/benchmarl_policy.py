@@ -10,6 +10,9 @@ location and scale of a Gaussian, two each). BenchMARL squashes the Gaussian by 
 ``[-1, 1]`` unless told not to (``use_tanh_normal``), when the environment clips its actions; the
 deterministic action, the one BenchMARL evaluates with, is then the tanh of the location, or the
 location clipped (the record's ``network["squash"]``: ``"tanh"`` or ``"clip"``).
+
+RLlib's PPO runs (``rllib_train.py``, ``rllib_actor.py``) export their actor in this format too,
+with the squash ``"clip"``, and play through the same class.
 """
 
 from __future__ import annotations
@@ -48,9 +51,9 @@ def actor_mlp(obs_size: int, network: dict[str, Any]) -> nn.Sequential:
 
 
 class BenchMARLPolicy:
-    """A BenchMARL MAPPO or IPPO run as a batched policy: observations ``(..., d)`` to the
-    actor's deterministic normalised actions ``(..., 2)``. The actor acts on one pursuer's own
-    observation, so the policy plays any team size.
+    """A BenchMARL MAPPO or IPPO run (or an RLlib PPO run) as a batched policy: observations
+    ``(..., d)`` to the actor's deterministic normalised actions ``(..., 2)``. The actor acts on
+    one pursuer's own observation, so the policy plays any team size.
 
     Args:
         run: a run folder with ``model.pt`` (``{"actor": state_dict}``) and ``run.json``.

@@ -26,15 +26,16 @@ INFERENCE_ONLY = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_rang
 def load_run(run: str | Path, deterministic: bool = True):
     """A training run's policy, whichever backend wrote it: ``LearnedPolicy`` for SB3's runs,
     ``torchrl_models.TorchRLPolicy`` for MAPPO and IPPO (``train --backend torchrl``),
-    ``benchmarl_policy.BenchMARLPolicy`` for BenchMARL's (``benchmarl_task.py``; its actions
-    are always its deterministic ones)."""
+    ``benchmarl_policy.BenchMARLPolicy`` for BenchMARL's (``benchmarl_task.py``) and RLlib's
+    (``rllib_train.py``), whose actors are exported in one format (their actions are always
+    their deterministic ones)."""
     record, _ = run_files(Path(run), "run.json")
     backend = read_record(record).backend
     if backend == "torchrl":
         from hunting_env.training.torchrl_models import TorchRLPolicy
 
         return TorchRLPolicy(run, deterministic)
-    if backend == "benchmarl":
+    if backend in ("benchmarl", "rllib"):
         from hunting_env.training.benchmarl_policy import BenchMARLPolicy
 
         return BenchMARLPolicy(run)

@@ -10,6 +10,12 @@ sides of the zero-sum game. The paper's cooperative Lyapunov law runs inside
 RLlib as the non-trainable module ``lyapunov`` (:class:`LyapunovRLModule`), and
 ``--compare`` evaluates it on the same evaluation settings as the learned module.
 
+Each sampler steps ``--envs-per-runner`` episodes at once; ``--set FIELD=VALUE`` changes the
+task, ``--reward-scale`` the rewards while training, and ``--tolerance-curriculum FACTOR UNTIL``
+loosens the capture tolerances at first (``curriculum.py``). The shared pursuer module is
+written as ``model.pt`` and ``run.json`` (``rllib_actor.py``), which the package plays without
+Ray (``hunting-env benchmark --learned NAME=RUN``).
+
 Without ``--address`` a local Ray instance starts with ``num_cpus=2``; with one, the script joins
 that cluster (``ray start --head`` on one machine, ``ray start --address=HEAD:6379`` on the
 others). Needs the ``rllib`` extra, in its own virtual environment (``ray[rllib]`` pins
@@ -39,7 +45,8 @@ except ImportError as exc:  # run as a script without the extra: one line, not a
     )
     sys.exit(2)
 
-from hunting_env.config.command_line import CommandParser, fail
+from hunting_env.config.command_line import CommandParser, config_changes, fail
+from hunting_env.training.curriculum import ToleranceCurriculum
 
 ENV_NAME = "hunting_env_parallel"
 
@@ -80,13 +87,58 @@ class LyapunovRLModule(RLModule):
 
 
 def make_env(env_config: dict):
+    """The PettingZoo environment as RLlib's ``MultiAgentEnv``, its rewards multiplied by
+    ``env_config["reward_scale"]`` (1 by default): RLlib's PPO clips its value loss at
+    ``vf_clip_param``, which the unscaled returns (hundreds a step, summed) would saturate."""
     from ray.rllib.env.wrappers.pettingzoo_env import ParallelPettingZooEnv
 
     import hunting_env
 
-    return ParallelPettingZooEnv(
+    scale = float(env_config.get("reward_scale", 1.0))
+
+    class ScaledRewards(ParallelPettingZooEnv):
+        def step(self, action_dict):
+            obs, rewards, terminateds, truncateds, infos = super().step(action_dict)
+            return obs, {k: r * scale for k, r in rewards.items()}, terminateds, truncateds, infos
+
+    return ScaledRewards(
         hunting_env.parallel_env(scenario=env_config["scenario"], **env_config.get("overrides", {}))
     )
+
+
+def hunting_envs(runner) -> list:
+    """The package's environments inside one RLlib sampler, below RLlib's wrappers."""
+    found = []
+    for env in getattr(runner.env, "envs", [runner.env]):
+        while not hasattr(env, "par_env"):
+            env = env.env
+        found.append(env.par_env.unwrapped)
+    return found
+
+
+def set_tolerances(algo, curriculum: ToleranceCurriculum, agent_steps: int) -> None:
+    """Every sampler's environments at ``curriculum``'s tolerances for ``agent_steps``: each
+    keeps its task's own ``config`` and steps with the scaled one (the evaluation's are not
+    touched)."""
+
+    def scale(runner) -> None:
+        for env in hunting_envs(runner):
+            env.sim.reconfigure(curriculum.configs_at([env.config], agent_steps)[0])
+
+    algo.env_runner_group.foreach_env_runner(scale, local_env_runner=True)
+
+
+def env_config_of(args: argparse.Namespace) -> dict:
+    """What :func:`make_env` is given: the scenario, its changes (``--set``, ``--max-cycles``,
+    the prey as an agent) and the training's reward scale."""
+    overrides = {**getattr(args, "changes", {}), "max_cycles": args.max_cycles}
+    if getattr(args, "prey_agent", False):
+        overrides["prey_mode"] = "agent"
+    return {
+        "scenario": args.scenario,
+        "overrides": overrides,
+        "reward_scale": getattr(args, "reward_scale", 1.0),
+    }
 
 
 def build_config(args: argparse.Namespace, module: str = "shared"):
@@ -95,10 +147,8 @@ def build_config(args: argparse.Namespace, module: str = "shared"):
     from ray.rllib.core.rl_module.multi_rl_module import MultiRLModuleSpec
     from ray.rllib.core.rl_module.rl_module import RLModuleSpec
 
-    overrides = {"max_cycles": args.max_cycles}
-    if getattr(args, "prey_agent", False):
-        overrides["prey_mode"] = "agent"
-    env_config = {"scenario": args.scenario, "overrides": overrides}
+    env_config = env_config_of(args)
+    overrides = env_config["overrides"]
     import hunting_env
 
     # Each module's spaces, given: with the prey an agent, the agents' spaces differ, and
@@ -112,9 +162,14 @@ def build_config(args: argparse.Namespace, module: str = "shared"):
         for side, agent in (("pursuer", "pursuer_0"), ("prey", env.prey_agent))
         if agent is not None
     }
-    modules = {"shared": RLModuleSpec(**spaces["pursuer"])}
+    network = {
+        "fcnet_hiddens": list(args.hidden),
+        "fcnet_activation": "tanh",
+        "vf_share_layers": False,  # the actor and the critic apart, as in the package's recipes
+    }
+    modules = {"shared": RLModuleSpec(**spaces["pursuer"], model_config=network)}
     if "prey" in spaces:
-        modules["prey"] = RLModuleSpec(**spaces["prey"])
+        modules["prey"] = RLModuleSpec(**spaces["prey"], model_config=network)
 
     def module_of(agent_id, episode, **kwargs):
         return "prey" if agent_id == "prey_0" else module
@@ -122,7 +177,11 @@ def build_config(args: argparse.Namespace, module: str = "shared"):
     return (
         PPOConfig()
         .environment(ENV_NAME, env_config=env_config)
-        .env_runners(num_env_runners=args.num_env_runners, rollout_fragment_length="auto")
+        .env_runners(
+            num_env_runners=args.num_env_runners,
+            num_envs_per_env_runner=args.envs_per_runner,
+            rollout_fragment_length="auto",
+        )
         .learners(num_learners=args.num_learners)
         .multi_agent(
             policies={*modules, "lyapunov"},
@@ -141,10 +200,14 @@ def build_config(args: argparse.Namespace, module: str = "shared"):
         )
         .training(
             train_batch_size_per_learner=args.batch_size,
-            minibatch_size=min(args.batch_size, 512),
+            minibatch_size=min(args.batch_size, args.minibatch_size),
             num_epochs=args.epochs,
-            lr=3e-4,
+            lr=args.lr,
             gamma=0.99,
+            lambda_=0.95,
+            clip_param=0.2,
+            entropy_coeff=args.entropy_coef,
+            grad_clip=0.5,
         )
         .evaluation(
             evaluation_interval=None,
@@ -162,13 +225,19 @@ def episode_return(results: dict) -> float | None:
     return None if value is None or not np.isfinite(value) else float(value)
 
 
-def train_iterations(algo, iterations: int) -> tuple[list[dict], float]:
-    """Run ``iterations`` of ``algo.train()``; each iteration's record, and the seconds they
-    took."""
+def train_iterations(
+    algo, iterations: int, curriculum: ToleranceCurriculum | None = None, n_pursuers: int = 3
+) -> tuple[list[dict], float]:
+    """Run ``iterations`` of ``algo.train()``, the samplers' tolerances set by ``curriculum``
+    before each (from the pursuers' agent-steps so far); each iteration's record, and the
+    seconds they took."""
     history = []
     start = time.perf_counter()
+    steps = 0
     for iteration in range(iterations):
         began = time.perf_counter()
+        if curriculum is not None:
+            set_tolerances(algo, curriculum, steps * n_pursuers)
         results = algo.train()
         steps = results["env_runners"]["num_env_steps_sampled_lifetime"]
         history.append(
@@ -218,7 +287,39 @@ def build_parser() -> CommandParser:
         default=4000,
         help="env-steps sampled per iteration (each is one agent-step per pursuer)",
     )
+    parser.add_argument(
+        "--envs-per-runner",
+        type=int,
+        default=8,
+        help="episodes each sampler steps at once (one batched forward pass for all)",
+    )
+    parser.add_argument(
+        "--hidden", type=int, nargs="+", default=[64, 64], help="hidden widths of each network"
+    )
     parser.add_argument("--epochs", type=int, default=10, help="PPO epochs per iteration")
+    parser.add_argument(
+        "--minibatch-size", type=int, default=512, help="rows of each module per gradient step"
+    )
+    parser.add_argument("--lr", type=float, default=3e-4, help="learning rate")
+    parser.add_argument("--entropy-coef", type=float, default=0.0, help="entropy bonus")
+    parser.add_argument(
+        "--reward-scale", type=float, default=1.0, help="factor on every reward while training"
+    )
+    parser.add_argument(
+        "--tolerance-curriculum",
+        nargs=2,
+        type=float,
+        metavar=("FACTOR", "UNTIL"),
+        default=None,
+        help="capture tolerances FACTOR times the task's at first, the task's by agent-step UNTIL",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="change a HuntingConfig field of the task (repeatable)",
+    )
     parser.add_argument("--max-cycles", type=int, default=500, help="steps per episode")
     parser.add_argument("--eval-episodes", type=int, default=5, help="episodes per evaluation")
     parser.add_argument("--seed", type=int, default=0, help="seed")
@@ -239,11 +340,21 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(
             "--iterations, --batch-size, --epochs, --max-cycles, --eval-episodes must be >= 1"
         )
+    if min(args.envs_per_runner, args.minibatch_size, *args.hidden) < 1 or args.reward_scale <= 0:
+        parser.error(
+            "--envs-per-runner, --minibatch-size, --hidden must be >= 1; --reward-scale > 0"
+        )
     from hunting_env import HuntingConfig
 
     try:
-        HuntingConfig.from_scenario(args.scenario, max_cycles=args.max_cycles)
-    except ValueError as exc:
+        args.changes = config_changes(args.set)
+        cfg = HuntingConfig.from_scenario(args.scenario, **args.changes, max_cycles=args.max_cycles)
+        curriculum = None
+        if args.tolerance_curriculum is not None:
+            factor, until = args.tolerance_curriculum
+            value = {"start_factor": factor, "until": int(until)}
+            curriculum = ToleranceCurriculum.from_hyperparams(value, "--tolerance-curriculum")
+    except (TypeError, ValueError) as exc:
         return fail(parser.prog, exc)
 
     out = Path(args.out)
@@ -261,7 +372,11 @@ def main(argv: list[str] | None = None) -> int:
     # Ray's start and the algorithm's build come before the first iteration: tens of seconds
     setup_seconds = time.perf_counter() - launched
     print(f"Ray started and the algorithm built in {setup_seconds:.1f} s")
-    history, seconds = train_iterations(algo, args.iterations)
+    history, seconds = train_iterations(algo, args.iterations, curriculum, cfg.n_pursuers)
+    if not args.prey_agent:
+        from hunting_env.training.rllib_actor import write_pursuers_run
+
+        write_pursuers_run(algo.get_module("shared"), args, cfg, history, seconds, out)
     summary = {
         "args": vars(args),
         "history": history,
