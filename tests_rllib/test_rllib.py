@@ -93,7 +93,7 @@ def test_older_pettingzoo_without_a_registry_still_imports():
 
 
 def test_rewards_are_scaled_and_the_task_is_changed_by_set():
-    from hunting_env.training.rllib_train import make_env
+    from hunting_env.training.rllib_env import make_env
 
     plain = make_env({"scenario": "reactive", "overrides": {"obs_version": 1}})
     scaled = make_env(
@@ -149,7 +149,7 @@ def test_a_trained_run_plays_in_the_package_and_its_curriculum_reaches_the_sampl
 
     from hunting_env import HuntingConfig
     from hunting_env.paper.episodes import play
-    from hunting_env.training import rllib_train
+    from hunting_env.training import rllib_env, rllib_train
     from hunting_env.training.curriculum import ToleranceCurriculum
     from hunting_env.training.policy import load_run
 
@@ -167,13 +167,13 @@ def test_a_trained_run_plays_in_the_package_and_its_curriculum_reaches_the_sampl
     args.changes = {}
     ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
     try:
-        register_env(rllib_train.ENV_NAME, rllib_train.make_env)
+        register_env(rllib_train.ENV_NAME, rllib_env.make_env)
         algo = rllib_train.build_config(args).build_algo()
         curriculum = ToleranceCurriculum(start_factor=3.0, until=1000)
         task = HuntingConfig.from_scenario("reactive")
         for steps, factor in ((0, 3.0), (500, 2.0), (1000, 1.0)):
-            rllib_train.set_tolerances(algo, curriculum, steps)
-            envs = rllib_train.hunting_envs(algo.env_runner)
+            rllib_env.set_tolerances(algo, curriculum, steps)
+            envs = rllib_env.hunting_envs(algo.env_runner)
             assert len(envs) == 2
             for env in envs:
                 assert env.config.capture_tol_r == task.capture_tol_r  # the task's own

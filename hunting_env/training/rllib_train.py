@@ -47,6 +47,7 @@ except ImportError as exc:  # run as a script without the extra: one line, not a
 
 from hunting_env.config.command_line import CommandParser, config_changes, fail
 from hunting_env.training.curriculum import ToleranceCurriculum
+from hunting_env.training.rllib_env import make_env, set_tolerances
 
 ENV_NAME = "hunting_env_parallel"
 
@@ -84,48 +85,6 @@ class LyapunovRLModule(RLModule):
         raise NotImplementedError(
             "the Lyapunov module is scripted: keep it out of policies_to_train"
         )
-
-
-def make_env(env_config: dict):
-    """The PettingZoo environment as RLlib's ``MultiAgentEnv``, its rewards multiplied by
-    ``env_config["reward_scale"]`` (1 by default): RLlib's PPO clips its value loss at
-    ``vf_clip_param``, which the unscaled returns (hundreds a step, summed) would saturate."""
-    from ray.rllib.env.wrappers.pettingzoo_env import ParallelPettingZooEnv
-
-    import hunting_env
-
-    scale = float(env_config.get("reward_scale", 1.0))
-
-    class ScaledRewards(ParallelPettingZooEnv):
-        def step(self, action_dict):
-            obs, rewards, terminateds, truncateds, infos = super().step(action_dict)
-            return obs, {k: r * scale for k, r in rewards.items()}, terminateds, truncateds, infos
-
-    return ScaledRewards(
-        hunting_env.parallel_env(scenario=env_config["scenario"], **env_config.get("overrides", {}))
-    )
-
-
-def hunting_envs(runner) -> list:
-    """The package's environments inside one RLlib sampler, below RLlib's wrappers."""
-    found = []
-    for env in getattr(runner.env, "envs", [runner.env]):
-        while not hasattr(env, "par_env"):
-            env = env.env
-        found.append(env.par_env.unwrapped)
-    return found
-
-
-def set_tolerances(algo, curriculum: ToleranceCurriculum, agent_steps: int) -> None:
-    """Every sampler's environments at ``curriculum``'s tolerances for ``agent_steps``: each
-    keeps its task's own ``config`` and steps with the scaled one (the evaluation's are not
-    touched)."""
-
-    def scale(runner) -> None:
-        for env in hunting_envs(runner):
-            env.sim.reconfigure(curriculum.configs_at([env.config], agent_steps)[0])
-
-    algo.env_runner_group.foreach_env_runner(scale, local_env_runner=True)
 
 
 def env_config_of(args: argparse.Namespace) -> dict:
