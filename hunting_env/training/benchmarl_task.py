@@ -220,11 +220,8 @@ def run(
 
 def settings_from_args(args: argparse.Namespace) -> Settings:
     """The run's :class:`Settings` from the command line."""
-    curriculum = None
-    if args.tolerance_curriculum is not None:
-        factor, until = args.tolerance_curriculum
-        value = {"start_factor": float(factor), "until": int(float(until))}
-        curriculum = ToleranceCurriculum.from_hyperparams(value, "--tolerance-curriculum")
+    flag = "--tolerance-curriculum"
+    curriculum = ToleranceCurriculum.from_option(args.tolerance_curriculum, flag)
     return Settings(
         recipe=args.recipe,
         reward_scale=args.reward_scale,

@@ -57,6 +57,16 @@ class ToleranceCurriculum:
             )
         return cls(float(value["start_factor"]), value["until"])
 
+    @classmethod
+    def from_option(cls, pair: Any, flag: str) -> ToleranceCurriculum | None:
+        """The curriculum of a command line's ``FLAG FACTOR UNTIL`` (``None`` when not
+        given), checked as :meth:`from_hyperparams` checks a recipe's."""
+        if pair is None:
+            return None
+        factor, until = pair
+        value = {"start_factor": float(factor), "until": int(float(until))}
+        return cls.from_hyperparams(value, flag)
+
     def factor(self, agent_steps: int) -> float:
         """The tolerance multiplier at ``agent_steps``."""
         remaining = max(0.0, 1.0 - agent_steps / self.until)

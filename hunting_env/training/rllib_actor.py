@@ -69,7 +69,8 @@ def export_actor(module: nn.Module, hidden: list[int], obs_size: int, path: Path
 def write_pursuers_run(module, args, cfg, history: list[dict], seconds: float, out: Path) -> None:
     """The shared pursuer module as a run the package plays without Ray (``rllib_actor.py``):
     ``model.pt`` and ``run.json`` in ``out``."""
-    network = export_actor(module, args.hidden, obs_dim(cfg), out / "model.pt")
+    obs_size = obs_dim(cfg)
+    network = export_actor(module, args.hidden, obs_size, out / "model.pt")
     env_steps = history[-1]["env_steps"]
     record = {
         "algo": "ppo",
@@ -82,7 +83,7 @@ def write_pursuers_run(module, args, cfg, history: list[dict], seconds: float, o
         "args": {"algo": "ppo", "seed": args.seed, "scenario": args.scenario, "backend": "rllib"},
         "config": dataclasses.asdict(cfg),
         "observation_fields": list(obs_fields(cfg)),
-        "obs_size": obs_dim(cfg),
+        "obs_size": obs_size,
         "network": network,
     }
     (out / "run.json").write_text(json.dumps(record, indent=2, default=str))

@@ -308,11 +308,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args.changes = config_changes(args.set)
         cfg = HuntingConfig.from_scenario(args.scenario, **args.changes, max_cycles=args.max_cycles)
-        curriculum = None
-        if args.tolerance_curriculum is not None:
-            factor, until = args.tolerance_curriculum
-            value = {"start_factor": factor, "until": int(until)}
-            curriculum = ToleranceCurriculum.from_hyperparams(value, "--tolerance-curriculum")
+        curriculum = ToleranceCurriculum.from_option(
+            args.tolerance_curriculum, "--tolerance-curriculum"
+        )
     except (TypeError, ValueError) as exc:
         return fail(parser.prog, exc)
 
