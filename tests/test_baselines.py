@@ -9,13 +9,22 @@ from hunting_env.baselines import (
     POLICIES,
     CooperativeLyapunovPolicy,
     DictPolicy,
+    FeedforwardLyapunovPolicy,
     IndividualLyapunovPolicy,
     LyapunovGains,
     LyapunovPolicy,
     PurePursuitPolicy,
     RandomPolicy,
 )
-from hunting_env.observe.observation import ERR_R, INV_TEAM_SIZE, OBS_DIM, SPEED
+from hunting_env.baselines.lyapunov import TRACKING_GAINS
+from hunting_env.observe.observation import (
+    ERR_R,
+    INV_TEAM_SIZE,
+    SPEED,
+    fit_policy,
+    obs_dim,
+    observed_by,
+)
 
 
 def run_episode(cfg, policy, seed=0):
@@ -68,9 +77,12 @@ def _closed_form(l1, l2, e0, de0, times):
     return np.real(vectors[0] @ (coeffs[:, None] * np.exp(np.outer(values, times))))
 
 
-def _simulate(cfg, policy, steps):
+def _simulate(cfg, policy, steps, prey_turn=None):
+    """Errors, rates and whether any action saturated; ``prey_turn``: an agent prey's
+    constant normalised turn rate."""
     sim = BatchedHunting(cfg, num_envs=1, seed=0)
     obs = sim.reset()
+    prey_actions = None if prey_turn is None else np.full((1, 1), prey_turn)
     errors, rates, saturated = [], [], False
     for _ in range(steps):
         m = sim.measurement
@@ -78,7 +90,7 @@ def _simulate(cfg, policy, steps):
         rates.append(np.stack([m.rel.r_dot[0], m.rel.beta_dot[0]]))
         actions = policy(obs[0])
         saturated |= bool((np.abs(actions) >= 1.0).any())
-        obs = sim.step(actions[None]).obs
+        obs = sim.step(actions[None], prey_actions=prey_actions).obs
     return np.array(errors), np.array(rates), saturated
 
 
@@ -95,6 +107,44 @@ def test_individual_law_follows_the_linear_closed_loop():
             assert np.abs(errors[:, k, i] - predicted).max() < 0.02 * scale
     # and the errors do decay
     assert np.abs(errors[-1]).max() < 0.7 * np.abs(errors[0]).max()
+
+
+def _closed_loop_miss(policy, errors, rates, dt):
+    """The largest departure of each error from ``e'' = -l1 e - l2 e'``, as a share of its
+    largest value, from the second step on (the prey's turn is observed a step late)."""
+    times = np.arange(len(errors) - 1) * dt
+    misses = []
+    for k, (l1, l2) in enumerate(zip(policy.gains.lambda1, policy.gains.lambda2)):
+        for i in range(errors.shape[2]):
+            predicted = _closed_form(l1, l2, errors[1, k, i], rates[1, k, i], times)
+            scale = np.abs(errors[1:, k, i]).max()
+            misses.append(np.abs(errors[1:, k, i] - predicted).max() / scale)
+    return max(misses)
+
+
+def test_feedforward_law_keeps_the_linear_closed_loop_against_a_turning_prey():
+    """With the prey's turn fed forward the errors follow e'' = -l1 e - l2 e'; the same gains
+    without it (eq. 23 as printed) do not."""
+    cfg = _near_slot_start().replace(prey_mode="agent", obs_version=1)
+    feedforward = FeedforwardLyapunovPolicy(cfg)
+    paper_form = CooperativeLyapunovPolicy(cfg, gains=TRACKING_GAINS)
+    errors, rates, saturated = _simulate(cfg, feedforward, 300, prey_turn=0.3)
+    assert not saturated
+    miss = _closed_loop_miss(feedforward, errors, rates, cfg.dt)
+    assert miss < 0.03
+    errors, rates, _ = _simulate(cfg, paper_form, 300, prey_turn=0.3)
+    assert _closed_loop_miss(paper_form, errors, rates, cfg.dt) > 5 * miss
+
+
+def test_feedforward_law_reads_observation_version_1_on_every_task():
+    cfg = HuntingConfig()
+    policy = POLICIES["cooperative_feedforward"](cfg)
+    task, fitted = fit_policy(policy, cfg)
+    assert task.obs_version == 1 and fitted is policy
+    obs = hunting_env.parallel_env(config=task).reset(seed=0)[0]
+    assert np.stack(list(obs.values())).shape == (3, obs_dim(task))
+    with pytest.raises(ValueError, match=r"observation version 1.*PREY_TURN_RATE.*obs_version=1"):
+        policy(np.zeros((3, 12)))
 
 
 def test_cooperative_sum_obeys_its_own_closed_loop():
@@ -127,12 +177,12 @@ def test_consensus_form_is_a_different_law():
 
 @pytest.mark.parametrize("name", sorted(POLICIES))
 def test_policies_never_return_nan(name):
-    cfg = HuntingConfig(n_pursuers=4)
-    policy = POLICIES[name](cfg)
+    policy = POLICIES[name](HuntingConfig(n_pursuers=4))
+    cfg = observed_by(policy, HuntingConfig(n_pursuers=4))
     env = hunting_env.parallel_env(config=cfg)
     low, high = env.observation_space("pursuer_0").low, env.observation_space("pursuer_0").high
     rng = np.random.default_rng(0)
-    obs = rng.uniform(low, high, (5000, OBS_DIM)).astype(np.float32)
+    obs = rng.uniform(low, high, (5000, obs_dim(cfg))).astype(np.float32)
     obs[:1000, SPEED] = 0.0  # v = 0: B is singular
     obs[1000:2000, ERR_R] = -1.0  # r = 0: on top of the prey
     obs[2000:2100] = low

@@ -11,6 +11,7 @@ from hunting_env.model.relative import (
     dynamics_terms,
     formation_errors,
     input_matrix_inverse,
+    prey_manoeuvre_terms,
     relative_kinematics,
 )
 
@@ -123,6 +124,35 @@ def test_relative_dynamics_match_second_differences(seed):
     predicted = f + np.einsum("nij,nj->ni", b, np.column_stack([accel, omega]))
     assert predicted[:, 0] == pytest.approx(r_dd, rel=1e-4, abs=1e-4)
     assert predicted[:, 1] == pytest.approx(beta_dd, rel=1e-4, abs=1e-5)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_a_manoeuvring_prey_adds_its_own_terms_to_the_relative_dynamics(seed):
+    """[r'', beta''] = f + B u + g with the prey accelerating and turning; f + B u alone, the
+    paper's eq. 14, misses by g."""
+    rng = np.random.default_rng(200 + seed)
+    pursuers, prey = _random_scene(rng)
+    accel, omega = rng.uniform(-5, 5, 4), rng.uniform(-1, 1, 4)
+    prey_accel, prey_turn = rng.uniform(-5, 5), rng.uniform(-1, 1)
+    h = 1e-3
+
+    def at(t):
+        p = integrate_unicycle(pursuers, accel, omega, t, *WIDE)[0]
+        q = integrate_unicycle(prey, np.float64(prey_accel), np.float64(prey_turn), t, *WIDE)[0]
+        return relative_kinematics(p, q)
+
+    rel, ahead, behind = relative_kinematics(pursuers, prey), at(h), at(-h)
+    measured = np.column_stack(
+        [
+            (ahead.r - 2 * rel.r + behind.r) / h**2,
+            (wrap_angle(ahead.beta - rel.beta) - wrap_angle(rel.beta - behind.beta)) / h**2,
+        ]
+    )
+    f, b = dynamics_terms(rel.r, rel.r_dot, rel.beta_dot, pursuers[:, 3], rel.alpha)
+    eq14 = f + np.einsum("nij,nj->ni", b, np.column_stack([accel, omega]))
+    g = prey_manoeuvre_terms(rel.r, prey[3], prey[2] - rel.beta, prey_accel, prey_turn)
+    assert eq14 + g == pytest.approx(measured, rel=1e-4, abs=1e-4)
+    assert np.abs(eq14 - measured).max() > 100 * np.abs(eq14 + g - measured).max()
 
 
 def test_input_matrix_inverse_and_determinant():

@@ -216,9 +216,11 @@ def test_a_learned_policy_plays_with_the_observation_it_was_trained_on():
 @pytest.mark.parametrize("name", ["obstacles", "mixed_team"])
 def test_every_scripted_policy_plays_the_worlds_observation(name):
     cfg = HuntingConfig.from_scenario(name)
-    obs = BatchedHunting(cfg, num_envs=4, seed=0).reset()
     for policy in POLICIES:
-        actions = POLICIES[policy](cfg)(obs)
+        # as every rollout plays it: the task built with the observation it reads
+        task, fitted = fit_policy(POLICIES[policy](cfg), cfg)
+        obs = BatchedHunting(task, num_envs=4, seed=0).reset()
+        actions = fitted(obs)
         assert actions.shape == obs.shape[:-1] + (2,) and np.isfinite(actions).all()
 
 

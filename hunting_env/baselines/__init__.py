@@ -9,6 +9,7 @@ dict-to-dict.
 from hunting_env.baselines.adapter import DictPolicy
 from hunting_env.baselines.lyapunov import (
     CooperativeLyapunovPolicy,
+    FeedforwardLyapunovPolicy,
     IndividualLyapunovPolicy,
     LyapunovGains,
     LyapunovPolicy,
@@ -21,6 +22,7 @@ __all__ = [
     "POLICIES",
     "CooperativeLyapunovPolicy",
     "DictPolicy",
+    "FeedforwardLyapunovPolicy",
     "IndividualLyapunovPolicy",
     "LyapunovGains",
     "LyapunovPolicy",

@@ -96,3 +96,10 @@ def decode(obs: np.ndarray, cfg: HuntingConfig) -> Decoded:
         team_sum_beta=team_size * np.pi * obs[..., TEAM_ERR_BETA],
         team_size=team_size,
     )
+
+
+def prey_speed(d: Decoded) -> np.ndarray:
+    """The prey's speed, rebuilt from the rates: its velocity along and across the line of
+    sight is ``v_p (cos, sin)(theta_p - beta_i) = (r' + v cos alpha, r beta' + v sin alpha)``
+    (eq. 3 solved for the prey)."""
+    return np.hypot(d.r_dot + d.speed * np.cos(d.alpha), d.tangential + d.speed * np.sin(d.alpha))

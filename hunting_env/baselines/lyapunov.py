@@ -23,9 +23,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hunting_env.baselines.decode import action_limits, check_observations, decode
+from hunting_env.baselines.decode import (
+    Decoded,
+    action_limits,
+    check_observations,
+    decode,
+    prey_speed,
+)
 from hunting_env.config import HuntingConfig
-from hunting_env.model.relative import R_EPS, dynamics_terms, input_matrix_inverse
+from hunting_env.model.relative import (
+    R_EPS,
+    dynamics_terms,
+    input_matrix_inverse,
+    prey_manoeuvre_terms,
+)
+from hunting_env.observe.observation import OBS_FIELDS_V1
 
 PAPER_LAMBDA1 = (0.1, 0.13)
 PAPER_LAMBDA2 = (0.5, 1.0)
@@ -104,11 +116,62 @@ class LyapunovPolicy:
         speed = regularised_speed(d.speed, g.v_eps)
         f, _ = dynamics_terms(r, d.r_dot, beta_dot, speed, d.alpha)
         b_inv = input_matrix_inverse(r, speed, d.alpha)
-        return np.einsum("...ij,...j->...i", b_inv, desired - f)
+        return np.einsum("...ij,...j->...i", b_inv, desired - f - self.prey_terms(obs, d))
+
+    def prey_terms(self, obs: np.ndarray, d: Decoded) -> np.ndarray | float:
+        """What the law cancels of the prey's manoeuvre: nothing, as in the paper (eq. 14
+        assumes a prey that does not manoeuvre)."""
+        return 0.0
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         """Normalised actions ``(..., 2)`` float32, saturated to ``[-1, 1]``."""
         return normalise(self.controls(obs), obs, self.config)
+
+
+TRACKING_GAINS = LyapunovGains(lambda1=(2.0, 2.0), lambda2=(3.0, 3.0))
+"""Gains for :class:`FeedforwardLyapunovPolicy`: the closed loop ``e'' + 3 e' + 2 e = 0`` has
+the real poles ``-1`` and ``-2`` (errors fall by ``e`` in about a second, without overshoot)
+where the paper's are ``-0.25 +- 0.19i`` and ``-0.15, -0.85``; ``lambda3`` is the paper's."""
+
+
+@dataclass
+class FeedforwardLyapunovPolicy(LyapunovPolicy):
+    """Eq. 23 for a prey that turns: ``u_i = B_i^{-1}(-f_i - g_i - l1 e_i1 - l2 e_i2 - l3
+    sum_j e_j1)``, where ``g_i`` (``relative.prey_manoeuvre_terms``) is what the prey's turn
+    of the last step adds to the relative dynamics.
+
+    It reads observation version 1 (``PREY_TURN_RATE``, ``PREY_HEADING_*``) and plays every
+    task with it (``obs_version = 1``, which ``observation.fit_policy`` follows). The prey's
+    acceleration is not observed and is not fed forward: against a prey that changes its speed
+    the closed loop is linear only between the changes. The model: docs/model.md, "Errors and
+    the laws".
+    """
+
+    gains: LyapunovGains = field(default_factory=lambda: TRACKING_GAINS)
+    obs_version: int = field(default=1, init=False)
+    """The observation it reads (``observation.observed_by``)."""
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        self.config = self.config.replace(obs_version=1)
+        self._turn_rate, self._heading_sin, self._heading_cos = (
+            OBS_FIELDS_V1.index(name)
+            for name in ("PREY_TURN_RATE", "PREY_HEADING_SIN", "PREY_HEADING_COS")
+        )
+
+    def prey_terms(self, obs: np.ndarray, d: Decoded) -> np.ndarray:
+        """``g_i`` of the prey's last turn rate at its observed heading and rebuilt speed."""
+        obs = np.asarray(obs, dtype=np.float64)
+        if obs.shape[-1] < len(OBS_FIELDS_V1):
+            raise ValueError(
+                f"observations have shape {obs.shape}; cooperative_feedforward reads "
+                f"observation version 1 ({len(OBS_FIELDS_V1)} fields, PREY_TURN_RATE and "
+                "PREY_HEADING_* among them): build the task with obs_version=1 "
+                "(observation.fit_policy does)"
+            )
+        prey_alpha = np.arctan2(obs[..., self._heading_sin], obs[..., self._heading_cos])
+        turn_rate = self.config.prey_omega_max * obs[..., self._turn_rate]
+        return prey_manoeuvre_terms(d.r, prey_speed(d), prey_alpha, 0.0, turn_rate)
 
 
 def normalise(controls: np.ndarray, obs: np.ndarray, cfg: HuntingConfig) -> np.ndarray:

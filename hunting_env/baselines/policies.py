@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hunting_env.baselines.decode import check_observations, decode
+from hunting_env.baselines.decode import check_observations, decode, prey_speed
 from hunting_env.baselines.lyapunov import normalise
 from hunting_env.config import HuntingConfig
 
@@ -34,8 +34,7 @@ class PurePursuitPolicy:
 
     Steers with ``omega = -k_heading (theta - beta)`` and drives the speed towards the prey's
     speed plus ``k_speed (r - r0)``, so it closes in and then trails the prey at about ``r0``.
-    The prey's speed is rebuilt from the observation
-    (``v_p (cos, sin)(theta_p - beta) = (r' + v cos alpha, r beta' + v sin alpha)``).
+    The prey's speed is rebuilt from the observation (``decode.prey_speed``).
     """
 
     config: HuntingConfig
@@ -46,12 +45,9 @@ class PurePursuitPolicy:
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         d = decode(obs, self.config)
         cfg = self.config
-        prey_speed = np.hypot(
-            d.r_dot + d.speed * np.cos(d.alpha), d.tangential + d.speed * np.sin(d.alpha)
-        )
         # the physics clips each pursuer's own v_max; the target needs only the team's
         v_max = float(cfg.pursuer_limits[:, 2].max())
-        target = np.clip(prey_speed + self.k_speed * d.err_r, cfg.v_min, v_max)
+        target = np.clip(prey_speed(d) + self.k_speed * d.err_r, cfg.v_min, v_max)
         accel = self.k_accel * (target - d.speed)
         omega = -self.k_heading * d.alpha
         return normalise(np.stack([accel, omega], axis=-1), obs, cfg)

@@ -14,7 +14,11 @@ from typing import Any
 
 import numpy as np
 
-from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy, IndividualLyapunovPolicy
+from hunting_env.baselines.lyapunov import (
+    CooperativeLyapunovPolicy,
+    FeedforwardLyapunovPolicy,
+    IndividualLyapunovPolicy,
+)
 from hunting_env.baselines.memory import has_memory, start_episodes
 from hunting_env.baselines.policies import PurePursuitPolicy, RandomPolicy
 from hunting_env.baselines.safe import SafeCooperativePolicy
@@ -22,6 +26,7 @@ from hunting_env.config import HuntingConfig
 
 POLICIES: dict[str, Callable[..., Any]] = {
     "cooperative": CooperativeLyapunovPolicy,
+    "cooperative_feedforward": FeedforwardLyapunovPolicy,
     "individual": IndividualLyapunovPolicy,
     "pure_pursuit": PurePursuitPolicy,
     "safe_cooperative": SafeCooperativePolicy,

@@ -81,6 +81,28 @@ def dynamics_terms(
     return f, b
 
 
+def prey_manoeuvre_terms(
+    r: np.ndarray,
+    prey_speed: np.ndarray,
+    prey_alpha: np.ndarray,
+    prey_accel: np.ndarray,
+    prey_turn_rate: np.ndarray,
+) -> np.ndarray:
+    """What a manoeuvring prey adds to ``[r'', beta'']``, ``(..., 2)``: eq. 14 assumes it
+    adds nothing.
+
+    The prey's acceleration ``a_p e(theta_p) + v_p omega_p e_perp(theta_p)`` resolved along
+    the line of sight and across it (divided by ``r``, as in ``beta''``), with
+    ``prey_alpha = theta_p - beta_i``. ``r`` is floored at :data:`R_EPS`. With it the
+    relative dynamics read ``[r'', beta'']^T = f_i + B_i u_i + g_i``.
+    """
+    r = np.maximum(r, R_EPS)
+    cos_p, sin_p = np.cos(prey_alpha), np.sin(prey_alpha)
+    along = prey_accel * cos_p - prey_speed * prey_turn_rate * sin_p
+    across = prey_accel * sin_p + prey_speed * prey_turn_rate * cos_p
+    return np.stack([along, across / r], axis=-1)
+
+
 def input_matrix_inverse(r: np.ndarray, speed: np.ndarray, alpha: np.ndarray) -> np.ndarray:
     """``B_i^{-1}`` in closed form, ``(..., 2, 2)``: ``[[-cos, -r sin], [sin / v, -r cos / v]]``
     with arguments ``alpha = theta_i - beta_i``. ``det B_i = v_i / r_i``: the caller must keep

@@ -22,6 +22,7 @@ RUN_KEYS = {
     "validation",
     "stages",
     "tolerance_curriculum",
+    "clone",
 }
 SCHEDULES = ("linear",)
 TRAINING_DISTRIBUTION = ("sensing_delay_max", "sensing_dropout_max")
@@ -88,6 +89,12 @@ def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -
         ToleranceCurriculum.from_hyperparams(
             params.get("tolerance_curriculum"), f"{path} [{scenario}]"
         )
+    except ValueError as exc:
+        raise HyperparamError(str(exc)) from None
+    from hunting_env.training.imitate import CloneSettings
+
+    try:
+        CloneSettings.from_hyperparams(params.get("clone"), f"{path} [{scenario}]")
     except ValueError as exc:
         raise HyperparamError(str(exc)) from None
     rate = params.get("learning_rate")

@@ -58,6 +58,7 @@ from hunting_env.training.hyperparams import (
     whole_rollouts,
     with_changes,
 )
+from hunting_env.training.imitate import CloneSettings, clone_into
 from hunting_env.training.resolve import prey_policy, team_policy
 from hunting_env.training.sb3_algorithms import algorithm_class
 from hunting_env.training.starting_points import last_checkpoint, start_from
@@ -150,6 +151,34 @@ def build_model(args: Args, run: dict, algo_kwargs: dict, env, out: Path):
     return model, env, resumed
 
 
+def clone_start(args: Args, run: dict, model, env, configs: list, resumed) -> dict | None:
+    """Clone the recipe's scripted team into a fresh model (``imitate.py``); the record of the
+    cloning, or ``None`` for a recipe without ``clone`` or a run that resumes."""
+    settings = CloneSettings.from_hyperparams(run.get("clone"), "the recipe's")
+    if settings is None or resumed is not None:
+        return None
+    print(f"cloning {settings.policy} into the first policy ({settings.rounds} DAgger rounds)")
+    record = clone_into(model, env, configs, settings, args.seed)
+    print(f"cloned in {record['seconds']:.0f} s: {record['rounds_fitted'][-1]}")
+    return record
+
+
+def check_clone(args: Args, run: dict) -> None:
+    """A ``ValueError`` if the recipe's ``clone`` cannot start this run: it starts a PPO team
+    that no ``--init`` starts already."""
+    if run.get("clone") is None:
+        return
+    if args.algo != "ppo" or args.side != "pursuers":
+        raise HyperparamError(
+            f"the recipe's clone starts a PPO team; this run trains the {args.side} with "
+            f"{args.algo} (allowed: --algo ppo, the pursuers' side)"
+        )
+    if args.init:
+        raise ValueError(
+            f"--init {args.init} and the recipe's clone both give the first policy: drop one"
+        )
+
+
 def training_callbacks(
     args: Args, run, algo_kwargs, config, eval_env, out, total, previous, model, resumed
 ) -> list:
@@ -188,8 +217,9 @@ def training_callbacks(
 
 
 def save_run(
-    model, env, out, args, config, params, train_configs, seconds, total_seconds, start_steps
-):
+    model, env, out, args, config, params, train_configs, seconds, total_seconds, start_steps,
+    cloned=None,
+):  # fmt: skip
     """Write the trained model, its normalisation statistics, a last checkpoint and
     ``run.json``; returns the record."""
     save_with(model.save, out / "model.zip")
@@ -205,6 +235,7 @@ def save_run(
         "hyperparams": params,
         "timesteps": int(model.num_timesteps),
         "train_configs": train_configs,
+        "clone": cloned,
         "train_seconds": total_seconds,
         "agent_steps_per_s": (model.num_timesteps - start_steps) / seconds,
         "machine": f"{platform.machine()}, Python {platform.python_version()}, "
@@ -226,6 +257,7 @@ def train(args: Args) -> Path:
     train_configs = mixture_configs(config, run["mixture"])
     validation = validation_configs(run["validation"], env_kwargs) or [config]
     against = args.pursuers if prey else None
+    check_clone(args, run)
     total = args.timesteps or run["n_timesteps"]
     torch.set_num_threads(args.threads)
 
@@ -255,6 +287,7 @@ def train(args: Args) -> Path:
     previous = (
         json.loads(record_path.read_text()) if resumed is not None and record_path.is_file() else {}
     )
+    cloned = clone_start(args, run, model, env, train_configs, resumed) or previous.get("clone")
     callbacks = training_callbacks(
         args, run, algo_kwargs, config, eval_env, out, total, previous, model, resumed
     )
@@ -276,7 +309,7 @@ def train(args: Args) -> Path:
 
     record = save_run(
         model, env, out, args, config, params, len(train_configs), seconds, total_seconds,
-        start_steps,
+        start_steps, cloned,
     )  # fmt: skip
     print(
         f"trained {model.num_timesteps - start_steps} agent-steps in {seconds:.0f} s "
