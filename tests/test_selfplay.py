@@ -253,3 +253,29 @@ def test_a_started_team_keeps_its_curriculum_when_asked(tmp_path):
     assert "tolerance_curriculum" in recipe and "until: 1333" in recipe  # a third of 4,000
     record = json.loads((folder / "rounds" / "1" / "pursuers" / "run.json").read_text())
     assert record["args"]["init_curriculum"] and record["args"]["init"] == str(SHIPPED_POLICY)
+
+
+def test_a_training_pool_with_more_members_than_episodes_is_refused():
+    from hunting_env.training.sb3_train import make_vec_env
+
+    cfg = HuntingConfig.from_scenario("reactive")
+    preys = "straight,reactive,random"
+    with pytest.raises(ValueError, match=r"a pool of 3 opponents over 2 episodes .* members 3-3"):
+        make_vec_env(cfg, 2, {}, prey=preys)
+    assert make_vec_env(cfg, 3, {}, prey=preys).num_envs == 9
+    with pytest.raises(ValueError, match="a pool of 2 opponents over 1 episodes"):
+        make_vec_env(cfg, 1, {}, prey_against="cooperative,individual")
+    # validation may play a sample of the pool
+    assert make_vec_env(cfg, 1, {}, eval_seed=2_000_000, prey=preys).num_envs == 3
+
+
+def test_a_recipe_too_small_for_its_pool_is_a_one_line_error(tmp_path, capsys):
+    from hunting_env.training.train import main as train_main
+
+    recipe = tmp_path / "small.yml"
+    recipe.write_text("default: {n_timesteps: 1000, n_envs: 2, n_steps: 8, batch_size: 16}\n")
+    argv = ["--hyperparams", str(recipe), "--prey", "straight,reactive,random"]
+    assert train_main([*argv, "--out", str(tmp_path), "--no-progress-bar"]) == 2
+    error = capsys.readouterr().err
+    assert "a pool of 3 opponents over 2 episodes" in error and "n_envs" in error
+    assert len(error.strip().splitlines()) == 1

@@ -123,6 +123,21 @@ def refuse_run_folder(spec: str, who: str, resolver: str) -> None:
         )
 
 
+def refuse_unplayed_members(policies: list, num_episodes: int) -> None:
+    """A ``ValueError`` if a pool (:class:`Pool`) has more members than a
+    configuration has episodes: it gives episode ``b`` to member ``b % len(members)``, so the
+    members past the ``num_episodes``-th would never play."""
+    for policy in policies:
+        members = getattr(policy, "members", None)
+        if members is not None and len(members) > num_episodes:
+            raise ValueError(
+                f"a pool of {len(members)} opponents over {num_episodes} episodes per "
+                f"configuration: members {num_episodes + 1}-{len(members)} would never play; "
+                f"allowed: at most {num_episodes} members, or at least {len(members)} episodes "
+                "per configuration (a recipe's n_envs)"
+            )
+
+
 class Pool:
     """Several batched policies as one: row ``b`` of a batch is played by member
     ``b % len(members)``, so that each episode of a vector env meets one member for good

@@ -37,6 +37,7 @@ import torch
 from stable_baselines3.common.vec_env import VecEnvWrapper, VecMonitor, VecNormalize
 
 from hunting_env import HuntingConfig
+from hunting_env.baselines.registry import refuse_unplayed_members
 from hunting_env.envs.vec_env import HuntingVecEnv
 from hunting_env.observe.observation import obs_fields
 from hunting_env.training.atomic import save_with, write_text
@@ -102,6 +103,8 @@ def make_vec_env(
     else:
         teams = [team_policy(prey_against, task) for task in tasks]
         venv = HuntingVecEnv(configs, num_episodes=episodes, learner="prey", pursuers=teams)
+    if eval_seed is None:  # validation may sample a pool; training must meet all of it
+        refuse_unplayed_members(venv.preys or venv.pursuers or [], episodes)
     venv = VecMonitor(venv)
     if eval_seed is not None:
         venv = FixedSeedReset(venv, eval_seed)

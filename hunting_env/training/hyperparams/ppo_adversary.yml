@@ -4,7 +4,8 @@
 # What differs from ppo.yml: 10 M agent-steps, the curriculum ending at 3 M, 8 episodes per
 # configuration, and no prey behaviours in the mixture (the pool is the prey). Measured: it did
 # not yet learn to capture a prey that stops (docs/environments/prey.md, "Worst-case capture
-# when the prey controls its speed"). Version 1.
+# when the prey controls its speed"). A pool gives each episode of a configuration one member,
+# so it may have at most n_envs members (training refuses a larger one). Version 1.
 default: &default
   n_timesteps: 10000000
   stages: []
