@@ -137,3 +137,19 @@ def test_the_shipped_clone_recipe_clones_the_law_onto_the_stopping_mixture(tmp_p
     # self-play's first round of pursuers clones too
     written = pursuers_recipe("ppo", 3, 3_000_000, tmp_path, source="ppo_clone")
     assert yaml.safe_load(written.read_text())["default"]["clone"] == recipe["clone"]
+
+
+def test_the_shipped_pool_recipe_is_the_clone_recipe_with_room_for_a_pool_of_sixteen():
+    from hunting_env.baselines.registry import Pool, refuse_unplayed_members
+
+    pool_recipe = load_hyperparams("ppo", "reactive", "ppo_clone_pool")
+    clone_recipe = load_hyperparams("ppo", "reactive", "ppo_clone")
+    assert "prey_mode" not in pool_recipe["mixture"]  # the pool is the prey
+    differing = {key for key in clone_recipe if pool_recipe.get(key) != clone_recipe[key]}
+    assert differing == {"n_envs", "mixture"}
+    stopping_mixture = {k: v for k, v in clone_recipe["mixture"].items() if k != "prey_mode"}
+    assert pool_recipe["mixture"] == stopping_mixture
+    members = [lambda obs: obs] * 16  # the scripted preys, the shipped one and the exploiters
+    refuse_unplayed_members([Pool(members)], pool_recipe["n_envs"])
+    with pytest.raises(ValueError, match="members 17-17 would never play"):
+        refuse_unplayed_members([Pool([*members, members[0]])], pool_recipe["n_envs"])

@@ -173,3 +173,47 @@ def test_the_shipped_speed_self_play_team_replays_its_actions_and_captures_the_s
         for name, run in (("ppo", SHIPPED_POLICY), ("speed", SHIPPED_SELFPLAY_SPEED_TEAM))
     }
     assert captured["ppo"].sum() == 0 and captured["speed"].sum() >= 3
+
+
+def test_the_shipped_psro_team_replays_its_actions_and_was_cloned_then_trained_on_its_pool():
+    from hunting_env.training import SHIPPED_PSRO_TEAM
+    from hunting_env.training.hyperparams import load_hyperparams
+    from hunting_env.training.ship import record_actions
+
+    policy = LearnedPolicy(SHIPPED_PSRO_TEAM)
+    assert policy.side == "pursuers" and policy.obs_version == 1
+    record = np.load(SHIPPED_PSRO_TEAM / "recorded_actions.npz")
+    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
+    again = record_actions(policy)
+    assert np.allclose(again["observations"][:4], record["observations"][:4], atol=1e-6)
+    run = policy.record
+    # no trained team to start from: the scripted law cloned, then the recipe as it stands
+    assert run["clone"]["policy"] == "cooperative_feedforward" and not run["args"]["init"]
+    recipe = json.loads(json.dumps(load_hyperparams("ppo", "reactive", "ppo_clone_pool")))
+    recipe["env_kwargs"].update(prey_action="turn_and_speed", prey_obs_version=1)  # its --set
+    assert run["hyperparams"] == recipe
+    # the pool: the four scripted preys and the best responses to earlier teams
+    pool = run["args"]["prey"].split(",")
+    assert pool[:4] == ["straight", "reactive", "reactive_noisy", "random"] and len(pool) <= 16
+    assert len(pool) - 4 >= 8 and run["args"]["set"] == [
+        "prey_action=turn_and_speed", "prey_obs_version=1",
+    ]  # fmt: skip
+
+
+@pytest.mark.parametrize("prey", ["straight", "reactive", "reactive_noisy", "random", "learned"])
+def test_the_shipped_psro_team_captures_the_scripted_preys_and_the_prey_that_stops(prey):
+    from hunting_env import HuntingConfig
+    from hunting_env.paper.episodes import play
+    from hunting_env.training import SHIPPED_PSRO_TEAM, SHIPPED_SPEED_PREY
+    from hunting_env.training.resolve import team_policy
+
+    speed_control = {"prey_action": "turn_and_speed", "prey_obs_version": 1, "obs_version": 1}
+    if prey == "learned":  # it escapes the shipped PPO team every time (the test above)
+        cfg = HuntingConfig.from_scenario("reactive", prey_mode="agent", **speed_control)
+        prey_policy = LearnedPolicy(SHIPPED_SPEED_PREY)
+    else:
+        cfg = HuntingConfig.from_scenario("reactive", prey_mode=prey, **speed_control)
+        prey_policy = None
+    team = team_policy(str(SHIPPED_PSRO_TEAM), cfg)
+    captured = play(cfg, team, 8, seed=9_100_000, prey_policy=prey_policy).success
+    assert captured.sum() >= 7

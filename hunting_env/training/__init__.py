@@ -9,7 +9,9 @@ is a prey trained against the cooperative law (``train --side prey``; three purs
 ``SHIPPED_SELFPLAY_TEAM`` and ``SHIPPED_SELFPLAY_PREY`` are the two sides of a self-play run
 (``train --side both``; three pursuers), and ``SHIPPED_FAST_PREY`` a prey as fast as the team
 that plays every team size; ``SHIPPED_SPEED_PREY`` is a prey that controls its speed and
-``SHIPPED_SELFPLAY_SPEED_TEAM`` a self-play team trained against such preys.
+``SHIPPED_SELFPLAY_SPEED_TEAM`` a self-play team trained against such preys;
+``SHIPPED_PSRO_TEAM`` is a team cloned from the law for a turning prey and trained against a pool
+of the preys that beat earlier teams (steps of PSRO), the team with the highest worst case.
 ``SHIPPED_MEMORY_TEAM`` is a PPO team that observes
 its last four observations and was trained on late and lost measurements (recipe
 ``ppo_memory.yml``, any team size).
@@ -47,6 +49,12 @@ SHIPPED_SELFPLAY_SPEED_TEAM = SHIPPED_DIR / "selfplay_team_speed_v1"
 retrained on the recipe ``ppo_stopping.yml`` (preys that stand and crawl besides the moving
 ones), then rounds of self-play against learned preys started from ``SHIPPED_SPEED_PREY`` and
 the four scripted ones (docs/environments/prey.md)."""
+SHIPPED_PSRO_TEAM = SHIPPED_DIR / "psro_team_v1"
+"""A team against preys that control their speed (``prey_action="turn_and_speed"``,
+``prey_obs_version=1``; any team size) from no trained team: cloned from
+``cooperative_feedforward``, then trained by PPO (recipe ``ppo_clone_pool.yml``) against a pool
+of the scripted preys and the best-response preys of earlier teams (steps of PSRO,
+docs/environments/prey.md): the best worst-case capture measured."""
 SHIPPED_MEMORY_TEAM = SHIPPED_DIR / "ppo_memory_v1"
 """The shipped team with memory (recipe ``ppo_memory.yml`` version 1: ``obs_history`` 4, sensing
 delay 0-3 periods and dropout 0-0.5 drawn per training episode)."""
