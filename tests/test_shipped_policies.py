@@ -145,19 +145,27 @@ def test_the_shipped_speed_prey_replays_its_actions_and_stops_to_escape():
     assert (speeds < 1.0).mean() > 0.4 and speeds.mean() < 0.4 * cfg.prey_speed
 
 
+def replayed_team(run) -> LearnedPolicy:
+    """A shipped pursuer team (observation version 1) once it has replayed its recorded actions
+    and the recorded episode's first observations."""
+    from hunting_env.training.ship import record_actions
+
+    policy = LearnedPolicy(run)
+    assert policy.side == "pursuers" and policy.obs_version == 1
+    record = np.load(run / "recorded_actions.npz")
+    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
+    again = record_actions(policy)
+    assert np.allclose(again["observations"][:4], record["observations"][:4], atol=1e-6)
+    return policy
+
+
 def test_the_shipped_speed_self_play_team_replays_its_actions_and_captures_the_stopping_prey():
     from hunting_env import HuntingConfig
     from hunting_env.paper.episodes import play
     from hunting_env.training import SHIPPED_POLICY, SHIPPED_SELFPLAY_SPEED_TEAM, SHIPPED_SPEED_PREY
     from hunting_env.training.resolve import team_policy
-    from hunting_env.training.ship import record_actions
 
-    policy = LearnedPolicy(SHIPPED_SELFPLAY_SPEED_TEAM)
-    assert policy.side == "pursuers" and policy.obs_version == 1
-    record = np.load(SHIPPED_SELFPLAY_SPEED_TEAM / "recorded_actions.npz")
-    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
-    again = record_actions(policy)
-    assert np.allclose(again["observations"][:4], record["observations"][:4], atol=1e-6)
+    policy = replayed_team(SHIPPED_SELFPLAY_SPEED_TEAM)
     selfplay = json.loads((SHIPPED_SELFPLAY_SPEED_TEAM / "selfplay.json").read_text())
     rounds = selfplay["rounds"]
     assert policy.record["timesteps"] == rounds[-1]["pursuers_steps"]
@@ -178,14 +186,8 @@ def test_the_shipped_speed_self_play_team_replays_its_actions_and_captures_the_s
 def test_the_shipped_psro_team_replays_its_actions_and_was_cloned_then_trained_on_its_pool():
     from hunting_env.training import SHIPPED_PSRO_TEAM
     from hunting_env.training.hyperparams import load_hyperparams
-    from hunting_env.training.ship import record_actions
 
-    policy = LearnedPolicy(SHIPPED_PSRO_TEAM)
-    assert policy.side == "pursuers" and policy.obs_version == 1
-    record = np.load(SHIPPED_PSRO_TEAM / "recorded_actions.npz")
-    assert np.allclose(policy(record["observations"]), record["actions"], atol=1e-5)
-    again = record_actions(policy)
-    assert np.allclose(again["observations"][:4], record["observations"][:4], atol=1e-6)
+    policy = replayed_team(SHIPPED_PSRO_TEAM)
     run = policy.record
     # no trained team to start from: the scripted law cloned, then the recipe as it stands
     assert run["clone"]["policy"] == "cooperative_feedforward" and not run["args"]["init"]
