@@ -6,6 +6,7 @@ Gymnasium benchmark, with the Lyapunov cooperative controller of the source pape
 >>> observations, infos = env.reset(seed=0)
 """
 
+from hunting_env import moved
 from hunting_env.config import PREY_MODES, SCENARIOS, HuntingConfig
 from hunting_env.core.batched import INFO_KEYS, BatchedHunting, BatchStep
 from hunting_env.envs.constructors import (
@@ -29,6 +30,7 @@ __version__ = "0.3.0"
 
 register_envs()
 register_pettingzoo()
+moved.install()  # the module paths that 0.4 moved stay importable for one release
 
 __all__ = [
     "INFO_KEYS",

@@ -1,9 +1,9 @@
-"""The ``hunting-env`` command line: demo, reproduce, train, evaluate, bench, render.
+"""The ``hunting-env`` command line: demo, reproduce, train, evaluate, benchmark, speed, render.
 
     hunting-env demo                      # the paper's case A, cooperative law: video + figure
     hunting-env render --policy cooperative --scenario reactive --out runs/render/reactive.gif
-    hunting-env render --checkpoint runs/train/mixed/ppo_s0 --scenario reactive_noisy
-    hunting-env reproduce | train | evaluate | bench  [their own options; --help for each]
+    hunting-env render --checkpoint runs/train/mixed/ppo_s0 --scenario reactive_noisy hunting-env
+    reproduce | train | evaluate | benchmark | speed  [their own options; --help for each]
     hunting-env train --backend rllib --scenario reactive --iterations 20   (RLlib's environment)
 
 Output goes under ``runs/``: ``runs/demo/``, ``runs/paper/``,
@@ -33,17 +33,20 @@ FORWARDED = {
         "train pursuers (--backend sb3: PPO/SAC; torchrl: MAPPO/IPPO; rllib: RLlib)",
     ),
     "evaluate": ("hunting_env.training.evaluate", "evaluate policies on the scenario suite"),
-    "bench": ("hunting_env.benchmarks.throughput", "throughput against the anchors"),
     "benchmark": (
-        "hunting_env.leaderboard.command",
+        "hunting_env.benchmark.command",
         "the benchmark's tiers: --list, play one (--tier), build the leaderboard (--report)",
     ),
+    "speed": ("hunting_env.speed.throughput", "the environment's speed against its anchors"),
 }
+RLLIB_TRAIN = "hunting_env.training.backends.rllib.train"
+ALIASES = {"bench": "speed"}
+"""Old command names, kept for one release (0.4): ``bench`` is 0.3's name for ``speed``."""
 
 
 def _policy(name: str | None, checkpoint: str | None, config):
     if checkpoint:
-        from hunting_env.training.policy import load_run
+        from hunting_env.training.runs.policy import load_run
 
         return load_run(checkpoint)
     from hunting_env.baselines import make_policy
@@ -171,28 +174,35 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Run ``hunting-env`` with ``argv``; returns the exit status (2 for a user mistake)."""
     argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in ALIASES:
+        print(
+            f"hunting-env {argv[0]} is now hunting-env {ALIASES[argv[0]]}; "
+            "the old name goes in 0.5",
+            file=sys.stderr,
+        )
+        argv = [ALIASES[argv[0]], *argv[1:]]
     if argv and argv[0] in FORWARDED:
         import importlib
 
         name, rest = FORWARDED[argv[0]][0], argv[1:]
         if argv[0] == "train":
             # --backend sb3 (the default, hunting_env/training/train.py), torchrl
-            # (hunting_env/training/torchrl_ppo.py, through train.py) or rllib
-            # (hunting_env/training/rllib_train.py, which needs no stable-baselines3: the RLlib
-            # environment has none)
+            # (hunting_env/training/backends/torchrl/train.py, through train.py) or rllib
+            # (hunting_env/training/backends/rllib/train.py, which needs no stable-baselines3:
+            # the RLlib environment has none)
             backend, without = backend_option(rest)
             if backend not in ("sb3", "torchrl", "rllib"):
                 return fail(
                     "hunting-env train", f"--backend {backend!r}; allowed: sb3, torchrl, rllib"
                 )
             if backend == "rllib":
-                name, rest = "hunting_env.training.rllib_train", without
+                name, rest = RLLIB_TRAIN, without
             elif "-h" in rest or "--help" in rest:  # the options need no learning library
-                name = "hunting_env.training.train_args"
+                name = "hunting_env.training.recipes.arguments"
         try:
             module = importlib.import_module(name)
         except ImportError as exc:
-            extra = "rllib" if name.endswith("rllib_train") else "train"
+            extra = "rllib" if name == RLLIB_TRAIN else "train"
             return fail(
                 f"hunting-env {argv[0]}",
                 f"{exc.name} is not installed; install the '{extra}' extra (docs/install.md)",

@@ -7,8 +7,8 @@ import numpy as np
 from hunting_env import HuntingConfig
 from hunting_env.baselines.memory import start_episodes
 from hunting_env.envs.vec_env import PreyVecEnv
-from hunting_env.training.policy import load_run
-from hunting_env.training.ship import record_actions, replay
+from hunting_env.training.population.ship import record_actions, replay
+from hunting_env.training.runs.policy import load_run
 
 
 def replays_its_recorded_actions_and_remembers(run) -> None:

@@ -5,6 +5,8 @@ functions included), and files and functions small enough to read."""
 
 import ast
 import os
+import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -14,6 +16,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "hunting_env"
+PYPROJECT = ROOT / "pyproject.toml"
 MAX_FILE_LINES = 400
 MAX_FUNCTION_LINES = 80
 
@@ -68,19 +71,89 @@ def test_no_import_cycle_between_files():
     assert import_cycles(imports) == []
 
 
-def test_the_import_contracts_hold():
-    # lint-imports reads [tool.importlinter] of pyproject.toml; it exits 1 on a broken contract
+def lint_imports(root: Path) -> subprocess.CompletedProcess:
+    """``lint-imports`` on the tree at ``root`` (its pyproject.toml, its package first on the
+    path); it exits 1 on a broken contract."""
     command = Path(sys.executable).parent / "lint-imports"
-    result = subprocess.run(
+    return subprocess.run(
         [str(command), "--no-cache"],
-        cwd=ROOT,
+        cwd=root,
         capture_output=True,
         text=True,
-        env={**os.environ, "NO_COLOR": "1"},
+        env={**os.environ, "NO_COLOR": "1", "PYTHONPATH": str(root)},
     )
+
+
+def contract_names() -> list[str]:
+    """The names of pyproject.toml's import contracts, in order."""
+    text = PYPROJECT.read_text()
+    return re.findall(r'^\[\[tool\.importlinter\.contracts\]\]\nname = "(.*)"$', text, re.M)
+
+
+def test_the_import_contracts_hold():
+    # lint-imports reads [tool.importlinter] of pyproject.toml
+    result = lint_imports(ROOT)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]
-    kept = [line for line in result.stdout.splitlines() if line.endswith(" KEPT")]
-    assert len(kept) == 4, result.stdout
+    kept = [line for line in result.stdout.splitlines() if " KEPT" in line]
+    assert len(kept) == len(contract_names()) >= 7, result.stdout
+
+
+PLANTED = [
+    # (a module, an import planted in it, the contract it breaks)
+    (
+        "training/backends/torchrl/files.py",
+        "hunting_env.training.backends.sb3.algorithms",
+        "The training backends are independent of one another",
+    ),
+    (
+        "training/evaluation/stats.py",
+        "hunting_env.training.backends.torchrl.networks",
+        "Evaluation and populations reach a backend only through the run loader",
+    ),
+    (
+        "training/population/ship.py",
+        "hunting_env.training.backends.sb3.algorithms",
+        "Evaluation and populations reach a backend only through the run loader",
+    ),
+    (
+        "training/runs/record.py",
+        "hunting_env.training.evaluation.stats",
+        "A run's files and the recipes sit below the rooms and commands that use them",
+    ),
+    (
+        "training/backends/sb3/algorithms.py",
+        "hunting_env.training.population.ship",
+        "The backends sit below evaluation, populations and the commands",
+    ),
+    ("envs/palette.py", "hunting_env.training.runs.atomic", "Layers point down only"),
+]
+
+
+@pytest.mark.parametrize(("module", "planted", "contract"), PLANTED, ids=lambda x: str(x)[:40])
+def test_a_planted_import_breaks_its_contract(tmp_path, module, planted, contract):
+    tree = tmp_path / "tree"
+    shutil.copytree(
+        PACKAGE, tree / "hunting_env", ignore=shutil.ignore_patterns("shipped", "__pycache__")
+    )
+    shutil.copy(PYPROJECT, tree / "pyproject.toml")
+    with open(tree / "hunting_env" / module, "a") as handle:
+        handle.write(f"\n\ndef planted():\n    import {planted}  # noqa\n")
+    result = lint_imports(tree)
+    assert result.returncode == 1, result.stdout[-2000:]
+    broken = [line.split(" BROKEN")[0] for line in result.stdout.splitlines() if " BROKEN" in line]
+    assert contract in broken, result.stdout[-2000:]
+
+
+def test_the_training_floor_has_rooms_not_a_flat_list():
+    # docs/architecture.md, "The training floor": no folder of more than about 15 modules, and no
+    # module name that repeats its folder's (a prefix is a folder waiting to be made)
+    training = PACKAGE / "training"
+    folders = [training, *(p for p in training.rglob("*") if (p / "__init__.py").is_file())]
+    for folder in folders:
+        modules = [p.stem for p in folder.glob("*.py") if p.name != "__init__.py"]
+        assert len(modules) <= 15, (folder, modules)
+        assert not [m for m in modules if m.startswith(folder.name)], (folder, modules)
+    assert len(folders) >= 9
 
 
 def _python_files():
@@ -105,4 +178,6 @@ def test_the_source_tree_is_the_import_tree():
     folders = [p for p in PACKAGE.rglob("*") if p.is_dir() and any(p.glob("*.py"))]
     assert all((folder / "__init__.py").exists() for folder in folders), folders
     assert "package-dir" not in (ROOT / "pyproject.toml").read_text()
-    assert not any((ROOT / name).exists() for name in ("baselines", "training", "benchmarks"))
+    assert not any(
+        (ROOT / name).exists() for name in ("baselines", "training", "speed", "benchmark")
+    )

@@ -10,7 +10,7 @@ def test_quick_benchmark_writes_its_tables(tmp_path):
         [
             sys.executable,
             "-m",
-            "hunting_env.benchmarks.throughput",
+            "hunting_env.speed.throughput",
             "--quick",
             "--out",
             str(tmp_path),
@@ -63,7 +63,7 @@ def test_the_figure_draws_one_line_per_backend():
     import json
     from pathlib import Path
 
-    from hunting_env.benchmarks.throughput import figure
+    from hunting_env.speed.throughput import figure
 
     results = json.loads((Path(__file__).parents[1] / "docs" / "bench" / "bench.json").read_text())
     lines = figure(results).axes[0].get_lines()
@@ -78,7 +78,7 @@ def test_the_side_by_side_benchmark_measures_the_tree_it_names():
     # each tree is measured in a process of its own that imports that tree's package
     import os
 
-    from hunting_env.benchmarks import against
+    from hunting_env.speed import against
 
     cpu = sorted(os.sched_getaffinity(0))[0]
     figures = against.measure(against.ROOT, cpu, anchor=False)
@@ -100,7 +100,7 @@ def test_the_side_by_side_benchmark_measures_the_tree_it_names():
 
 
 def test_the_side_by_side_benchmark_removes_the_worktree_it_made():
-    from hunting_env.benchmarks import against
+    from hunting_env.speed import against
 
     with against.checkout("HEAD") as tree:
         assert (tree / "hunting_env" / "benchmarks" / "against.py").is_file()

@@ -6,12 +6,12 @@ from pathlib import Path
 import pytest
 
 from hunting_env.baselines import make_policy
+from hunting_env.benchmark.aggregate import calibration, group
+from hunting_env.benchmark.play import task_scores
+from hunting_env.benchmark.report import calibration_table
+from hunting_env.benchmark.results import load_results
 from hunting_env.config.suites import get_suite_tasks, suite_hash
 from hunting_env.config.tasks import SUITES, TIERS
-from hunting_env.leaderboard.aggregate import calibration, group
-from hunting_env.leaderboard.play import task_scores
-from hunting_env.leaderboard.report import calibration_table
-from hunting_env.leaderboard.results import load_results
 
 BENCHMARK = Path(__file__).resolve().parents[1] / "docs" / "benchmark"
 RESULTS = load_results(sorted(BENCHMARK.glob("results/*/*.json")))

@@ -5,19 +5,19 @@ import json
 import numpy as np
 import pytest
 
-from hunting_env.config.suites import get_suite_tasks, suite_hash
-from hunting_env.config.tasks import TASKS
-from hunting_env.leaderboard.aggregate import method_summary
-from hunting_env.leaderboard.command import main as benchmark
-from hunting_env.leaderboard.report import build_report
-from hunting_env.leaderboard.results import (
+from hunting_env.benchmark.aggregate import method_summary
+from hunting_env.benchmark.command import main as benchmark
+from hunting_env.benchmark.report import build_report
+from hunting_env.benchmark.results import (
     ResultsError,
     load_results,
     make_result,
     validate,
     write_result,
 )
-from hunting_env.training.stats import wilson_interval
+from hunting_env.config.suites import get_suite_tasks, suite_hash
+from hunting_env.config.tasks import TASKS
+from hunting_env.training.evaluation.stats import wilson_interval
 
 
 def fake_result(suite, method, rates, seed=None):
@@ -163,7 +163,7 @@ def test_the_command_lists_plays_and_writes_valid_results(tmp_path, capsys):
 
 def test_the_intervals_are_the_same_from_run_to_run():
     """rliable's bootstrap draws from NumPy's global state: the interval is seeded anyway."""
-    from hunting_env.training.stats import iqm_interval
+    from hunting_env.training.evaluation.stats import iqm_interval
 
     scores = np.random.default_rng(1).random((3, 10))
     first = iqm_interval(scores, reps=500)

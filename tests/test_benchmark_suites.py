@@ -13,7 +13,7 @@ from hunting_env import HuntingConfig, hunting_v1
 from hunting_env.config.scenarios import SCENARIOS
 from hunting_env.config.suites import get_suite_tasks, suite_content, suite_hash, task_config
 from hunting_env.config.tasks import SUITES, TASKS, TIERS
-from hunting_env.training.train_args import parse_args
+from hunting_env.training.recipes.arguments import parse_args
 
 PINNED = {
     "easy": "8afc1a652fc99751",
@@ -81,9 +81,9 @@ def test_every_task_passes_the_checkers(name):
 
 def test_a_learned_prey_task_is_played_by_its_shipped_prey():
     from hunting_env.baselines import make_policy
-    from hunting_env.leaderboard.play import task_prey, task_scores
+    from hunting_env.benchmark.play import task_prey, task_scores
     from hunting_env.training import SHIPPED_DIR
-    from hunting_env.training.policy import LearnedPolicy
+    from hunting_env.training.runs.policy import LearnedPolicy
 
     learned = [name for name in get_suite_tasks("adversary") if TASKS[name].prey]
     assert learned == ["reactive-learned-prey-speed", "arena-learned-prey-20"]

@@ -1,5 +1,5 @@
-"""A BenchMARL run's exported actor (hunting_env/training/benchmarl_policy.py) plays in this
-environment, without BenchMARL: through ``load_run``, the evaluation and the benchmark."""
+"""A BenchMARL run's exported actor (hunting_env/training/backends/benchmarl/policy.py) plays in
+this environment, without BenchMARL: through ``load_run``, the evaluation and the benchmark."""
 
 import dataclasses
 import json
@@ -10,9 +10,9 @@ import torch
 
 from hunting_env import HuntingConfig
 from hunting_env.observe.observation import obs_dim, obs_fields
-from hunting_env.training.benchmarl_policy import BenchMARLPolicy, actor_mlp
-from hunting_env.training.policy import load_run
-from hunting_env.training.run_record import CheckpointError
+from hunting_env.training.backends.benchmarl.policy import BenchMARLPolicy, actor_mlp
+from hunting_env.training.runs.policy import load_run
+from hunting_env.training.runs.record import CheckpointError
 
 NETWORK = {"num_cells": [16, 16], "activation": "tanh", "squash": "tanh"}
 
@@ -96,7 +96,7 @@ def test_a_damaged_benchmarl_run_is_refused_by_name(tmp_path):
 
 
 def test_the_benchmark_plays_a_benchmarl_run(tmp_path, monkeypatch):
-    from hunting_env.leaderboard.command import main
+    from hunting_env.benchmark.command import main
 
     write_run(tmp_path / "runs" / "mappo_s3", seed=3)
     monkeypatch.chdir(tmp_path)

@@ -1,5 +1,5 @@
 """BenchMARL's suite files tabulated in the main environment
-(hunting_env/training/benchmarl_summary.py)."""
+(hunting_env/training/evaluation/benchmarl_runs.py)."""
 
 import dataclasses
 import json
@@ -10,7 +10,7 @@ import pytest
 from hunting_env import HuntingConfig
 from hunting_env.baselines import make_policy
 from hunting_env.paper.episodes import play
-from hunting_env.training.benchmarl_summary import main, summary
+from hunting_env.training.evaluation.benchmarl_runs import main, summary
 
 
 def write_run(folder, algo, seed, policy_name, reward_scale=None):

@@ -10,8 +10,8 @@ from hunting_env import HuntingConfig
 from hunting_env.baselines import CooperativeLyapunovPolicy
 from hunting_env.cli import main as cli
 from hunting_env.paper.episodes import play
-from hunting_env.training.best_response import prey_recipe
-from hunting_env.training.policy import LearnedPolicy
+from hunting_env.training.evaluation.best_response import prey_recipe
+from hunting_env.training.runs.policy import LearnedPolicy
 
 LAW_TABLE = [
     "evaluate", "--best-response", "law=cooperative", "--budget", "2048",
@@ -104,7 +104,7 @@ def test_a_best_response_trains_against_a_team_with_memory(tmp_path):
 def test_a_prey_learners_slots_name_their_configurations_position():
     from hunting_env.envs.vec_env import HuntingVecEnv
     from hunting_env.training import SHIPPED_MEMORY_TEAM
-    from hunting_env.training.resolve import team_policy
+    from hunting_env.training.runs.resolve import team_policy
 
     configs = [HuntingConfig.from_scenario(s, prey_mode="agent") for s in ("straight", "reactive")]
     teams = [team_policy(str(SHIPPED_MEMORY_TEAM), c) for c in configs]

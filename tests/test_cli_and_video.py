@@ -20,13 +20,14 @@ def cli(*args, check=True, cwd=None):
 
 def test_help_lists_every_subcommand():
     out = cli("--help").stdout
-    for name in ("demo", "reproduce", "train", "evaluate", "bench", "render"):
+    for name in ("demo", "reproduce", "train", "evaluate", "benchmark", "speed", "render"):
         assert name in out
+    assert "bench " not in out  # the 0.3 name works (below) but is not offered
     for name in ("demo", "render"):
         assert "--out" in cli(name, "--help").stdout
     assert "--algo" in cli("train", "--help").stdout
     assert "--learned" in cli("evaluate", "--help").stdout
-    assert "--quick" in cli("bench", "--help").stdout
+    assert "--quick" in cli("speed", "--help").stdout
     assert "--dt" in cli("reproduce", "--help").stdout
 
 
@@ -68,11 +69,20 @@ def test_render_mp4_has_expected_frames_and_size(tmp_path):
     assert len(frames) == 1 + -(-captured_step // 10)  # steps 0, 10, ..., and the last one
 
 
-def test_reproduce_and_bench_run_through_the_cli(tmp_path):
+def test_reproduce_and_speed_run_through_the_cli(tmp_path):
     cli("reproduce", "--out", str(tmp_path / "paper"), "--dt", "0.1", "--duration", "2")
     assert (tmp_path / "paper" / "metrics.md").is_file()
-    cli("bench", "--quick", "--out", str(tmp_path / "bench"))
+    cli("speed", "--quick", "--out", str(tmp_path / "speed"))
+    assert (tmp_path / "speed" / "bench.json").is_file()
+
+
+def test_the_old_name_of_speed_is_an_alias_that_says_so(tmp_path):
+    result = cli("bench", "--quick", "--out", str(tmp_path / "bench"))
+    assert "hunting-env bench is now hunting-env speed" in result.stderr
     assert (tmp_path / "bench" / "bench.json").is_file()
+    refused = cli("bench", "--bogus", check=False)
+    assert refused.returncode == 2
+    assert "hunting-env speed: error: unrecognized arguments" in refused.stderr
 
 
 def test_train_then_evaluate_through_the_cli(tmp_path):

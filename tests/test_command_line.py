@@ -20,7 +20,7 @@ def _run(capsys, *args):
         ("reproduce", []),
         ("evaluate", ["--policy", "cooperative"]),
         ("train", []),
-        ("bench", ["--quick"]),
+        ("speed", ["--quick"]),
         ("demo", []),
     ],
 )
@@ -51,7 +51,7 @@ def test_render_refuses_a_video_in_a_folder_that_cannot_be_written(capsys, tmp_p
         (["evaluate", "--scenario", "nope"], "hunting-env evaluate: error: unknown scenario"),
         (["train", "--seed", "-1"], "hunting-env train: error: --seed -1"),
         (["train", "--backend", "jax"], "hunting-env train: error: --backend 'jax'"),
-        (["bench", "--bogus"], "hunting-env bench: error: unrecognized arguments"),
+        (["speed", "--bogus"], "hunting-env speed: error: unrecognized arguments"),
         (["demo", "--seed", "-1"], "hunting-env demo: error: --every"),
         (["render", "--scenario", "nope"], "hunting-env render: error: unknown scenario"),
         (["render", "--format", "avi"], "hunting-env render: error: argument --format"),
@@ -64,7 +64,7 @@ def test_every_mistake_is_one_line_with_the_commands_name(capsys, args, prefix):
     assert len(lines) == 1 and lines[0].startswith(prefix), out.err
 
 
-@pytest.mark.parametrize("command", ["reproduce", "evaluate", "train", "bench", "demo", "render"])
+@pytest.mark.parametrize("command", ["reproduce", "evaluate", "train", "speed", "demo", "render"])
 def test_usage_names_the_subcommand_and_every_option_has_help(capsys, command):
     status, out = _run(capsys, command, "--help")
     assert status == 0 and out.out.startswith(f"usage: hunting-env {command}")

@@ -7,9 +7,9 @@ import pytest
 
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines.registry import make_policy
-from hunting_env.training.hyperparams import HyperparamError, load_hyperparams
-from hunting_env.training.imitate import discounted_returns
-from hunting_env.training.policy import LearnedPolicy
+from hunting_env.training.recipes.hyperparams import HyperparamError, load_hyperparams
+from hunting_env.training.recipes.imitate import discounted_returns
+from hunting_env.training.runs.policy import LearnedPolicy
 from hunting_env.training.train import main as train_main
 
 CLONE_RECIPE = (
@@ -128,7 +128,7 @@ def test_a_clone_that_cannot_start_the_run_is_a_one_line_error(tmp_path, capsys,
 def test_the_shipped_clone_recipe_clones_the_law_onto_the_stopping_mixture(tmp_path):
     import yaml
 
-    from hunting_env.training.selfplay import pursuers_recipe
+    from hunting_env.training.population.selfplay import pursuers_recipe
 
     recipe = load_hyperparams("ppo", "reactive", "ppo_clone")
     stopping = load_hyperparams("ppo", "reactive", "ppo_stopping")

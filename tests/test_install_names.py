@@ -19,9 +19,7 @@ def test_every_installed_package_is_under_hunting_env():
     include = re.search(r"^include = \[(.*)\]$", text, re.M).group(1)
     packages = find_packages(str(ROOT), include=re.findall(r'"([\w.*]+)"', include))
     assert {p.split(".")[0] for p in packages} == {"hunting_env"}
-    assert {"hunting_env.baselines", "hunting_env.training", "hunting_env.benchmarks"} <= set(
-        packages
-    )
+    assert {"hunting_env.baselines", "hunting_env.training", "hunting_env.speed"} <= set(packages)
     # a plain package: the folders are the subpackages, none mounted from elsewhere
     assert "package-dir" not in text
     for package in packages:
@@ -33,12 +31,13 @@ def test_every_installed_package_is_under_hunting_env():
     [
         ["train", "--help"],
         ["reproduce", "--help"],
-        ["bench", "--help"],
+        ["speed", "--help"],
+        ["benchmark", "--list"],
         ["evaluate", "--policy", "cooperative", "--scenario", "straight", "--episodes", "1"],
     ],
 )
 def test_a_users_own_folders_of_the_same_names_do_not_shadow_ours(tmp_path, args):
-    for name in ("baselines", "training", "benchmarks"):
+    for name in ("baselines", "training", "benchmarks", "speed", "benchmark", "leaderboard"):
         (tmp_path / name).mkdir()
         (tmp_path / name / "__init__.py").write_text(f"raise ImportError('the user\\'s {name}')\n")
     result = subprocess.run(

@@ -7,8 +7,8 @@ import json
 import numpy as np
 
 from hunting_env.cli import main as cli
-from hunting_env.training.hyperparams import load_hyperparams
-from hunting_env.training.policy import LearnedPolicy
+from hunting_env.training.recipes.hyperparams import load_hyperparams
+from hunting_env.training.runs.policy import LearnedPolicy
 
 
 def test_the_memory_recipe_trains_from_the_command_line(tmp_path):
@@ -32,7 +32,7 @@ def test_the_memory_recipe_trains_from_the_command_line(tmp_path):
 
 def test_the_shipped_memory_team_reproduces_its_recorded_actions():
     from hunting_env.training import SHIPPED_MEMORY_TEAM
-    from hunting_env.training.ship import record_actions, replay
+    from hunting_env.training.population.ship import record_actions, replay
 
     record = np.load(SHIPPED_MEMORY_TEAM / "recorded_actions.npz")
     policy = LearnedPolicy(SHIPPED_MEMORY_TEAM)

@@ -14,7 +14,7 @@ from hunting_env.observe.observation import (
     observation_bounds,
     observed_by,
 )
-from hunting_env.training.run_record import observation_settings
+from hunting_env.training.runs.record import observation_settings
 
 
 def test_the_past_observations_are_named_fields_with_the_present_bounds():

@@ -31,7 +31,7 @@ from hunting_env.observe.prey_team_summary import (
     TEAM_THREAT_SIN,
 )
 from hunting_env.paper.episodes import play
-from hunting_env.training.policy import LearnedPolicy
+from hunting_env.training.runs.policy import LearnedPolicy
 
 V1 = {"prey_mode": "agent", "prey_obs_version": 1}
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hunting_env import HuntingConfig, PreyHuntingEnv
-from hunting_env.training.policy import LearnedPolicy
-from hunting_env.training.resolve import team_policy
+from hunting_env.training.runs.policy import LearnedPolicy
+from hunting_env.training.runs.resolve import team_policy
 
 
 def run(*args, check=True):

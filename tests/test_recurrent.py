@@ -17,7 +17,7 @@ from hunting_env import BatchedHunting, HuntingConfig  # noqa: E402
 from hunting_env.baselines.memory import has_memory, start_episodes  # noqa: E402
 from hunting_env.baselines.registry import per_config  # noqa: E402
 from hunting_env.cli import main as cli  # noqa: E402
-from hunting_env.training.policy import load_run  # noqa: E402
+from hunting_env.training.runs.policy import load_run  # noqa: E402
 
 
 @pytest.fixture(scope="module")

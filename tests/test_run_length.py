@@ -2,7 +2,7 @@
 
 
 def test_a_run_stops_at_whole_rollouts_below_the_count_asked_for():
-    from hunting_env.training.hyperparams import whole_rollouts
+    from hunting_env.training.recipes.hyperparams import whole_rollouts
 
     assert whole_rollouts(300_000, 73_728) == 294_912  # not 368,640
     assert whole_rollouts(1_000, 73_728) == 73_728  # one rollout at least

@@ -9,8 +9,8 @@ import pytest
 
 from hunting_env import HuntingConfig
 from hunting_env.baselines.registry import Pool
-from hunting_env.training.policy import LearnedPolicy
-from hunting_env.training.resolve import prey_policy, team_policy
+from hunting_env.training.runs.policy import LearnedPolicy
+from hunting_env.training.runs.resolve import prey_policy, team_policy
 
 ROUND = ("--side", "both", "--scenario", "reactive", "--round-timesteps", "4000",
          "--eval-episodes", "2", "--no-progress-bar")  # fmt: skip
@@ -53,7 +53,7 @@ def test_self_play_runs_its_rounds_and_resumes_after_the_last(tmp_path):
 
 
 def test_a_pool_size_keeps_the_latest_rounds_only(tmp_path):
-    from hunting_env.training.selfplay import pool_rounds
+    from hunting_env.training.population.selfplay import pool_rounds
 
     assert list(pool_rounds(3, 0)) == [1, 2, 3] and list(pool_rounds(3, 2)) == [2, 3]
     assert list(pool_rounds(0, 2)) == [] and list(pool_rounds(1, 5)) == [1]
@@ -100,8 +100,8 @@ def test_pools_by_name_mix_scripted_members():
 def test_the_self_play_recipe_keeps_the_recipes_slots_at_one_team_size(tmp_path):
     import yaml
 
-    from hunting_env.training.hyperparams import HYPERPARAMS_DIR, mixture_configs
-    from hunting_env.training.selfplay import pursuers_recipe
+    from hunting_env.training.population.selfplay import pursuers_recipe
+    from hunting_env.training.recipes.hyperparams import HYPERPARAMS_DIR, mixture_configs
 
     recipe = yaml.safe_load((HYPERPARAMS_DIR / "ppo.yml").read_text())["default"]
     derived = yaml.safe_load(pursuers_recipe("ppo", 3, 9_000_000, tmp_path).read_text())["default"]
@@ -119,8 +119,8 @@ def test_the_self_play_recipe_keeps_the_recipes_slots_at_one_team_size(tmp_path)
 def test_the_self_play_recipe_of_the_pursuers_may_be_named(tmp_path):
     import yaml
 
-    from hunting_env.training.hyperparams import HYPERPARAMS_DIR
-    from hunting_env.training.selfplay import pursuers_recipe
+    from hunting_env.training.population.selfplay import pursuers_recipe
+    from hunting_env.training.recipes.hyperparams import HYPERPARAMS_DIR
 
     named = pursuers_recipe("ppo", 3, 9_000_000, tmp_path, source="ppo_stopping")
     derived = yaml.safe_load(named.read_text())["default"]
@@ -168,7 +168,7 @@ def test_init_refuses_a_run_of_the_other_side_or_another_network(tmp_path):
     from stable_baselines3 import PPO
 
     from hunting_env.training import SHIPPED_POLICY, SHIPPED_POLICY_V0, SHIPPED_PREY
-    from hunting_env.training.starting_points import start_from
+    from hunting_env.training.recipes.starting_points import start_from
 
     with pytest.raises(ValueError, match="no model.zip"):
         start_from(None, tmp_path, "pursuers")
@@ -256,7 +256,7 @@ def test_a_started_team_keeps_its_curriculum_when_asked(tmp_path):
 
 
 def test_a_training_pool_with_more_members_than_episodes_is_refused():
-    from hunting_env.training.sb3_train import make_vec_env
+    from hunting_env.training.backends.sb3.train import make_vec_env
 
     cfg = HuntingConfig.from_scenario("reactive")
     preys = "straight,reactive,random"

@@ -5,13 +5,13 @@ import json
 import numpy as np
 import pytest
 
-from hunting_env.training.policy import LearnedPolicy
+from hunting_env.training.runs.policy import LearnedPolicy
 
 
 @pytest.mark.parametrize("name", ["SHIPPED_POLICY", "SHIPPED_POLICY_V1"])
 def test_the_shipped_policy_reproduces_its_recorded_actions(name):
     from hunting_env import training
-    from hunting_env.training.ship import record_actions
+    from hunting_env.training.population.ship import record_actions
 
     shipped = getattr(training, name)
     record = np.load(shipped / "recorded_actions.npz")
@@ -27,7 +27,7 @@ def test_the_shipped_policy_reproduces_its_recorded_actions(name):
 
 def test_the_shipped_policy_was_trained_with_the_recipe_as_it_stands():
     from hunting_env.training import SHIPPED_POLICY
-    from hunting_env.training.hyperparams import load_hyperparams
+    from hunting_env.training.recipes.hyperparams import load_hyperparams
 
     record = LearnedPolicy(SHIPPED_POLICY).record
     recipe = json.loads(json.dumps(load_hyperparams("ppo", "mixed", None), default=str))
@@ -49,7 +49,7 @@ def test_the_v0_policy_still_loads_and_reproduces_its_recorded_actions():
 @pytest.mark.parametrize("name", ["SHIPPED_PREY", "SHIPPED_SELFPLAY_PREY"])
 def test_the_shipped_preys_reproduce_their_recorded_actions(name):
     from hunting_env import training
-    from hunting_env.training.ship import record_actions
+    from hunting_env.training.population.ship import record_actions
 
     shipped = getattr(training, name)
     record = np.load(shipped / "recorded_actions.npz")
@@ -68,7 +68,7 @@ def test_the_shipped_preys_reproduce_their_recorded_actions(name):
 
 def test_the_shipped_self_play_team_reproduces_its_recorded_actions_and_its_rounds():
     from hunting_env.training import SHIPPED_SELFPLAY_TEAM
-    from hunting_env.training.ship import record_actions
+    from hunting_env.training.population.ship import record_actions
 
     record = np.load(SHIPPED_SELFPLAY_TEAM / "recorded_actions.npz")
     policy = LearnedPolicy(SHIPPED_SELFPLAY_TEAM)
@@ -90,7 +90,7 @@ def test_the_shipped_fast_prey_replays_its_actions_and_plays_every_team_size():
     from hunting_env.baselines import make_policy
     from hunting_env.paper.episodes import play
     from hunting_env.training import SHIPPED_FAST_PREY
-    from hunting_env.training.ship import record_actions
+    from hunting_env.training.population.ship import record_actions
 
     prey = LearnedPolicy(SHIPPED_FAST_PREY)
     assert prey.side == "prey"
@@ -115,8 +115,8 @@ def test_the_shipped_speed_prey_replays_its_actions_and_stops_to_escape():
     from hunting_env import BatchedHunting, HuntingConfig
     from hunting_env.model.dynamics import V
     from hunting_env.training import SHIPPED_POLICY, SHIPPED_SPEED_PREY
-    from hunting_env.training.resolve import team_policy
-    from hunting_env.training.ship import record_actions
+    from hunting_env.training.population.ship import record_actions
+    from hunting_env.training.runs.resolve import team_policy
 
     prey = LearnedPolicy(SHIPPED_SPEED_PREY)
     assert prey.side == "prey" and prey.record["args"]["pursuers"].endswith("shipped/ppo_v5")
@@ -148,7 +148,7 @@ def test_the_shipped_speed_prey_replays_its_actions_and_stops_to_escape():
 def replayed_team(run) -> LearnedPolicy:
     """A shipped pursuer team (observation version 1) once it has replayed its recorded actions
     and the recorded episode's first observations."""
-    from hunting_env.training.ship import record_actions
+    from hunting_env.training.population.ship import record_actions
 
     policy = LearnedPolicy(run)
     assert policy.side == "pursuers" and policy.obs_version == 1
@@ -163,7 +163,7 @@ def test_the_shipped_speed_self_play_team_replays_its_actions_and_captures_the_s
     from hunting_env import HuntingConfig
     from hunting_env.paper.episodes import play
     from hunting_env.training import SHIPPED_POLICY, SHIPPED_SELFPLAY_SPEED_TEAM, SHIPPED_SPEED_PREY
-    from hunting_env.training.resolve import team_policy
+    from hunting_env.training.runs.resolve import team_policy
 
     policy = replayed_team(SHIPPED_SELFPLAY_SPEED_TEAM)
     selfplay = json.loads((SHIPPED_SELFPLAY_SPEED_TEAM / "selfplay.json").read_text())
@@ -185,7 +185,7 @@ def test_the_shipped_speed_self_play_team_replays_its_actions_and_captures_the_s
 
 def test_the_shipped_psro_team_replays_its_actions_and_was_cloned_then_trained_on_its_pool():
     from hunting_env.training import SHIPPED_PSRO_TEAM
-    from hunting_env.training.hyperparams import load_hyperparams
+    from hunting_env.training.recipes.hyperparams import load_hyperparams
 
     policy = replayed_team(SHIPPED_PSRO_TEAM)
     run = policy.record
@@ -207,7 +207,7 @@ def test_the_shipped_psro_team_captures_the_scripted_preys_and_the_prey_that_sto
     from hunting_env import HuntingConfig
     from hunting_env.paper.episodes import play
     from hunting_env.training import SHIPPED_PSRO_TEAM, SHIPPED_SPEED_PREY
-    from hunting_env.training.resolve import team_policy
+    from hunting_env.training.runs.resolve import team_policy
 
     speed_control = {"prey_action": "turn_and_speed", "prey_obs_version": 1, "obs_version": 1}
     if prey == "learned":  # it escapes the shipped PPO team every time (the test above)

@@ -13,7 +13,7 @@ def test_small_soak_finds_nothing(backend):
         [
             sys.executable,
             "-m",
-            "hunting_env.benchmarks.soak",
+            "hunting_env.speed.soak",
             "--agent-steps",
             "30000",
             "--num-envs",

@@ -1,5 +1,5 @@
-"""MAPPO and IPPO with memory (hunting_env/training/torchrl_memory.py): the GRU recipe from the
-command line, the loss's pass over whole rollouts against the collection's steps, and the
+"""MAPPO and IPPO with memory (hunting_env/training/backends/torchrl/memory.py): the GRU recipe
+from the command line, the loss's pass over whole rollouts against the collection's steps, and the
 trained run played with its state kept per episode."""
 
 import json
@@ -17,15 +17,15 @@ from hunting_env import HuntingConfig
 from hunting_env.baselines.memory import has_memory
 from hunting_env.cli import main as cli
 from hunting_env.envs.torchrl_env import PURSUER_GROUP
-from hunting_env.training.hyperparams import (
+from hunting_env.training.backends.torchrl.models import TorchRLPolicy
+from hunting_env.training.backends.torchrl.train import Trainer, load_settings
+from hunting_env.training.recipes.hyperparams import (
     HYPERPARAMS_DIR,
     HyperparamError,
     load_hyperparams,
     validation_configs,
 )
-from hunting_env.training.policy import load_run
-from hunting_env.training.torchrl_models import TorchRLPolicy
-from hunting_env.training.torchrl_ppo import Trainer, load_settings
+from hunting_env.training.runs.policy import load_run
 from hunting_env.training.train import Args
 
 

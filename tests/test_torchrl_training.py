@@ -1,5 +1,5 @@
-"""MAPPO and IPPO in TorchRL (hunting_env/training/torchrl_ppo.py): the command, resume, the
-policy."""
+"""MAPPO and IPPO in TorchRL (hunting_env/training/backends/torchrl/train.py): the command, resume,
+the policy."""
 
 import json
 
@@ -10,10 +10,10 @@ import yaml
 
 from hunting_env.cli import main as cli
 from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
-from hunting_env.training.hyperparams import HyperparamError
-from hunting_env.training.policy import CheckpointError, load_run
-from hunting_env.training.torchrl_models import TorchRLPolicy, make_critic
-from hunting_env.training.torchrl_ppo import Trainer, load_settings
+from hunting_env.training.backends.torchrl.models import TorchRLPolicy, make_critic
+from hunting_env.training.backends.torchrl.train import Trainer, load_settings
+from hunting_env.training.recipes.hyperparams import HyperparamError
+from hunting_env.training.runs.policy import CheckpointError, load_run
 from hunting_env.training.train import Args
 
 TINY = {
@@ -164,7 +164,7 @@ def test_a_damaged_run_is_refused_with_its_path(tmp_path):
 def test_the_return_normaliser_divides_by_the_running_return_std_as_vecnormalize():
     from stable_baselines3.common.running_mean_std import RunningMeanStd
 
-    from hunting_env.training.torchrl_ppo import ReturnNormalizer
+    from hunting_env.training.backends.torchrl.train import ReturnNormalizer
 
     rng = np.random.default_rng(0)
     rewards = rng.normal(-3.0, 2.0, (2, 6, 3, 1)).astype(np.float32)
@@ -183,7 +183,7 @@ def test_the_return_normaliser_divides_by_the_running_return_std_as_vecnormalize
 
 
 def test_a_new_actor_acts_near_zero_and_explores_by_its_noise():
-    from hunting_env.training.torchrl_models import actor_network
+    from hunting_env.training.backends.torchrl.models import actor_network
 
     network = actor_network(19, {**TINY["policy_kwargs"], "net_arch": [64, 64]})
     obs = torch.from_numpy(np.random.default_rng(0).uniform(-3, 3, (256, 19)).astype(np.float32))

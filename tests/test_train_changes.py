@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from hunting_env.training.hyperparams import with_changes
+from hunting_env.training.recipes.hyperparams import with_changes
 
 RECIPE = (
     "default: {n_timesteps: 100000, n_envs: 2, n_steps: 32, batch_size: 64, n_epochs: 1,\n"

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from hunting_env import HuntingConfig
-from hunting_env.training.hyperparams import HyperparamError, load_hyperparams
-from hunting_env.training.policy import CheckpointError, LearnedPolicy
-from hunting_env.training.stats import iqm_interval, wilson_interval
+from hunting_env.training.evaluation.stats import iqm_interval, wilson_interval
+from hunting_env.training.recipes.hyperparams import HyperparamError, load_hyperparams
+from hunting_env.training.runs.policy import CheckpointError, LearnedPolicy
 
 
 def run(*args, check=True):

@@ -2,7 +2,7 @@
 
 from hunting_env import HuntingConfig
 from hunting_env.envs.vec_env import HuntingVecEnv
-from hunting_env.training.callbacks import TimedEvalCallback
+from hunting_env.training.backends.sb3.callbacks import TimedEvalCallback
 
 
 def test_validation_keeps_each_scenarios_success_rate():

@@ -4,7 +4,7 @@ import pytest
 
 
 def test_the_learning_rate_schedule_stays_between_its_ends():
-    from hunting_env.training.hyperparams import LinearSchedule
+    from hunting_env.training.recipes.hyperparams import LinearSchedule
 
     schedule = LinearSchedule(3e-4, 1.5e-5)
     assert schedule(1.0) == pytest.approx(3e-4) and schedule(0.0) == pytest.approx(1.5e-5)
@@ -16,7 +16,7 @@ def test_the_learning_rate_schedule_stays_between_its_ends():
 def test_written_files_respect_the_umask(tmp_path):
     import os
 
-    from hunting_env.training.atomic import write_text
+    from hunting_env.training.runs.atomic import write_text
 
     old = os.umask(0o022)
     try:
@@ -27,7 +27,7 @@ def test_written_files_respect_the_umask(tmp_path):
 
 
 def test_the_tolerance_curriculum_shrinks_linearly_to_the_tasks_own():
-    from hunting_env.training.curriculum import ToleranceCurriculum
+    from hunting_env.training.recipes.curriculum import ToleranceCurriculum
 
     curriculum = ToleranceCurriculum(start_factor=3.0, until=1000)
     assert curriculum.factor(0) == 3.0 and curriculum.factor(500) == pytest.approx(2.0)
@@ -47,7 +47,7 @@ def test_the_tolerance_curriculum_shrinks_linearly_to_the_tasks_own():
 def test_a_bad_tolerance_curriculum_is_refused_by_name(tmp_path, value):
     import yaml
 
-    from hunting_env.training.hyperparams import HyperparamError, load_hyperparams
+    from hunting_env.training.recipes.hyperparams import HyperparamError, load_hyperparams
 
     path = tmp_path / "ppo.yml"
     path.write_text(
@@ -62,8 +62,8 @@ def test_the_curriculum_sets_the_training_envs_tolerances_before_each_rollout():
 
     from hunting_env import HuntingConfig
     from hunting_env.envs.vec_env import HuntingVecEnv
-    from hunting_env.training.callbacks import ToleranceCurriculumCallback
-    from hunting_env.training.curriculum import ToleranceCurriculum
+    from hunting_env.training.backends.sb3.callbacks import ToleranceCurriculumCallback
+    from hunting_env.training.recipes.curriculum import ToleranceCurriculum
 
     venv = HuntingVecEnv([HuntingConfig(n_pursuers=3), HuntingConfig(n_pursuers=4)], num_episodes=1)
     model = sb3.PPO("MlpPolicy", venv, n_steps=8, batch_size=56, n_epochs=1, seed=0)
@@ -81,7 +81,7 @@ def test_the_curriculum_sets_the_training_envs_tolerances_before_each_rollout():
 
 def test_the_recipe_has_the_curriculum_and_its_ablation_row_drops_it():
     from hunting_env.training.ablate import row_hyperparams
-    from hunting_env.training.curriculum import ToleranceCurriculum
+    from hunting_env.training.recipes.curriculum import ToleranceCurriculum
 
     recipe = row_hyperparams("recipe")["tolerance_curriculum"]
     assert ToleranceCurriculum.from_hyperparams(recipe, "recipe").factor(0) == 3.0

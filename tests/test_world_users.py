@@ -32,7 +32,7 @@ def test_a_learned_team_crossplays_a_world_scenario(tmp_path):
 
 def test_a_prey_trains_against_a_learned_team_in_the_world():
     from hunting_env.envs.vec_env import PreyVecEnv
-    from hunting_env.training.policy import load_run
+    from hunting_env.training.runs.policy import load_run
 
     venv = PreyVecEnv(scenario="obstacles", num_episodes=3, pursuers=[load_run(SHIPPED_POLICY)])
     assert venv.configs[0].obs_version == 1 and venv.configs[0].obs_obstacles > 0
@@ -44,7 +44,7 @@ def test_a_prey_trains_against_a_learned_team_in_the_world():
 
 
 def test_the_gym_prey_view_plays_a_version_1_team():
-    from hunting_env.training.policy import load_run
+    from hunting_env.training.runs.policy import load_run
 
     team = load_run(SHIPPED_POLICY)
     env = gym.make("hunting_env/HuntingPrey-v0", pursuers=team).unwrapped
@@ -55,7 +55,7 @@ def test_the_gym_prey_view_plays_a_version_1_team():
 
 
 def test_a_prey_run_is_not_a_pursuer_team():
-    from hunting_env.training.resolve import team_policy
+    from hunting_env.training.runs.resolve import team_policy
 
     with pytest.raises(ValueError, match="trained the prey, not a pursuer team"):
         team_policy(str(SHIPPED_PREY), HuntingConfig(prey_mode="agent"))
@@ -65,17 +65,17 @@ def test_an_environment_given_a_run_folder_says_where_runs_are_loaded():
     # the environments take policies; a trained run's folder is loaded above them
     from hunting_env.envs.vec_env import HuntingVecEnv, PreyVecEnv
 
-    with pytest.raises(ValueError, match="hunting_env.training.resolve.team_policy"):
+    with pytest.raises(ValueError, match="hunting_env.training.runs.resolve.team_policy"):
         PreyVecEnv(num_episodes=1, pursuers=str(SHIPPED_POLICY))
     with pytest.raises(ValueError, match="is a folder; load a trained run first"):
         gym.make("hunting_env/HuntingPrey-v1", pursuers=str(SHIPPED_POLICY))
-    with pytest.raises(ValueError, match="hunting_env.training.resolve.prey_policy"):
+    with pytest.raises(ValueError, match="hunting_env.training.runs.resolve.prey_policy"):
         HuntingVecEnv(num_episodes=1, prey=str(SHIPPED_PREY))
 
 
 def test_the_shipped_team_is_fed_its_fields_by_name_in_the_world():
     from hunting_env.observe.observation import FieldSelection, fit_policy
-    from hunting_env.training.policy import load_run
+    from hunting_env.training.runs.policy import load_run
 
     team = load_run(SHIPPED_POLICY)
     assert team.observation_fields == obs_fields(HuntingConfig(obs_version=1))
@@ -141,7 +141,7 @@ def test_clean_capture_is_in_every_table(tmp_path):
 def test_a_parallel_env_still_plays_the_shipped_team_on_the_open_plane():
     env = hunting_env.parallel_env(obs_version=1)
     from hunting_env.baselines.adapter import DictPolicy
-    from hunting_env.training.policy import load_run
+    from hunting_env.training.runs.policy import load_run
 
     policy = DictPolicy(load_run(SHIPPED_POLICY))
     obs, _ = env.reset(seed=0)
@@ -339,9 +339,7 @@ def test_the_renderers_legend_names_the_agents():
     assert legend_names(4) == [*env.possible_agents, "prey"]
 
 
-@pytest.mark.parametrize(
-    "module", ["hunting_env.benchmarks.world_speed", "hunting_env.paper.contacts"]
-)
+@pytest.mark.parametrize("module", ["hunting_env.speed.world_speed", "hunting_env.paper.contacts"])
 def test_scripts_name_themselves_in_their_usage(module):
     import subprocess
     import sys
@@ -374,7 +372,9 @@ def test_the_rllib_script_without_ray_is_one_line():
     if importlib.util.find_spec("ray") is not None:
         pytest.skip("ray is installed here; tests_rllib covers the script")
     result = subprocess.run(
-        [sys.executable, "-m", "hunting_env.training.rllib_train"], capture_output=True, text=True
+        [sys.executable, "-m", "hunting_env.training.backends.rllib.train"],
+        capture_output=True,
+        text=True,
     )
     assert result.returncode == 2 and "ray is not installed" in result.stderr
     assert "Traceback" not in result.stderr

@@ -1,4 +1,4 @@
-"""The BenchMARL task (hunting_env/training/benchmarl_task.py), in BenchMARL's own virtual
+"""The BenchMARL task (hunting_env/training/backends/benchmarl/task.py), in BenchMARL's own virtual
 environment: each of its algorithms runs a short experiment on hunting-env unchanged."""
 
 import json
@@ -8,7 +8,7 @@ import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
 
-from hunting_env.training.benchmarl_task import (
+from hunting_env.training.backends.benchmarl.task import (
     ALGORITHMS,
     SUITE_SCENARIOS,
     HuntingClass,
@@ -74,10 +74,10 @@ def test_each_algorithm_runs_an_experiment_of_a_few_hundred_frames(tmp_path, alg
 
 def quick_experiment(tmp_path, algo="mappo", callbacks=(), **settings):
     """A BenchMARL experiment of the task with tiny batches and the ``settings``
-    (``benchmarl_experiment.Settings``' fields), built but not run."""
+    (``backends.benchmarl.experiment.Settings``' fields), built but not run."""
     from benchmarl.experiment import Experiment
 
-    from hunting_env.training.benchmarl_experiment import (
+    from hunting_env.training.backends.benchmarl.experiment import (
         Settings,
         algorithm_config,
         experiment_config,
@@ -97,8 +97,12 @@ def quick_experiment(tmp_path, algo="mappo", callbacks=(), **settings):
 
 @pytest.mark.parametrize("algo, squash", [("mappo", "tanh"), ("ippo", "tanh"), ("mappo", "clip")])
 def test_the_exported_actor_acts_as_benchmarls_deterministic_policy(tmp_path, algo, squash):
-    from hunting_env.training.benchmarl_experiment import batched_policy, export_actor, model_config
-    from hunting_env.training.benchmarl_policy import SQUASHES, actor_mlp
+    from hunting_env.training.backends.benchmarl.experiment import (
+        batched_policy,
+        export_actor,
+        model_config,
+    )
+    from hunting_env.training.backends.benchmarl.policy import SQUASHES, actor_mlp
 
     experiment = quick_experiment(tmp_path, algo, tanh_normal=squash == "tanh")
     with torch.no_grad():  # away from the initial weights, so that actions saturate too
@@ -126,7 +130,7 @@ def test_normalized_advantages_are_the_one_change_to_benchmarls_algorithm(tmp_pa
     from benchmarl.algorithms import Ippo, Mappo
 
     from hunting_env.envs.torchrl_env import PURSUER_GROUP
-    from hunting_env.training.benchmarl_experiment import Settings, algorithm_config
+    from hunting_env.training.backends.benchmarl.experiment import Settings, algorithm_config
 
     plain = quick_experiment(tmp_path, algo)
     normalized = quick_experiment(tmp_path, algo, normalize_advantage=True)
@@ -142,8 +146,8 @@ def test_normalized_advantages_are_the_one_change_to_benchmarls_algorithm(tmp_pa
 
 
 def test_the_curriculum_widens_the_collectors_tolerances_and_narrows_them_by_agent_step(tmp_path):
-    from hunting_env.training.benchmarl_experiment import ToleranceCurriculumCallback
-    from hunting_env.training.curriculum import ToleranceCurriculum
+    from hunting_env.training.backends.benchmarl.experiment import ToleranceCurriculumCallback
+    from hunting_env.training.recipes.curriculum import ToleranceCurriculum
 
     callback = ToleranceCurriculumCallback(ToleranceCurriculum(3.0, until=3000), n_agents=3)
     experiment = quick_experiment(tmp_path, callbacks=[callback])
@@ -161,7 +165,7 @@ def test_the_curriculum_widens_the_collectors_tolerances_and_narrows_them_by_age
 
 
 def test_a_run_records_its_settings_and_plays_as_a_run_of_this_package(tmp_path):
-    from hunting_env.training.policy import load_run
+    from hunting_env.training.runs.policy import load_run
 
     argv = ["--algo", "ippo", "--frames", "400", "--quick", "--episodes", "2", "--seed", "4"]
     tuned = ["--entropy-coef", "0.005", "--lmbda", "0.95", "--tolerance-curriculum", "3", "1e6"]

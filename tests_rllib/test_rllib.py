@@ -39,7 +39,9 @@ def test_gymnasium_is_the_version_rllib_pins():
 
 
 def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
-    result = run("hunting_env.training.rllib_train", *tiny(600, 60, 2, tmp_path), "--compare")
+    result = run(
+        "hunting_env.training.backends.rllib.train", *tiny(600, 60, 2, tmp_path), "--compare"
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     summary = json.loads((tmp_path / "rllib_summary.json").read_text())
     assert summary["history"][0]["env_steps"] >= 600
@@ -51,7 +53,9 @@ def test_one_iteration_one_evaluation_and_the_scripted_module(tmp_path):
 
 
 def test_one_iteration_trains_the_pursuers_and_the_prey_module(tmp_path):
-    result = run("hunting_env.training.rllib_train", *tiny(600, 60, 1, tmp_path), "--prey-agent")
+    result = run(
+        "hunting_env.training.backends.rllib.train", *tiny(600, 60, 1, tmp_path), "--prey-agent"
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     summary = json.loads((tmp_path / "rllib_summary.json").read_text())
     assert summary["history"][0]["modules_trained"] == ["prey", "shared"]
@@ -59,7 +63,7 @@ def test_one_iteration_trains_the_pursuers_and_the_prey_module(tmp_path):
 
 
 def test_user_mistake_is_one_line():
-    result = run("hunting_env.training.rllib_train", "--scenario", "nowhere")
+    result = run("hunting_env.training.backends.rllib.train", "--scenario", "nowhere")
     assert result.returncode == 2 and "unknown scenario" in result.stderr
     assert "Traceback" not in result.stderr
     for mistake, says in (
@@ -67,7 +71,7 @@ def test_user_mistake_is_one_line():
         (["--tolerance-curriculum", "0.5", "1000"], "tolerance_curriculum"),
         (["--envs-per-runner", "0"], "--envs-per-runner"),
     ):
-        result = run("hunting_env.training.rllib_train", *mistake)
+        result = run("hunting_env.training.backends.rllib.train", *mistake)
         assert result.returncode == 2 and says in result.stderr, result.stderr
         assert "Traceback" not in result.stderr
 
@@ -93,7 +97,7 @@ def test_older_pettingzoo_without_a_registry_still_imports():
 
 
 def test_rewards_are_scaled_and_the_task_is_changed_by_set():
-    from hunting_env.training.rllib_env import make_env
+    from hunting_env.training.backends.rllib.env import make_env
 
     plain = make_env({"scenario": "reactive", "overrides": {"obs_version": 1}})
     scaled = make_env(
@@ -116,8 +120,8 @@ def test_the_exported_actor_plays_the_modules_clipped_mean(tmp_path):
     )
     from ray.rllib.core.rl_module.rl_module import RLModuleSpec
 
-    from hunting_env.training.benchmarl_policy import BenchMARLPolicy
-    from hunting_env.training.rllib_actor import export_actor
+    from hunting_env.training.backends.benchmarl.policy import BenchMARLPolicy
+    from hunting_env.training.backends.rllib.actor import export_actor
 
     box = gymnasium.spaces.Box(-1.0, 1.0, (19,))
     model = {"fcnet_hiddens": [16, 16], "fcnet_activation": "tanh", "vf_share_layers": False}
@@ -149,12 +153,15 @@ def test_a_trained_run_plays_in_the_package_and_its_curriculum_reaches_the_sampl
 
     from hunting_env import HuntingConfig
     from hunting_env.paper.episodes import play
-    from hunting_env.training import rllib_env, rllib_train
-    from hunting_env.training.curriculum import ToleranceCurriculum
-    from hunting_env.training.policy import load_run
+    from hunting_env.training.backends.rllib import env as rllib_env
+    from hunting_env.training.backends.rllib import train as rllib_train
+    from hunting_env.training.recipes.curriculum import ToleranceCurriculum
+    from hunting_env.training.runs.policy import load_run
 
     argv = [*tiny(400, 40, 1, tmp_path), "--set", "obs_version=1", "--envs-per-runner", "2"]
-    result = run("hunting_env.training.rllib_train", *argv, "--tolerance-curriculum", "3", "1e6")
+    result = run(
+        "hunting_env.training.backends.rllib.train", *argv, "--tolerance-curriculum", "3", "1e6"
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     record = json.loads((tmp_path / "run.json").read_text())
     assert record["args"]["backend"] == "rllib" and record["obs_size"] == 19

@@ -180,8 +180,8 @@ PreyPolicy = Callable[[np.ndarray], np.ndarray]
 
 def scripted_prey(prey: str | PreyPolicy, config: HuntingConfig) -> PreyPolicy:
     """The prey ``prey``: a key of :data:`PREY_POLICIES`, a batched callable itself, or
-    several names, comma-separated, as a ``baselines.registry.Pool``. A ``train --side prey``
-    run's folder is loaded above the environments (``hunting_env.training.resolve.prey_policy``)."""
+    several names, comma-separated, as a ``baselines.registry.Pool``. A ``train --side prey`` run's
+    folder is loaded above the environments (``hunting_env.training.runs.resolve.prey_policy``)."""
     if callable(prey):
         return prey
     if isinstance(prey, str) and "," in prey:
@@ -193,7 +193,7 @@ def scripted_prey(prey: str | PreyPolicy, config: HuntingConfig) -> PreyPolicy:
     raise ValueError(
         f"prey={prey!r} is invalid; allowed: {sorted(PREY_POLICIES)} or a callable "
         "prey_obs (B, d) -> turn rates (B, 1) (a prey's run folder: "
-        "hunting_env.training.resolve.prey_policy)"
+        "hunting_env.training.runs.resolve.prey_policy)"
     )
 
 

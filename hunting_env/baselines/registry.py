@@ -77,7 +77,7 @@ def scripted_team(pursuers: str | TeamPolicy, config: HuntingConfig) -> TeamPoli
     """The pursuer team ``pursuers`` for the task ``config``: a batched callable itself, a
     policy name as :func:`make_policy` takes, or several names, comma-separated, as a
     :class:`Pool`. A trained run's folder is loaded above the environments
-    (``hunting_env.training.resolve.team_policy``), and refused here with a pointer to it."""
+    (``hunting_env.training.runs.resolve.team_policy``), and refused here with a pointer to it."""
     if callable(pursuers):
         return pursuers
     if not isinstance(pursuers, str):
@@ -118,7 +118,8 @@ def refuse_run_folder(spec: str, who: str, resolver: str) -> None:
     if Path(spec).is_dir():
         raise ValueError(
             f"{who}={spec!r} is a folder; load a trained run first, "
-            f"{who}=hunting_env.training.resolve.{resolver}({spec!r}, config) (the train extra), "
+            f"{who}=hunting_env.training.runs.resolve.{resolver}({spec!r}, config) "
+            "(the train extra), "
             "or pass a scripted policy's name or a batched callable"
         )
 

@@ -243,7 +243,7 @@ class PreyHuntingEnv(_HuntingGymBase):
     * ``pursuers``: the team, a policy name (``hunting_env.baselines.POLICIES``, default
       ``"cooperative"``, the paper's law) or a batched callable
       ``obs (1, n, d) -> actions (1, n, 2)``; a trained team's run folder is loaded with
-      ``hunting_env.training.resolve.team_policy(folder, config)``.
+      ``hunting_env.training.runs.resolve.team_policy(folder, config)``.
     """
 
     drives_the_prey = True

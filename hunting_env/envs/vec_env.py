@@ -24,7 +24,7 @@ seeded ``s + b``, and starts exactly as ``hunting_env.parallel_env(...).reset(se
 
 Opponents are policies: a batched callable, a scripted policy's name (``hunting_env.baselines``),
 or a list of one callable per configuration; a trained run's folder is loaded above the
-environments (``hunting_env.training.resolve``). Needs the ``train`` extra
+environments (``hunting_env.training.runs.resolve``). Needs the ``train`` extra
 (``stable-baselines3``).
 """
 
@@ -77,11 +77,11 @@ class HuntingVecEnv(SlotMethods, VecEnv):
             name of ``baselines.prey_policies.PREY_POLICIES``, a callable
             ``prey_obs (B, d) -> (B, 1)``, called once per step per configuration, or a list of
             one callable per configuration (a ``train --side prey`` run:
-            ``hunting_env.training.resolve.prey_policy``).
+            ``hunting_env.training.runs.resolve.prey_policy``).
         pursuers: with ``learner="prey"``, the team: a batched callable
             ``obs (B, n, d) -> actions (B, n, 2)``, a scripted policy's name or several
             (``baselines.registry.scripted_team``; default ``"cooperative"``), or a list of one
-            callable per configuration (a trained team: ``hunting_env.training.resolve``). The
+            callable per configuration (a trained team: ``hunting_env.training.runs.resolve``). The
             team observes as it was trained to (``observation.fit_policy``).
         **overrides: ``HuntingConfig`` fields, applied to every configuration.
     """

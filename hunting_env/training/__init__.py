@@ -23,7 +23,7 @@ SHIPPED_DIR = Path(__file__).parent / "shipped"
 """Where the shipped runs are, each in a folder of its name (a task's ``prey`` names one)."""
 SHIPPED_POLICY = SHIPPED_DIR / "ppo_v5"
 """The shipped PPO run (``model.zip``, ``vecnormalize.pkl``, ``run.json``); load it with
-``hunting_env.training.policy.LearnedPolicy(SHIPPED_POLICY)``."""
+``hunting_env.training.runs.policy.LearnedPolicy(SHIPPED_POLICY)``."""
 SHIPPED_POLICY_V1 = SHIPPED_DIR / "ppo_v1"
 """The PPO run shipped before version 5 of the recipe (recipe version 3, seed 4)."""
 SHIPPED_POLICY_V0 = SHIPPED_DIR / "ppo_mixed"

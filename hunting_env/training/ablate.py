@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 
 from hunting_env.config.command_line import CommandParser
-from hunting_env.training.atomic import write_text
-from hunting_env.training.hyperparams import HYPERPARAMS_DIR
+from hunting_env.training.recipes.hyperparams import HYPERPARAMS_DIR
+from hunting_env.training.runs.atomic import write_text
 
 SENSING_RANDOM = {"sensing_delay_max": 3, "sensing_dropout_max": 0.5}
 """Each episode draws its delay from 0-3 periods and its dropout chance from 0-0.5

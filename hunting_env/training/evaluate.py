@@ -39,15 +39,15 @@ from hunting_env.config.scenarios import WORLD_SCENARIOS
 from hunting_env.config.tasks import ARENA_OBSTACLES, FAST_PREY
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import HOLD_SECONDS, EpisodeScores, play
-from hunting_env.training.atomic import write_text
-from hunting_env.training.curves import learning_curves
-from hunting_env.training.eval_report import markdown, plot, success_figure  # noqa: F401
-from hunting_env.training.scoring import (  # noqa: F401  (re-exported)
+from hunting_env.training.evaluation.curves import learning_curves
+from hunting_env.training.evaluation.report import markdown, plot, success_figure  # noqa: F401
+from hunting_env.training.evaluation.scoring import (  # noqa: F401  (re-exported)
     load_policies,
     rate_interval,
     summarise,
 )
-from hunting_env.training.train_args import EVAL_SEED, VALIDATION_SEED
+from hunting_env.training.recipes.arguments import EVAL_SEED, VALIDATION_SEED
+from hunting_env.training.runs.atomic import write_text
 
 SUITE = (
     "paper_case_a",
@@ -169,13 +169,13 @@ def build_parser() -> CommandParser:
         "--crossplay",
         action="store_true",
         help="play every pursuer policy against every prey instead (--prey NAME, "
-        "--learned-prey NAME=GLOB; see python -m hunting_env.training.crossplay --help)",
+        "--learned-prey NAME=GLOB; see python -m hunting_env.training.evaluation.crossplay --help)",
     )
     parser.add_argument(
         "--best-response",
         metavar="NAME=TEAM",
         help="measure a frozen team's worst case against preys trained to beat it instead "
-        "(--budget, --seeds; see python -m hunting_env.training.best_response --help)",
+        "(--budget, --seeds; see python -m hunting_env.training.evaluation.best_response --help)",
     )
     parser.add_argument(
         "--policy",
@@ -251,15 +251,15 @@ def write_results(rows: list[dict], args: dict, out: Path, policies: dict, chang
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: evaluate and write the tables and plots; 2 on a user mistake.
-    ``--crossplay`` hands the other options to ``hunting_env.training.crossplay``,
-    ``--best-response`` all of them to ``hunting_env.training.best_response``."""
+    ``--crossplay`` hands the other options to ``hunting_env.training.evaluation.crossplay``,
+    ``--best-response`` all of them to ``hunting_env.training.evaluation.best_response``."""
     argv = sys.argv[1:] if argv is None else list(argv)
     if "--crossplay" in argv:
-        from hunting_env.training.crossplay import main as crossplay_main
+        from hunting_env.training.evaluation.crossplay import main as crossplay_main
 
         return crossplay_main([a for a in argv if a != "--crossplay"])
     if any(a == "--best-response" or a.startswith("--best-response=") for a in argv):
-        from hunting_env.training.best_response import main as best_response_main
+        from hunting_env.training.evaluation.best_response import main as best_response_main
 
         return best_response_main(argv)
     parser = build_parser()

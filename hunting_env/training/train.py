@@ -6,10 +6,11 @@ train`` command.
     hunting-env train --algo sac --scenario straight --timesteps 200000
     hunting-env train --side prey --pursuers cooperative   # a prey against the paper's law
 
-(``python -m hunting_env.training.train`` is the same command.) It hands one run to its
-backend: Stable-Baselines3 (:mod:`hunting_env.training.sb3_train`, the default), TorchRL
-(:mod:`hunting_env.training.torchrl_ppo`), self-play rounds (:mod:`hunting_env.training.selfplay`)
-or several seeds side by side (:mod:`hunting_env.training.side_by_side`).
+(``python -m hunting_env.training.train`` is the same command.) It hands one run to its backend:
+Stable-Baselines3 (:mod:`hunting_env.training.backends.sb3.train`, the default), TorchRL
+(:mod:`hunting_env.training.backends.torchrl.train`), self-play rounds
+(:mod:`hunting_env.training.population.selfplay`) or several seeds side by side
+(:mod:`hunting_env.training.recipes.side_by_side`).
 """
 
 from __future__ import annotations
@@ -17,9 +18,9 @@ from __future__ import annotations
 import sys
 
 from hunting_env.config.command_line import fail
-from hunting_env.training import sb3_train
-from hunting_env.training.sb3_train import make_vec_env, stage_ends, train  # noqa: F401
-from hunting_env.training.train_args import (  # noqa: F401  (re-exported)
+from hunting_env.training.backends.sb3 import train as sb3_train
+from hunting_env.training.backends.sb3.train import make_vec_env, stage_ends, train  # noqa: F401
+from hunting_env.training.recipes.arguments import (  # noqa: F401  (re-exported)
     ALGOS_OF_BACKEND,
     BACKENDS,
     EVAL_SEED,
@@ -39,16 +40,17 @@ def main(argv: list[str] | None = None) -> int:
         return fail(
             "hunting-env train",
             "--backend rllib runs through the command line: hunting-env train --backend "
-            "rllib (or python -m hunting_env.training.rllib_train), in the RLlib environment",
+            "rllib (or python -m hunting_env.training.backends.rllib.train), in the RLlib "
+            "environment",
         )
     if args.seeds:
-        from hunting_env.training.side_by_side import train_seeds
+        from hunting_env.training.recipes.side_by_side import train_seeds
 
         return train_seeds(args, argv)
     if args.side == "both":
-        from hunting_env.training.selfplay import self_play as run
+        from hunting_env.training.population.selfplay import self_play as run
     elif args.backend == "torchrl":
-        from hunting_env.training.torchrl_ppo import train as run
+        from hunting_env.training.backends.torchrl.train import train as run
     else:
         run = sb3_train.train
     try:

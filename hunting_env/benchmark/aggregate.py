@@ -1,0 +1,122 @@
+"""Per-tier aggregates of results files with rliable (Agarwal et al., 2021): the interquartile
+mean of capture over a method's (instance, task) scores with a stratified bootstrap interval,
+the probability of improvement over the scripted law, and the calibration of the tiers."""
+
+from __future__ import annotations
+
+import warnings
+from collections import defaultdict
+from typing import Any
+
+import numpy as np
+
+from hunting_env.config.tasks import TIERS
+from hunting_env.training.evaluation.stats import BOOTSTRAP_REPS, iqm_interval
+
+LAW = "cooperative"
+"""The reference every tier is calibrated and every method compared against."""
+EASY_LAW, MEDIUM_BEST, HARD_BEST = 0.90, 0.95, 0.60
+"""The calibration rules (docs/benchmark/README.md, "Calibration")."""
+
+
+def group(results: list[dict]) -> dict[str, dict[str, list[dict]]]:
+    """Results by suite, then by method, in the order first met."""
+    table: dict[str, dict[str, list[dict]]] = defaultdict(dict)
+    for result in results:
+        table[result["suite"]].setdefault(result["method"], []).append(result)
+    return table
+
+
+def capture_matrix(instances: list[dict]) -> np.ndarray:
+    """``(instances, tasks)`` capture rates, tasks in the suite's order."""
+    names = list(instances[0]["tasks"])
+    return np.array([[r["tasks"][t]["capture"] for t in names] for r in instances])
+
+
+def _iqm_over_episodes(instance: dict, seed: int, reps: int) -> tuple[float, float, float]:
+    """One instance's IQM over tasks, its interval from a bootstrap of the episodes within each
+    task (stratified by task): a deterministic policy has no seeds to resample."""
+    from scipy.stats import trim_mean
+
+    rng = np.random.default_rng(seed)
+    outcomes = [
+        np.frombuffer(s["outcomes"].encode(), np.uint8) - 48 for s in instance["tasks"].values()
+    ]
+    rates = np.stack([o[rng.integers(0, o.size, (reps, o.size))].mean(axis=1) for o in outcomes], 1)
+    point = float(trim_mean(np.array([o.mean() for o in outcomes]), 0.25))
+    low, high = np.percentile(trim_mean(rates, 0.25, axis=1), [2.5, 97.5])
+    return point, float(low), float(high)
+
+
+def method_summary(instances: list[dict], seed: int = 0, reps: int = BOOTSTRAP_REPS) -> dict:
+    """A method's row on one suite: IQM capture with its 95% interval (over training seeds with
+    rliable's stratified bootstrap when there are several; over episodes for one), the mean
+    capture, and the other metrics averaged over instances and tasks."""
+    matrix = capture_matrix(instances)
+    if len(instances) > 1:
+        iqm, low, high = iqm_interval(matrix, seed=seed, reps=reps)
+    else:
+        iqm, low, high = _iqm_over_episodes(instances[0], seed, reps)
+
+    def mean_of(metric: str) -> float | None:
+        values = [
+            s[metric] for r in instances for s in r["tasks"].values() if s[metric] is not None
+        ]
+        return float(np.mean(values)) if values else None
+
+    return {
+        "instances": len(instances),
+        "seeds": [r["instance"]["seed"] for r in instances],
+        "iqm": iqm,
+        "iqm_low": low,
+        "iqm_high": high,
+        "mean": float(matrix.mean()),
+        "per_task": dict(zip(instances[0]["tasks"], matrix.mean(axis=0).tolist())),
+        **{m: mean_of(m) for m in ("clean_capture", "hold", "capture_time", "collisions")},
+    }
+
+
+def improvement_over_law(methods: dict[str, list[dict]]) -> dict[str, float]:
+    """rliable's probability of improvement of each method over the law: the chance that an
+    instance of the method captures more often than an instance of the law on a task drawn at
+    random (ties count half)."""
+    from rliable import metrics
+
+    if LAW not in methods:
+        return {}
+    law = capture_matrix(methods[LAW])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return {
+            name: float(metrics.probability_of_improvement(capture_matrix(runs), law))
+            for name, runs in methods.items()
+            if name != LAW
+        }
+
+
+def calibration(suite: str, methods: dict[str, list[dict]]) -> dict[str, Any]:
+    """Each task of a tier against its rule: the law's capture, the best reference's (the best
+    method's mean over its instances), and whether some instance is clearly above 0% (the lower
+    end of its Wilson interval above 0); ``ok`` when every task meets the tier's rule."""
+    names = list(next(iter(methods.values()))[0]["tasks"])
+    rows = []
+    for task in names:
+        means = {
+            m: float(np.mean([r["tasks"][task]["capture"] for r in rs]))
+            for m, rs in methods.items()
+        }
+        best = max(means, key=means.get)
+        solvable = max(r["tasks"][task]["capture_low"] for rs in methods.values() for r in rs) > 0
+        law = means.get(LAW)
+        rule = {
+            "easy": law is not None and law >= EASY_LAW,
+            "medium": law is not None and law < EASY_LAW and means[best] >= MEDIUM_BEST,
+            "hard": means[best] < HARD_BEST and solvable,
+        }.get(suite, True)
+        rows.append({"task": task, "law": law, "best": best, "best_capture": means[best],
+                     "solvable": solvable, "meets_rule": rule})  # fmt: skip
+    return {"suite": suite, "tier": suite in TIERS, "ok": all(r["meets_rule"] for r in rows),
+            "tasks": rows}  # fmt: skip
+
+
+__all__ = ["calibration", "group", "improvement_over_law", "method_summary"]

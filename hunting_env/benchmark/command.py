@@ -1,0 +1,137 @@
+"""``hunting-env benchmark``: list the suites, play one for a method, build the leaderboard.
+
+    hunting-env benchmark --list
+    hunting-env benchmark --tier hard --policy cooperative --out runs/benchmark/cooperative
+    hunting-env benchmark --tier hard --learned ppo=runs/train/mixed/ppo_s* --out runs/benchmark/ppo
+    hunting-env benchmark --report runs/benchmark/*/results/*.json --out runs/leaderboard
+
+``--tier`` takes a tier (easy, medium, hard) or a track (sensing, adversary, world,
+generalisation). Each instance (a scripted policy, or each training run a glob matches) writes
+one results file, ``<out>/results/<method>.json`` or ``<out>/results/<method>_s<seed>.json``,
+and the suite's table and figures go to ``<out>``. ``--report`` reads results files of any
+suites and methods and writes the leaderboard (``leaderboard.md``, ``calibration.md``,
+``leaderboard.json``, the figures); it refuses results of one suite played at two versions.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from hunting_env.config.command_line import CommandParser, fail
+from hunting_env.config.suites import suite_hash
+from hunting_env.config.tasks import SUITES, TASKS, TIERS
+
+
+def list_suites() -> str:
+    """The suites, their versions and hashes, and their tasks with what each tests."""
+    lines = []
+    for name, suite in SUITES.items():
+        kind = "tier" if name in TIERS else "track"
+        lines.append(f"{name} ({kind}, version {suite.version}, hash {suite_hash(name)}): "
+                     f"{suite.summary}")  # fmt: skip
+        lines += [f"    {task:26s} {TASKS[task].summary}" for task in suite.tasks]
+    return "\n".join(lines)
+
+
+def build_parser() -> CommandParser:
+    parser = CommandParser("hunting-env benchmark", description=__doc__.split("\n")[0])
+    parser.add_argument("--list", action="store_true", help="list the suites and their tasks")
+    parser.add_argument("--tier", choices=list(SUITES), help="the suite to play")
+    parser.add_argument("--policy", action="append", default=[],
+                        help="a scripted policy, or MODULE:CALLABLE; repeatable")  # fmt: skip
+    parser.add_argument("--learned", action="append", default=[], metavar="NAME=GLOB",
+                        help="training runs, one result per run; repeatable")  # fmt: skip
+    parser.add_argument("--report", nargs="+", metavar="FILE", help="results files to rank")
+    parser.add_argument("--episodes", type=int, default=0,
+                        help="a quick check with this many episodes a task (not for the "
+                        "leaderboard); 0 for each task's own")  # fmt: skip
+    parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+    parser.add_output_folder("--out", default="runs/benchmark", help="output folder")
+    return parser
+
+
+def _instances(args) -> list[tuple[str, int | None, str | None, object]]:
+    """(method, seed, run folder, factory) for every instance the options name."""
+    from hunting_env.training.evaluation.scoring import load_policies
+    from hunting_env.training.runs.record import read_record
+
+    table = load_policies(args.policy, args.learned)
+    instances = []
+    for name, makes in table.items():
+        if name.endswith("@runs"):
+            continue
+        runs = table.get(name + "@runs")
+        for k, make in enumerate(makes):
+            if runs is None:
+                instances.append((name, None, None, make))
+                continue
+            seed = int(read_record(Path(runs[k]) / "run.json").args["seed"])
+            instances.append((name, seed, _run_name(runs[k]), make))
+    return instances
+
+
+def _run_name(run: str) -> str:
+    """A run folder as a results file names it: relative to the working folder when inside it,
+    else its last three parts (``<recipe>/<scenario>/<algo>_s<seed>``), not a machine's path."""
+    path = Path(run).resolve()
+    try:
+        return path.relative_to(Path.cwd()).as_posix()
+    except ValueError:
+        return "/".join(path.parts[-3:])
+
+
+def play_command(args) -> int:
+    """Play the suite for every instance, write its results file, then the suite's table."""
+    from hunting_env.benchmark.play import play_suite
+    from hunting_env.benchmark.report import build_report
+    from hunting_env.benchmark.results import make_result, write_result
+
+    out = Path(args.out)
+    files = []
+    for method, seed, run, make in _instances(args):
+        started = time.perf_counter()
+        tasks = play_suite(args.tier, make, args.episodes or None, progress=True)
+        result = make_result(args.tier, method, tasks, seed, run)
+        name = method if seed is None else f"{method}_s{seed}"
+        files.append(write_result(result, out / "results" / f"{name}.json"))
+        mean = sum(s["capture"] for s in tasks.values()) / len(tasks)
+        print(f"{name}: mean capture {mean:.0%} over {len(tasks)} tasks of {args.tier} in "
+              f"{time.perf_counter() - started:.0f} s -> {files[-1]}")  # fmt: skip
+    if not args.episodes:
+        build_report(files, out, figures=not args.no_figures)
+        print((out / "leaderboard.md").read_text())
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: ``--list``, ``--tier`` with policies, or ``--report``."""
+    parser = build_parser()
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    if args.list:
+        print(list_suites())
+        return 0
+    if args.episodes < 0:
+        parser.error(f"--episodes {args.episodes}: allowed an integer >= 0")
+    if args.report:
+        if args.tier or args.policy or args.learned:
+            parser.error("--report builds a leaderboard from files: give no --tier or policies")
+        from hunting_env.benchmark.report import build_report
+
+        try:
+            build_report(args.report, Path(args.out), figures=not args.no_figures)
+        except ValueError as exc:
+            return fail(parser.prog, exc)
+        print((Path(args.out) / "leaderboard.md").read_text())
+        return 0
+    if not args.tier or not (args.policy or args.learned):
+        parser.error("give --list, --report FILES, or --tier TIER with --policy or --learned")
+    try:
+        return play_command(args)
+    except ValueError as exc:
+        return fail(parser.prog, exc)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

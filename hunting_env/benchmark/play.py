@@ -1,0 +1,83 @@
+"""A suite played by one method under the benchmark's protocol: every task's own test seeds and
+episode count, the same episodes for every method, one result per instance (training seed)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from hunting_env.config.suites import get_suite_tasks, get_task, task_config
+from hunting_env.config.tasks import Task
+from hunting_env.observe.observation import fit_policy
+from hunting_env.paper.episodes import play
+from hunting_env.training.evaluation.stats import wilson_interval
+
+PolicyFactory = Callable[[Any], Any]
+"""A task's ``HuntingConfig`` to a batched pursuer policy."""
+
+
+def _mean_or_none(values: np.ndarray) -> float | None:
+    values = values[np.isfinite(values)]
+    return float(values.mean()) if values.size else None
+
+
+def task_prey(spec: Task, cfg: Any):
+    """The learned prey that plays the task's ``prey_0`` (``Task.prey``, a shipped prey by
+    name), or ``None`` for the scenario's own prey."""
+    if not spec.prey:
+        return None
+    from hunting_env.training import SHIPPED_DIR
+    from hunting_env.training.runs.resolve import prey_policy
+
+    return prey_policy(str(SHIPPED_DIR / spec.prey), cfg)
+
+
+def task_scores(name: str, make: PolicyFactory, episodes: int | None = None) -> dict[str, Any]:
+    """One instance's scores on the task ``name``: each metric of
+    ``hunting_env.config.tasks.METRICS``, the capture rate's Wilson interval, and the
+    per-episode captures as a string of ``0`` and ``1`` (for intervals over episodes).
+
+    ``episodes`` plays fewer (or more) episodes than the task's own, for quick checks; a
+    results file records how many were played."""
+    spec = get_task(name)
+    count = spec.episodes if episodes is None or spec.episodes == 1 else episodes
+    base = task_config(name)
+    cfg, policy = fit_policy(make(base), base)
+    started = time.perf_counter()
+    scores = play(cfg, policy, count, seed=spec.test_seed, prey_policy=task_prey(spec, cfg))
+    captured = scores.success.astype(bool)
+    low, high = wilson_interval(int(captured.sum()), captured.size)
+    return {
+        "episodes": int(captured.size),
+        "test_seed": spec.test_seed,
+        "capture": float(captured.mean()),
+        "capture_low": low,
+        "capture_high": high,
+        "clean_capture": float(scores.clean_success.mean()),
+        "hold": _mean_or_none(scores.hold),
+        "capture_time": _mean_or_none(scores.capture_time),
+        "collisions": float(scores.collisions.mean()),
+        "outcomes": "".join("1" if c else "0" for c in captured),
+        "seconds": round(time.perf_counter() - started, 3),
+    }
+
+
+def play_suite(
+    suite: str, make: PolicyFactory, episodes: int | None = None, progress: bool = False
+) -> dict[str, dict[str, Any]]:
+    """Every task of ``suite`` played by one policy instance: task name to its scores."""
+    names = get_suite_tasks(suite)
+    if progress:
+        try:
+            from tqdm import tqdm
+
+            names = tqdm(names, desc=suite, unit="task", leave=False)
+        except ImportError:
+            pass
+    return {name: task_scores(name, make, episodes) for name in names}
+
+
+__all__ = ["play_suite", "task_scores"]

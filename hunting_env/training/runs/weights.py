@@ -1,0 +1,56 @@
+"""What the policies of the torch-based runs (TorchRL's, BenchMARL's and RLlib's) share: loading an
+actor's saved weights, checking the observations they are given against the run's size, and the
+exported actor's MLP (:func:`actor_mlp`), the format in which BenchMARL's and RLlib's runs write
+their actor so that it plays without either library."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from hunting_env.baselines.decode import check_observations
+from hunting_env.training.runs.record import CheckpointError
+
+ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU}
+"""The hidden activations a run record may name (BenchMARL's MLP defaults to tanh)."""
+SQUASHES = {"tanh": torch.tanh, "clip": lambda location: location.clamp(-1.0, 1.0)}
+"""How a run's Gaussian location becomes its deterministic action."""
+
+
+def actor_mlp(obs_size: int, network: dict[str, Any]) -> nn.Sequential:
+    """The actor's MLP, ``(..., obs_size)`` to ``(..., 4)``: the Gaussian's location (the first
+    two) and its scale parameters, in the layer order of BenchMARL's MLP."""
+    layers: list[nn.Module] = []
+    width = obs_size
+    for cells in network["num_cells"]:
+        layers += [nn.Linear(width, int(cells)), ACTIVATIONS[network["activation"]]()]
+        width = int(cells)
+    layers.append(nn.Linear(width, 4))
+    return nn.Sequential(*layers)
+
+
+def load_actor(network: nn.Module, model_path: Path) -> nn.Module:
+    """``network`` with the weights of ``model_path``'s ``"actor"`` entry, in evaluation mode;
+    ``CheckpointError`` naming the file where they cannot be read or do not fit."""
+    try:
+        saved = torch.load(model_path, map_location="cpu", weights_only=True)
+        network.load_state_dict(saved["actor"])
+    except Exception as exc:  # a truncated or foreign file fails in many ways inside torch
+        raise CheckpointError(f"{model_path} cannot be loaded: {exc}") from None
+    return network.eval()
+
+
+def run_observations(obs: np.ndarray, obs_size: int, run: Path, obs_version: int) -> np.ndarray:
+    """``obs`` as float32 ``(..., obs_size)``; a ``ValueError`` that names the run's size and
+    observation version for another size, or for NaN."""
+    obs = check_observations(obs, sizes={obs_size}).astype(np.float32)
+    if obs.shape[-1] != obs_size:
+        raise ValueError(
+            f"{run} was trained on observations of size {obs_size} (observation version "
+            f"{obs_version}); got {obs.shape[-1]}: make the task with obs_version={obs_version}"
+        )
+    return obs
