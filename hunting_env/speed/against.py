@@ -62,7 +62,10 @@ def recipe_rate(name):  # agent-steps/s of a recipe's SB3 vector env; None where
     try:
         import yaml
         from hunting_env.envs.vec_env import HuntingVecEnv
-        from hunting_env.training.recipes.hyperparams import HYPERPARAMS_DIR, mixture_configs
+        try:
+            from hunting_env.training.recipes.hyperparams import HYPERPARAMS_DIR, mixture_configs
+        except ImportError:  # a tree before 0.4
+            from hunting_env.training.hyperparams import HYPERPARAMS_DIR, mixture_configs
         recipe = yaml.safe_load((HYPERPARAMS_DIR / f"{name}.yml").read_text())["default"]
     except (ImportError, OSError):
         return None

@@ -18,9 +18,9 @@ def cores() -> int | None:
 
 
 def ppo_env_share(timesteps: int, threads: int = 1) -> dict:
-    """PPO with the recipe of ``hunting_env/training/recipes/hyperparams/ppo.yml`` (its mixture of team
-    sizes and tasks, its normalisation and settings) for ``timesteps`` agent-steps with ``threads``
-    torch threads: agent-steps/s end to end, and the fraction of the time spent in the
+    """PPO with the recipe of ``hunting_env/training/recipes/hyperparams/ppo.yml`` (its mixture of
+    team sizes and tasks, its normalisation and settings) for ``timesteps`` agent-steps with
+    ``threads`` torch threads: agent-steps/s end to end, and the fraction of the time spent in the
     environment."""
     try:
         import torch

@@ -2,7 +2,7 @@
 configurations on both backends (random actions and the scripted laws: observations of both
 versions, rewards, every info, the global state, the end flags). The committed file was made
 before obstacles, walls, sensing, communication graphs and mixed teams existed;
-``tests/test_world_defaults.py`` checks that with all of them off every number is still
+``tests/core/test_world_defaults.py`` checks that with all of them off every number is still
 exactly these.
 
     python tests/data/make_default_episodes.py tests/data/default_episodes.json

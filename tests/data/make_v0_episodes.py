@@ -1,7 +1,7 @@
 """Writes v0_episodes.npz: seeded v0 episodes (random actions, and cooperative-law captures)
 on both backends. The committed file was made with release 0.1.0, before observation v1 and
-``terminate_on_capture`` existed; ``tests/test_observation_v1.py`` checks that v0 still gives
-exactly these numbers.
+``terminate_on_capture`` existed; ``tests/observe/test_observation_v1.py`` checks that v0 still
+gives exactly these numbers.
 
     python tests/data/make_v0_episodes.py tests/data/v0_episodes.npz
 """

@@ -1,5 +1,5 @@
-"""Reading the versioned hyperparameter files of ``hunting_env/training/recipes/hyperparams/`` (RL Zoo's
-layout)."""
+"""Reading the versioned hyperparameter files of ``hunting_env/training/recipes/hyperparams/`` (RL
+Zoo's layout)."""
 
 from __future__ import annotations
 

@@ -174,11 +174,11 @@ def experiment_config(frames: int, out: Path, quick: bool, on_policy: bool, reci
 
 
 def recipe_settings(config) -> None:
-    """The experiment settings of ``hunting_env/training/recipes/hyperparams/mappo.yml`` in BenchMARL's
-    terms (a frame is one step of one episode, three agent-steps): 96 episodes x 256 steps per batch
-    (73,728 agent-steps), minibatches of 1,365 frames (4,096 agent-steps), 5 passes over the
-    batch, learning rate 3e-4. BenchMARL's defaults (6,000 frames per batch, 45 passes of 400)
-    take about 29 s per batch on one core of the development machine, 675 updates per 18,000
+    """The experiment settings of ``hunting_env/training/recipes/hyperparams/mappo.yml`` in
+    BenchMARL's terms (a frame is one step of one episode, three agent-steps): 96 episodes x 256
+    steps per batch (73,728 agent-steps), minibatches of 1,365 frames (4,096 agent-steps), 5 passes
+    over the batch, learning rate 3e-4. BenchMARL's defaults (6,000 frames per batch, 45 passes of
+    400) take about 29 s per batch on one core of the development machine, 675 updates per 18,000
     agent-steps, which no budget of this machine could carry to tens of millions of steps."""
     config.lr = 3e-4
     config.on_policy_collected_frames_per_batch = 96 * 256

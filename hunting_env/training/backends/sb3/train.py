@@ -1,19 +1,18 @@
 """One training run with Stable-Baselines3 on a named scenario (``hunting-env train``,
 ``--backend sb3``: :mod:`hunting_env.training.train` is the command).
 
-One shared policy acts for every pursuer (parameter sharing) through ``HuntingVecEnv``, the
-batched core as an SB3 ``VecEnv``. Hyperparameters come from
-``hunting_env/training/recipes/hyperparams/<algo>.yml`` (RL Zoo's layout); a section's ``mixture`` trains
-one policy over every combination of the listed config values at once (team sizes, prey behaviours,
-prey speeds), and its ``validation`` names the scenarios of the periodic evaluation. A run writes,
-under ``<out>/<scenario>/<algo>_s<seed>/``: ``model.zip``,
-``vecnormalize.pkl`` (observation and reward statistics), ``run.json`` (everything needed to
-rebuild and reload the run: task, hyperparameters, seed, versions, time and steps), periodic
-``checkpoints/``, ``eval/evaluations.npz`` with success rates (overall and per validation
-scenario) and wall-clock, ``best/`` and
-TensorBoard logs in ``tb/``. The same seed gives the same run. Periodic evaluation plays the
-validation seeds (from 2,000,000), disjoint from the training seeds (below 1,000,000) and from
-the evaluation suite's (from 1,000,000), so that choosing a run never looks at test episodes.
+One shared policy acts for every pursuer (parameter sharing) through ``HuntingVecEnv``, the batched
+core as an SB3 ``VecEnv``. Hyperparameters come from
+``hunting_env/training/recipes/hyperparams/<algo>.yml`` (RL Zoo's layout); a section's ``mixture``
+trains one policy over every combination of the listed config values at once (team sizes, prey
+behaviours, prey speeds), and its ``validation`` names the scenarios of the periodic evaluation. A
+run writes, under ``<out>/<scenario>/<algo>_s<seed>/``: ``model.zip``, ``vecnormalize.pkl``
+(observation and reward statistics), ``run.json`` (everything needed to rebuild and reload the run:
+task, hyperparameters, seed, versions, time and steps), periodic ``checkpoints/``,
+``eval/evaluations.npz`` with success rates (overall and per validation scenario) and wall-clock,
+``best/`` and TensorBoard logs in ``tb/``. The same seed gives the same run. Periodic evaluation
+plays the validation seeds (from 2,000,000), disjoint from the training seeds (below 1,000,000) and
+from the evaluation suite's (from 1,000,000), so that choosing a run never looks at test episodes.
 
 With ``--side prey`` the learner is the prey (``prey_mode="agent"``) and the pursuers are the
 team ``--pursuers`` names (a policy name such as ``cooperative``, or a trained pursuers' run

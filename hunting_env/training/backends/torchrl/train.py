@@ -9,9 +9,9 @@
 One actor, shared by every pursuer, acts on the pursuer's own observation; MAPPO's critic sees the
 global ``state``, IPPO's the pursuer's own observation (``backends/torchrl/models.py``). Advantages
 are TorchRL's GAE over each pursuer's reward; the loss is TorchRL's ``ClipPPOLoss``. Hyperparameters
-come from ``hunting_env/training/recipes/hyperparams/<algo>.yml``, in the SB3 files' layout: the ``mixture``
-may vary any config field but ``n_pursuers`` (the centralised critic's input has one size), and
-``batch_size`` counts agent-steps, as SB3's does.
+come from ``hunting_env/training/recipes/hyperparams/<algo>.yml``, in the SB3 files' layout: the
+``mixture`` may vary any config field but ``n_pursuers`` (the centralised critic's input has one
+size), and ``batch_size`` counts agent-steps, as SB3's does.
 
 A run writes, under ``<out>/<scenario>/<algo>_s<seed>/``: ``model.pt`` (actor and critic
 weights), ``run.json``, ``checkpoints/`` (everything needed by ``--resume``), validation

@@ -1,0 +1,79 @@
+"""``hunting-env train --set FIELD=VALUE``: a config change for every training and validation
+configuration, over the recipe's env_kwargs and its mixture, checked before any training."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from hunting_env.training.recipes.hyperparams import with_changes
+
+pytestmark = pytest.mark.slow  # end to end: trains or runs a command (docs/architecture.md)
+
+RECIPE = (
+    "default: {n_timesteps: 100000, n_envs: 2, n_steps: 32, batch_size: 64, n_epochs: 1,\n"
+    "  env_kwargs: {obs_version: 1, prey_speed: 12.0},\n"
+    "  mixture: {n_pursuers: [3, 4], prey_speed: [10.0, 14.0]}, validation: [straight]}\n"
+)
+"""A recipe that trains in seconds and mixes the prey's speed."""
+
+
+def train(*args, check=True):
+    return subprocess.run(
+        [sys.executable, "-m", "hunting_env.cli", "train", *args],
+        capture_output=True,
+        text=True,
+        check=check,
+    )
+
+
+def test_a_change_overrides_the_recipes_env_kwargs_and_leaves_its_mixture():
+    recipe = {
+        "env_kwargs": {"prey_speed": 12.0, "obs_version": 1},
+        "mixture": {"n_pursuers": [3, 4], "prey_speed": [10.0, 14.0]},
+        "n_envs": 2,
+    }
+    changed = with_changes(recipe, {"prey_speed": 16.0, "prey_action": "turn_and_speed"})
+    assert changed["env_kwargs"] == {
+        "prey_speed": 16.0,
+        "obs_version": 1,
+        "prey_action": "turn_and_speed",
+    }
+    assert changed["mixture"] == {"n_pursuers": [3, 4]} and changed["n_envs"] == 2
+    assert recipe["mixture"]["prey_speed"] == [10.0, 14.0]  # the recipe itself is untouched
+    assert with_changes(recipe, {}) is recipe
+
+
+def test_a_run_trains_and_validates_with_its_changes(tmp_path):
+    recipe = tmp_path / "small.yml"
+    recipe.write_text(RECIPE)
+    out = tmp_path / "runs"
+    train("--hyperparams", str(recipe), "--scenario", "reactive", "--timesteps", "1",
+          "--set", "prey_speed=16", "--set", "sensing_delay=1", "--eval-episodes", "1",
+          "--out", str(out), "--no-progress-bar")  # fmt: skip
+    record = json.loads((out / "reactive" / "ppo_s0" / "run.json").read_text())
+    assert record["args"]["set"] == ["prey_speed=16", "sensing_delay=1"]
+    assert record["config"]["prey_speed"] == 16 and record["config"]["sensing_delay"] == 1
+    # the mixture's two team sizes, at the one prey speed set
+    assert record["train_configs"] == 2
+    assert record["hyperparams"]["mixture"] == {"n_pursuers": [3, 4]}
+    assert record["hyperparams"]["env_kwargs"]["prey_speed"] == 16
+    validation = np.load(out / "reactive" / "ppo_s0" / "eval" / "evaluations.npz")
+    assert validation["scenarios"].tolist() == ["straight"]
+
+
+@pytest.mark.parametrize(
+    "setting, message",
+    [
+        ("prey_speed", "--set 'prey_speed': expected FIELD=VALUE"),
+        ("prey_sped=12", "prey_sped"),
+        ("prey_speed=-3", "prey_speed=-3"),
+        ("prey_action=sprint", "prey_action='sprint'"),
+    ],
+)
+def test_a_bad_change_is_refused_in_one_line_before_training(setting, message, tmp_path):
+    result = train("--set", setting, "--out", str(tmp_path), check=False)
+    assert result.returncode == 2 and message in result.stderr
+    assert "Traceback" not in result.stderr and not list(tmp_path.iterdir())
