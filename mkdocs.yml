@@ -22,6 +22,7 @@ nav:
   - Baselines and the reproduction: baselines.md
   - Training and evaluation: training.md
   - Multi-agent algorithms: marl.md
+  - Train with your library: train_with_your_library.md
   - The benchmark:
       - Tiers and protocol: benchmark/README.md
       - Leaderboard: benchmark/leaderboard.md
@@ -38,6 +39,9 @@ markdown_extensions:
       permalink: true
   - admonition
   - pymdownx.superfences
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true
 plugins:
   - search
   - mkdocstrings:

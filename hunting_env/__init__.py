@@ -12,6 +12,7 @@ from hunting_env.core.batched import INFO_KEYS, BatchedHunting, BatchStep
 from hunting_env.envs.constructors import (
     PETTINGZOO_ID,
     PETTINGZOO_ID_V1,
+    PETTINGZOO_ID_V2,
     env,
     parallel_env,
     raw_env,
@@ -36,6 +37,7 @@ __all__ = [
     "INFO_KEYS",
     "PETTINGZOO_ID",
     "PETTINGZOO_ID_V1",
+    "PETTINGZOO_ID_V2",
     "OBS_DIM",
     "OBS_DIM_V1",
     "OBS_FIELDS",

@@ -83,6 +83,8 @@ def build_report(paths: list[str | Path], out: Path, figures: bool = True) -> di
     ``tasks_<suite>.png`` to ``out``; returns what ``leaderboard.json`` holds."""
     from hunting_env.training.runs.atomic import write_text
 
+    if not paths:
+        raise ValueError("no results files to rank; allowed: one or more results/*.json")
     suites = group(load_results(paths))
     out.mkdir(parents=True, exist_ok=True)
     order = [s for s in SUITES if s in suites] + [s for s in suites if s not in SUITES]

@@ -54,8 +54,9 @@ def require_choice(cfg, name: str, choices: tuple) -> None:
     if isinstance(value, np.generic):  # numpy scalars (from arrays or YAML) count as their value
         value = value.item()
         object.__setattr__(cfg, name, value)
-    # ``True == 1``: a flag and a number are never each other's choices.
-    if not any(value == c and isinstance(value, bool) == isinstance(c, bool) for c in choices):
+    # ``True == 1`` and ``1.0 == 1``: a choice is only ever a value of its own type (a flag is
+    # no number, a float no integer), so that a field holds what its readers expect
+    if not any(type(value) is type(c) and value == c for c in choices):
         raise ValueError(f"HuntingConfig.{name}={value!r} is invalid; allowed: {list(choices)}")
 
 

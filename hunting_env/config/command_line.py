@@ -156,7 +156,17 @@ def config_changes(settings: list[str]) -> dict:
     changes = {}
     for setting in settings:
         name, sep, value = setting.partition("=")
+        name = name.strip()
         if not sep or not name:
             raise ValueError(f"--set {setting!r}: expected FIELD=VALUE")
-        changes[name.strip()] = yaml.safe_load(value)
+        if name in changes:
+            raise ValueError(f"--set {name} is given twice; allowed: once per field")
+        try:
+            changes[name] = yaml.safe_load(value)
+        except yaml.YAMLError as exc:
+            where = getattr(exc, "problem", None) or "not a YAML value"
+            raise ValueError(
+                f"--set {setting!r}: the value is not YAML ({where}); allowed: a number, a "
+                "word, true/false, or a list such as [1, 2]"
+            ) from None
     return changes

@@ -31,6 +31,7 @@ from hunting_env.config.sections import (
     StartConfig,
     TeamConfig,
     WorldConfig,
+    check_reward_weights,
 )
 from hunting_env.config.tasks import TASKS
 from hunting_env.model.comm import graph_code
@@ -89,6 +90,7 @@ class HuntingConfig(
     def __post_init__(self) -> None:
         check_fields(self)
         check_relations(self)
+        check_reward_weights(self)
 
     # --- derived quantities -----------------------------------------------------------------
     @functools.cached_property

@@ -10,6 +10,7 @@ Lengths are in metres, times in seconds, angles in radians.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -29,6 +30,7 @@ from hunting_env.model.prey import PREY_ACTIONS, PREY_MODES
 SLOT_ASSIGNMENTS = ("fixed", "nearest")
 START_MODES = ("random", "fixed")
 REWARD_SHARING = ("individual", "team")
+REWARD_VERSIONS = (1, 2)
 OBS_VERSIONS = (0, 1)
 PREY_OBS_VERSIONS = (0, 1)
 """The prey's observation layouts: ``0`` every pursuer, ``1`` the nearest and a team summary."""
@@ -148,18 +150,68 @@ class CaptureConfig(Section):
 
 @dataclass(frozen=True)
 class RewardConfig(Section):
-    """The pursuers' reward: its terms and their weights (docs/environments/hunting.md)."""
+    """The pursuers' reward: its version, its terms and their weights
+    (docs/environments/hunting.md, "Rewards"; ``hunting_env.model.reward``). Each version reads
+    weights of its own (setting the other version's is refused) and both read the control
+    cost and the sharing."""
 
     reward_error_weight: float = number(1.0, 0.0, MAX_REWARD_WEIGHT)
-    """Weight of the shaping term ``-(min(|e_r|/r0, 10) + |e_beta|/pi)``."""
+    """Version 1: weight of the shaping term ``-(min(|e_r|/r0, 10) + |e_beta|/pi)``."""
     reward_precision_weight: float = number(1.0, 0.0, MAX_REWARD_WEIGHT)
-    """Weight of the precision bonus ``exp(-(e_r/tol_r)^2/2 - (e_beta/tol_beta)^2/2)``."""
+    """Version 1: weight of the precision bonus
+    ``exp(-(e_r/tol_r)^2/2 - (e_beta/tol_beta)^2/2)``."""
     reward_control_weight: float = number(0.01, 0.0, MAX_REWARD_WEIGHT)
-    """Weight of the control cost ``-|action|^2`` (normalised actions)."""
+    """Both versions: weight of the control cost ``-|action|^2`` (normalised actions)."""
     capture_bonus: float = number(100.0, 0.0, MAX_REWARD_WEIGHT)
-    """Paid to every pursuer on the step the prey is captured."""
+    """Version 1: paid to every pursuer on the step the prey is captured."""
     reward_sharing: str = choice("individual", REWARD_SHARING)
     """``individual``: each pursuer gets its own terms; ``team``: all get the team mean."""
+    reward_version: int = choice(2, REWARD_VERSIONS)
+    """``2`` (the default, ``Hunting-v2``): the per-step decrease of each pursuer's formation
+    error (potential-based shaping), a bounded cost of being away from the slot, and a capture
+    reward on the same scale, so that capturing is the optimum; ``1``: the reward of
+    ``Hunting-v0`` and ``-v1``, kept bit for bit."""
+    shaping_weight: float = number(5.0, 0.0, MAX_REWARD_WEIGHT)
+    """Version 2: weight of the per-step decrease of the distance from the slot in units of
+    ``r0`` (``hunting_env.model.reward.slot_distance``): at most ``(v_max + v_p) dt / r0`` times
+    the weight in a step, 1.5 at the defaults."""
+    slot_weight: float = number(0.05, 0.0, MAX_REWARD_WEIGHT)
+    """Version 2: weight of the per-step cost ``1 - exp(-(e_r/tol_r)^2/2 - (e_beta/tol_beta)^2/2)``,
+    zero in the slot and at most the weight."""
+    capture_reward: float = number(10.0, 0.0, MAX_REWARD_WEIGHT)
+    """Version 2: paid to every pursuer on the step the prey is captured."""
+    contact_weight: float = number(0.1, 0.0, MAX_REWARD_WEIGHT)
+    """Version 2: paid, negated, by a pursuer for each step in which it touched an obstacle, a
+    wall or another pursuer (version 1: ``reward_collision_weight``)."""
+
+
+REWARD_WEIGHTS = {
+    1: (
+        "reward_error_weight",
+        "reward_precision_weight",
+        "capture_bonus",
+        "reward_collision_weight",
+    ),
+    2: ("shaping_weight", "slot_weight", "capture_reward", "contact_weight"),
+}
+"""The weights each reward version reads alone (``reward_control_weight`` is both's)."""
+
+
+def check_reward_weights(cfg) -> None:
+    """A weight of the other reward version, set away from its default, would change nothing:
+    refused, naming the version that reads it."""
+    defaults = {f.name: f.default for f in dataclasses.fields(cfg)}
+    for version, names in REWARD_WEIGHTS.items():
+        if version == cfg.reward_version:
+            continue
+        for name in names:
+            if getattr(cfg, name) != defaults[name]:
+                raise ValueError(
+                    f"HuntingConfig.{name}={getattr(cfg, name)!r} is a weight of reward version "
+                    f"{version}, which reward_version={cfg.reward_version!r} does not read; "
+                    f"allowed: reward_version={version}, or version {cfg.reward_version}'s "
+                    f"weights {', '.join(REWARD_WEIGHTS[cfg.reward_version])}"
+                )
 
 
 @dataclass(frozen=True)

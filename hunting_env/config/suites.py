@@ -8,7 +8,13 @@ import json
 from typing import Any
 
 from hunting_env.config.hunting_config import HuntingConfig
+from hunting_env.config.sections import REWARD_WEIGHTS
 from hunting_env.config.tasks import SUITES, TASKS, Task
+
+ADDED_WITH_REWARD_V2 = ("reward_version", *REWARD_WEIGHTS[2])
+"""Configuration fields that reward version 2 added, left out of a task's content: the
+benchmark scores capture, not return, and without them the hashes of the suites made before
+them hold (a task that trains on its reward names it in its ``changes``)."""
 
 
 def get_task(name: str) -> Task:
@@ -36,6 +42,8 @@ def task_content(name: str) -> dict[str, Any]:
     (defaults included, so that a changed default changes the content)."""
     spec = get_task(name)
     config = dataclasses.asdict(task_config(name))
+    for field in ADDED_WITH_REWARD_V2:
+        del config[field]
     content = {
         "name": name,
         "scenario": spec.scenario,

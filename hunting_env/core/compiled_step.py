@@ -25,8 +25,13 @@ from hunting_env.model import prey
 from hunting_env.model.compiled import AVAILABLE, field_positions, inlined, njit, pack
 from hunting_env.model.dynamics import THETA, V, X, Y, clip_one, integrate_unicycle_one
 from hunting_env.model.prey import AGENT_CODE, prey_turn_rate_one, random_turn_one
-from hunting_env.model.relative import formation_errors_one, relative_kinematics_one
-from hunting_env.model.reward import REWARD_PARAMS, reward_one, reward_params
+from hunting_env.model.relative import (
+    formation_errors_one,
+    line_of_sight_one,
+    relative_kinematics_one,
+)
+from hunting_env.model.reward import REWARD_PARAMS, reward_one, reward_params, slot_distance_one
+from hunting_env.model.reward import W as REWARD_FIELD
 from hunting_env.model.sim import HuntingState, episode_end_one, episode_time_one, in_tolerance_one
 from hunting_env.model.world import resolve_contacts_one, threat_count_one, threat_points_one
 from hunting_env.observe.observation import observation_params, observe_one
@@ -161,25 +166,38 @@ def measure_one(b, body, cos_p, sin_p, slots, trig, rel, err, p):
 
 
 @inlined
-def reward_episode_one(b, rewards, err, actions, completed, contacts, weights, team):
+def errors_before_one(b, bodies, slots, previous, r0):
+    """Each pursuer's distance from its slot (``reward.slot_distance``) in episode ``b``'s
+    state before the step, into ``previous (n,)``: reward version 2 pays its decrease."""
+    n = bodies.shape[1] - 1
+    for i in range(n):
+        _, _, r, beta = line_of_sight_one(
+            bodies[b, n, X], bodies[b, n, Y], bodies[b, i, X], bodies[b, i, Y]
+        )
+        err_r, err_beta = formation_errors_one(r, beta, slots[b, i], r0)
+        previous[i] = slot_distance_one(err_r, err_beta, r0)
+
+
+@inlined
+def reward_episode_one(b, rewards, err, actions, completed, contacts, weights, team, previous):
     """The rewards ``rewards[b] (n,)`` of episode ``b``'s pursuers (``reward.reward_one`` each,
     their mean for a ``team`` reward); returns the team's mean formation error."""
     n = rewards.shape[1]
     mean = 0.0
-    shaping_sum = 0.0
+    error_sum = 0.0
     for i in range(n):
         u0 = clip_one(actions[b, i, 0], -1.0, 1.0)
         u1 = clip_one(actions[b, i, 1], -1.0, 1.0)
-        value, shaping = reward_one(
-            err[0, b, i], err[1, b, i], u0, u1, completed, contacts[b, i], weights
+        value, error = reward_one(
+            err[0, b, i], err[1, b, i], u0, u1, completed, contacts[b, i], weights, previous[i]
         )
         rewards[b, i] = value
-        shaping_sum += shaping
+        error_sum += error
         mean += value
     if team:
         for i in range(n):
             rewards[b, i] = mean / n
-    return shaping_sum / n
+    return error_sum / n
 
 
 @njit
@@ -209,6 +227,8 @@ def step_kernel(
     seen, graph = int(p[P.obs_obstacles]), int(p[P.comm_code])
     nearest = np.empty((2, max(seen, 1)))
     team = p[P.team_reward] > 0.5
+    shaped = weights[REWARD_FIELD.reward_version] > 1.5  # version 2 reads the errors before
+    previous = np.zeros(n)
     for b in range(bodies.shape[0]):
         out.step[b] = steps[b] + 1
         mode = prey_mode[b]
@@ -247,8 +267,10 @@ def step_kernel(
                 p[P.obstacle_sensing_range], nearest, trig[2], trig[3],
             )  # fmt: skip
         completed = out.hold_steps[b] == p[P.capture_hold_steps]
+        if shaped:
+            errors_before_one(b, bodies, slots, previous, p[P.r0])
         out.formation_error[b] = reward_episode_one(
-            b, out.rewards, err, actions, completed, out.contacts, weights, team
+            b, out.rewards, err, actions, completed, out.contacts, weights, team, previous
         )
 
 

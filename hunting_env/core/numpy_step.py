@@ -15,7 +15,7 @@ import numpy as np
 from hunting_env.core.outputs import StepOutputs, StepParams
 from hunting_env.model.comm import adjacency
 from hunting_env.model.dynamics import V
-from hunting_env.model.reward import formation_error, reward
+from hunting_env.model.reward import formation_error, reward, slot_distance
 from hunting_env.model.sim import (
     HuntingState,
     Measurement,
@@ -23,6 +23,7 @@ from hunting_env.model.sim import (
     episode_time,
     is_captured,
     is_newly_captured,
+    measure,
     transition,
 )
 from hunting_env.observe.observation import observe
@@ -58,9 +59,11 @@ def numpy_step(
     (``first_capture`` is updated in place). ``outputs`` is taken for the compiled step's
     signature and not used: numpy makes its arrays as it computes them."""
     cfg = params.cfg
+    # reward version 2 pays the decrease of each pursuer's distance from its slot over the step
+    previous = slot_distance(measure(state, cfg), cfg) if cfg.reward_version == 2 else None
     new, meas = transition(state, actions, cfg, prey_actions)
     captured = is_captured(new, cfg)
-    rewards = reward(meas, actions, is_newly_captured(new, cfg), cfg, new.contacts)
+    rewards = reward(meas, actions, is_newly_captured(new, cfg), cfg, new.contacts, previous)
     obs = observe_v0(new, meas, params)
     newly = captured & (first_capture < 0)
     first_capture[newly] = new.step[newly]

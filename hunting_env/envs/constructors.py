@@ -8,6 +8,7 @@ from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 from hunting_env.config.suites import get_task
+from hunting_env.config.versions import ENV_VERSIONS
 from hunting_env.envs.parallel_env import HuntingParallelEnv
 
 
@@ -47,23 +48,49 @@ raw_env = env
 """PettingZoo modules export ``raw_env``; here it is the AEC form itself."""
 
 
-PETTINGZOO_ID = "hunting_env/Hunting-v0"
-"""The id under which ``pettingzoo.make`` finds the environment (PettingZoo 1.27 and later)."""
-PETTINGZOO_ID_V1 = "hunting_env/Hunting-v1"
+def versioned(version: int):
+    """The ``(parallel_env, env)`` constructors of one version: its fields first, the caller's
+    keywords over them."""
+    fixed = ENV_VERSIONS[version]
+
+    def parallel(task: str | None = None, **kwargs: Any) -> HuntingParallelEnv:
+        return parallel_env(task, **{**fixed, **kwargs})
+
+    def aec(task: str | None = None, **kwargs: Any):
+        return env(task, **{**fixed, **kwargs})
+
+    parallel.__doc__ = f"The native parallel environment of version {version} ({fixed})."
+    aec.__doc__ = f"The AEC form (``parallel_to_aec``) of version {version} ({fixed})."
+    return parallel, aec
+
+
+def pettingzoo_id(version: int) -> str:
+    """The id under which ``pettingzoo.make`` finds a version (PettingZoo 1.27 and later)."""
+    return f"hunting_env/Hunting-v{version}"
+
+
+PETTINGZOO_ID = pettingzoo_id(0)
+"""The id of version 0."""
+PETTINGZOO_ID_V1 = pettingzoo_id(1)
 """The id of version 1 (the observation of ``obs_version=1``)."""
+PETTINGZOO_ID_V2 = pettingzoo_id(2)
+"""The id of version 2 (and the reward of ``reward_version=2``)."""
 
 
 def register_pettingzoo() -> bool:
-    """Register both forms with PettingZoo's registry when it has one (1.27+); on older
-    PettingZoo versions there is nothing to register with and this returns ``False``."""
+    """Register both forms of every version with PettingZoo's registry when it has one
+    (1.27+); on older PettingZoo versions there is nothing to register with and this returns
+    ``False``."""
     import pettingzoo
 
     register = getattr(pettingzoo, "register", None)
     registry = getattr(pettingzoo, "parallel_registry", None)
     if register is None or registry is None:
         return False
-    for env_id, module in ((PETTINGZOO_ID, "envs.constructors"), (PETTINGZOO_ID_V1, "hunting_v1")):
+    for version in ENV_VERSIONS:
+        env_id = pettingzoo_id(version)
         if env_id not in registry:
-            register("parallel", id=env_id, entry_point=f"hunting_env.{module}:parallel_env")
-            register("aec", id=env_id, entry_point=f"hunting_env.{module}:env")
+            module = f"hunting_env.hunting_v{version}"
+            register("parallel", id=env_id, entry_point=f"{module}:parallel_env")
+            register("aec", id=env_id, entry_point=f"{module}:env")
     return True

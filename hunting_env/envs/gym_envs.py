@@ -3,7 +3,8 @@
 * ``hunting_env/HuntingCentralized-v0``: one agent controls every pursuer.
 * ``hunting_env/HuntingSinglePursuer-v0``: one learning pursuer; its teammates are driven by a
   policy passed in (the paper's cooperative Lyapunov law by default).
-* ``-v1`` of each: the same with the version-1 observation (``obs_version=1``).
+* ``-v1`` of each: the same with the version-1 observation (``obs_version=1``); ``-v2``, with
+  the version-2 reward as well (``reward_version=2``; ``constructors.ENV_VERSIONS``).
 
 Both step the same batched core as the PettingZoo environment (``B = 1``), and seed it from
 Gymnasium's ``np_random``, so ``reset(seed=s)`` here starts the same episode as
@@ -23,6 +24,7 @@ from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy
 from hunting_env.baselines.memory import start_episodes
 from hunting_env.baselines.registry import scripted_team
 from hunting_env.config import HuntingConfig, make_config
+from hunting_env.config.versions import ENV_VERSIONS
 from hunting_env.core.batched import INFO_KEYS, BatchedHunting
 from hunting_env.core.validation import (
     batch_actions,
@@ -297,13 +299,13 @@ def register_envs() -> None:
         ("HuntingSinglePursuer", "SinglePursuerHuntingEnv"),
         ("HuntingPrey", "PreyHuntingEnv"),
     ):
-        for version in (0, 1):
+        for version, fixed in ENV_VERSIONS.items():
             env_id = f"hunting_env/{name}-v{version}"
             if env_id not in gym.registry:
                 gym.register(
                     id=env_id,
                     entry_point=f"hunting_env.envs.gym_envs:{entry}",
-                    kwargs={"obs_version": version},
+                    kwargs=dict(fixed),
                 )
 
 

@@ -86,13 +86,18 @@ class HuntingParallelEnv(ParallelEnv):
 
     ## Rewards
 
-    Per pursuer: ``-(min(|e_r|/r0, 10) + |e_beta|/pi)`` shaping, plus a Gaussian precision bonus
-    around zero error, minus ``0.01 |action|^2``, plus ``capture_bonus`` (100) for every pursuer
-    at capture. Weights are config fields; ``reward_sharing='team'`` pays each the team mean.
-    A pursuer that touched an obstacle, a wall or another pursuer in the step pays
-    ``reward_collision_weight`` (``infos["collisions"]``). See ``hunting_env.model.reward``.
-    ``prey_0`` receives the negative of the pursuers' team mean,
-    capture bonus included: a zero-sum game with the team.
+    Version 2 (``reward_version=2``, the default; ``Hunting-v2``), per pursuer: the step's
+    decrease of its distance from its slot in units of ``r0``, times ``shaping_weight`` (5;
+    potential-based shaping), minus ``slot_weight`` (0.05) times ``1 - exp(-(e_r/tol_r)^2/2 -
+    (e_beta/tol_beta)^2/2)``, minus ``0.01 |action|^2``, plus ``capture_reward`` (10) at capture,
+    minus ``contact_weight`` (0.1) for a step in which it touched an obstacle, a wall or another
+    pursuer (``infos["collisions"]``). Capturing, and sooner rather than later, is the optimum at
+    every discount; episodes return tens. Version 1 (``Hunting-v0``, ``-v1``):
+    ``-(min(|e_r|/r0, 10) + |e_beta|/pi)`` plus the Gaussian, minus ``0.01 |action|^2``, plus
+    ``capture_bonus`` (100), minus ``reward_collision_weight`` (1) for a contact. Weights are
+    config fields (docs/environments/hunting.md, "Rewards"; ``hunting_env.model.reward``);
+    ``reward_sharing='team'`` pays each the team mean. ``prey_0`` receives the negative of the
+    pursuers' team mean, capture included: a zero-sum game with the team.
 
     ## Starting State
 
@@ -121,6 +126,9 @@ class HuntingParallelEnv(ParallelEnv):
 
     ## Version History
 
+    * v2: the reward of ``reward_version=2``: potential-based shaping of each pursuer's distance
+      from its slot, a bounded in-slot cost and a capture reward of 10, so that capture is the
+      optimum at every discount and episodes return tens; observation, dynamics unchanged.
     * v1: the observation gains the prey's turn rate and relative heading, fine-scale errors
       and the velocity components (19 values); dynamics and rewards unchanged.
     * v0: initial release.
@@ -147,7 +155,7 @@ class HuntingParallelEnv(ParallelEnv):
         self.render_mode = render_mode
         self.metadata = {
             **self.metadata,
-            "name": f"hunting_v{self.config.obs_version}",
+            "name": f"hunting_v{2 if self.config.reward_version == 2 else self.config.obs_version}",
             "render_fps": max(1, round(1.0 / self.config.dt)),
         }
         self.pursuers = [f"pursuer_{i}" for i in range(self.config.n_pursuers)]

@@ -127,14 +127,20 @@ def formation_errors(rel: Relative, slots: np.ndarray, r0: float) -> tuple[np.nd
 
 
 @njit
+def line_of_sight_one(px, py, x, y):
+    """The offsets ``(dx, dy)`` from a pursuer at ``(x, y)`` to the prey at ``(px, py)``, the
+    distance ``r_i`` and the line of sight's angle ``beta_i`` (eqs. 2-3)."""
+    dx = px - x
+    dy = py - y
+    return dx, dy, math.hypot(dx, dy), math.atan2(dy, dx)
+
+
+@njit
 def relative_kinematics_one(px, py, cos_p, sin_p, prey_speed, x, y, theta, speed, cos_t, sin_t):
     """:func:`relative_kinematics` of one pursuer ``(x, y, theta, speed)`` to the prey at
     ``(px, py)``, given the cosines and sines of both headings (which the integrator returns):
     ``r, beta, r_dot, tangential, beta_dot, alpha`` and the cosine and sine of ``alpha``."""
-    dx = px - x
-    dy = py - y
-    r = math.hypot(dx, dy)
-    beta = math.atan2(dy, dx)
+    dx, dy, r, beta = line_of_sight_one(px, py, x, y)
     # cos and sin of the line of sight from the offsets (atan2(0, 0) = 0 on top of the prey)
     cos_b, sin_b = (dx / r, dy / r) if r > 0.0 else (1.0, 0.0)
     cos_a, sin_a = cos_t * cos_b + sin_t * sin_b, sin_t * cos_b - cos_t * sin_b

@@ -172,3 +172,9 @@ def test_the_intervals_are_the_same_from_run_to_run():
     state = np.random.get_state()[1].copy()
     iqm_interval(scores, reps=500)
     assert (np.random.get_state()[1] == state).all()  # and the caller's state is left alone
+
+
+def test_no_results_file_is_refused_and_writes_nothing(tmp_path):
+    with pytest.raises(ValueError, match="no results files to rank"):
+        build_report([], tmp_path / "board")
+    assert not (tmp_path / "board").exists()

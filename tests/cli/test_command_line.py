@@ -158,3 +158,45 @@ def test_the_random_policy_is_seeded(tmp_path, capsys):
         assert _run(capsys, "evaluate", *args)[0] in (0, None)
         tables.append((out / "results.csv").read_text())
     assert tables[0] == tables[1]
+
+
+@pytest.mark.parametrize(
+    ("settings", "message"),
+    [
+        (["prey_speed=[1,"], "the value is not YAML"),
+        (
+            ["prey_speed=12", "prey_speed=14"],
+            "--set prey_speed is given twice; allowed: once per field",
+        ),
+    ],
+)
+def test_a_set_that_is_not_yaml_or_given_twice_is_one_line_before_any_work(
+    capsys, tmp_path, settings, message
+):
+    from hunting_env.cli import main
+
+    for command in ("train", "evaluate"):
+        argv = [
+            command,
+            *(x for s in settings for x in ("--set", s)),
+            "--out",
+            str(tmp_path / command),
+        ]
+        if command == "evaluate":
+            argv += ["--policy", "cooperative", "--episodes", "1"]
+        with pytest.raises(SystemExit) as stop:
+            code = main(argv)
+            raise SystemExit(code)
+        assert stop.value.code == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err and err.count("\n") == 1, err
+        assert not (tmp_path / command).exists()
+
+
+def test_train_help_names_each_backend_by_its_file(capsys):
+    from hunting_env.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["train", "--help"])
+    out = capsys.readouterr().out
+    assert "this module" not in out and "backends/sb3/train.py" in out

@@ -102,7 +102,8 @@ def test_capture_terminates_after_the_hold_time():
         steps += 1
     assert steps == cfg.capture_hold_steps
     assert all(terms.values()) and infos["pursuer_0"]["captured"] is True
-    assert rewards["pursuer_0"] > cfg.capture_bonus
+    # on its slots from the start: the capture step pays the capture reward, less a trace of cost
+    assert rewards["pursuer_0"] > 0.99 * cfg.capture_reward
 
 
 @pytest.mark.parametrize("backend", ["numpy", "numba"])

@@ -129,6 +129,10 @@ NUMERIC_BOUNDS = {
     "robot_radius": (-0.1, 2e6),
     "prey_avoid_range": (-0.1, 2e6),
     "reward_collision_weight": (-0.1, None),
+    "shaping_weight": (-0.1, None),
+    "slot_weight": (-0.1, None),
+    "capture_reward": (-0.1, None),
+    "contact_weight": (-0.1, None),
     "sensing_dropout": (-0.1, 1.0),
     "sensing_dropout_max": (-0.1, 1.0),
 }
@@ -150,6 +154,7 @@ def test_every_field_is_covered_by_a_bound_or_a_choice():
         "prey_mode",
         "start",
         "reward_sharing",
+        "reward_version",
         "obs_version",
         "prey_action",
         "prey_obs_version",

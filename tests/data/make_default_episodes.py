@@ -28,7 +28,8 @@ CONFIGS = {
 out = {}
 for backend in ("numpy", "numba"):
     for name, fields in CONFIGS.items():
-        cfg = HuntingConfig(**{**fields, "max_cycles": 90})
+        # recorded with reward version 1, HuntingConfig's default before 0.4
+        cfg = HuntingConfig(**{**fields, "max_cycles": 90, "reward_version": 1})
         for policy in ("random", "cooperative", "individual", "pure_pursuit"):
             sim = BatchedHunting(cfg, num_envs=5, seed=3, backend=backend, autoreset=True)
             law = POLICIES[policy](cfg)

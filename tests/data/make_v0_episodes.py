@@ -16,10 +16,14 @@ except ImportError:  # release 0.1.0's, with which the committed file was made
     from baselines import POLICIES
 from hunting_env import BatchedHunting, HuntingConfig
 
+# the reward these episodes were recorded with, version 1's (HuntingConfig's default since 0.4
+# is version 2); release 0.1.0 had no such field
+V0 = {"reward_version": 1} if "reward_version" in HuntingConfig.__dataclass_fields__ else {}
+
 out = {}
 for backend in ("numpy", "numba"):
     for mode in ("mixed", "reactive_noisy"):
-        cfg = HuntingConfig(prey_mode=mode, n_pursuers=3, max_cycles=60)
+        cfg = HuntingConfig(prey_mode=mode, n_pursuers=3, max_cycles=60, **V0)
         sim = BatchedHunting(cfg, num_envs=4, seed=7, backend=backend, autoreset=True)
         obs = [sim.reset().copy()]
         rewards = []
@@ -32,7 +36,7 @@ for backend in ("numpy", "numba"):
         out[f"{backend}_{mode}_obs"] = np.stack(obs)
         out[f"{backend}_{mode}_rewards"] = np.stack(rewards)
 for backend in ("numpy", "numba"):
-    cfg = HuntingConfig(prey_mode="straight", n_pursuers=3, max_cycles=400)
+    cfg = HuntingConfig(prey_mode="straight", n_pursuers=3, max_cycles=400, **V0)
     sim = BatchedHunting(cfg, num_envs=2, seed=11, backend=backend, autoreset=True)
     law = POLICIES["cooperative"](cfg)
     o = sim.reset()

@@ -1,5 +1,7 @@
 """The Gymnasium views: checkers of Gymnasium and SB3, registration, equivalence."""
 
+import importlib
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -8,7 +10,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import hunting_env
 from hunting_env import CentralizedHuntingEnv, SinglePursuerHuntingEnv
-from hunting_env.observe.observation import OBS_DIM
+from hunting_env.observe.observation import OBS_DIM, OBS_DIM_V1
 
 IDS = ["hunting_env/HuntingCentralized-v0", "hunting_env/HuntingSinglePursuer-v0"]
 
@@ -21,12 +23,13 @@ def test_checkers_pass(env_id, mode):
     sb3_check_env(gym.make(env_id, prey_mode=mode).unwrapped, warn=True)
 
 
-def test_centralized_view_matches_parallel_env():
-    central = gym.make("hunting_env/HuntingCentralized-v0", n_pursuers=4)
-    parallel = hunting_env.parallel_env(n_pursuers=4)
+@pytest.mark.parametrize("version", [0, 2])
+def test_centralized_view_matches_parallel_env(version):
+    central = gym.make(f"hunting_env/HuntingCentralized-v{version}", n_pursuers=4)
+    parallel = importlib.import_module(f"hunting_env.hunting_v{version}").parallel_env(n_pursuers=4)
     obs, info = central.reset(seed=11)
     pobs, _ = parallel.reset(seed=11)
-    assert obs.shape == (4 * OBS_DIM,)
+    assert obs.shape == (4 * (OBS_DIM if version == 0 else OBS_DIM_V1),)
     assert np.array_equal(obs, np.concatenate([pobs[a] for a in parallel.agents]))
     rng = np.random.default_rng(1)
     for _ in range(30):

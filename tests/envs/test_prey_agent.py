@@ -109,8 +109,10 @@ def test_both_backends_step_an_agent_prey_alike():
     assert np.allclose(sims[0].state.controls[:, -1, 1], np.clip(prey_actions[:, 0], -1, 1))
 
 
-def test_the_prey_is_paid_the_negative_of_the_team_mean_capture_bonus_included():
-    cfg = HuntingConfig(prey_mode="agent", prey_speed=5.0)
+@pytest.mark.parametrize("version", [1, 2])
+def test_the_prey_is_paid_the_negative_of_the_team_mean_capture_bonus_included(version):
+    cfg = HuntingConfig(prey_mode="agent", prey_speed=5.0, reward_version=version)
+    paid = cfg.capture_bonus if version == 1 else cfg.capture_reward
     sim = BatchedHunting(cfg, num_envs=4, seed=0, autoreset=True)
     obs = sim.reset()
     law = CooperativeLyapunovPolicy(cfg)
@@ -121,7 +123,7 @@ def test_the_prey_is_paid_the_negative_of_the_team_mean_capture_bonus_included()
         assert np.array_equal(out.prey_rewards, -out.rewards.mean(axis=1))
         captured += int(out.terminated.sum())
         if out.terminated.any():
-            assert out.prey_rewards[out.terminated].max() < -cfg.capture_bonus + 10
+            assert out.prey_rewards[out.terminated].max() < -paid + 0.1 * paid
     assert captured > 0  # the bonus was part of it
 
 

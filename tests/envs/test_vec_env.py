@@ -56,12 +56,14 @@ def test_attributes_methods_and_images():
     venv.reset()
     assert venv.get_attr("n_pursuers") == [3] * 6
     assert venv.get_attr("render_mode", indices=[0, 1]) == ["rgb_array"] * 2
-    venv.set_attr("capture_bonus", 5.0)
-    assert venv.get_attr("capture_bonus", 0) == [5.0]
-    with pytest.raises(ValueError, match="capture_bonus=-1"):
-        venv.set_attr("capture_bonus", -1.0)
+    venv.set_attr("capture_reward", 5.0)
+    assert venv.get_attr("capture_reward", 0) == [5.0]
+    with pytest.raises(ValueError, match="capture_reward=-1"):
+        venv.set_attr("capture_reward", -1.0)
+    with pytest.raises(ValueError, match="capture_bonus=5.0 is a weight of reward version 1"):
+        venv.set_attr("capture_bonus", 5.0)  # the other version's weight changes nothing
     with pytest.raises(ValueError, match="indices=None"):
-        venv.set_attr("capture_bonus", 1.0, indices=[0])
+        venv.set_attr("capture_reward", 1.0, indices=[0])
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         venv.get_attr("nope")
     assert venv.env_method("seed", 3, indices=[0]) == [[3, 3, 3, 4, 4, 4]]

@@ -278,13 +278,16 @@ def test_config_values_that_look_like_numbers_are_named():
             HuntingConfig(**{name: 1e308})
 
 
-def test_rewards_stay_finite_at_the_largest_weights():
+@pytest.mark.parametrize("version", [1, 2])
+def test_rewards_stay_finite_at_the_largest_weights(version):
     from hunting_env.config import MAX_REWARD_WEIGHT
+    from hunting_env.config.sections import REWARD_WEIGHTS
 
-    heavy = {name: MAX_REWARD_WEIGHT for name in (
-        "reward_collision_weight", "reward_error_weight", "reward_precision_weight",
-        "reward_control_weight", "capture_bonus")}  # fmt: skip
-    cfg = HuntingConfig.from_scenario("obstacles", n_pursuers=8, obstacle_count=32, **heavy)
+    weights = (*REWARD_WEIGHTS[version], "reward_control_weight")
+    heavy = {name: MAX_REWARD_WEIGHT for name in weights}
+    cfg = HuntingConfig.from_scenario(
+        "obstacles", n_pursuers=8, obstacle_count=32, reward_version=version, **heavy
+    )
     sim = BatchedHunting(cfg, 8, seed=0)
     sim.reset()
     rng = np.random.default_rng(0)

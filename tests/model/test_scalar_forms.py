@@ -166,38 +166,61 @@ def test_observations_alike(clip, graph):
             assert np.array_equal(one, heard[b])
 
 
+REWARD_WEIGHTS = {
+    1: {"reward_version": 1, "capture_bonus": 50.0, "reward_control_weight": 0.3},
+    2: {"reward_version": 2, "capture_reward": 5.0, "slot_weight": 0.2, "shaping_weight": 3.0},
+}
+
+
+@pytest.mark.parametrize("version", [1, 2])
 @pytest.mark.parametrize("completed", [False, True])
-def test_rewards_alike(completed):
-    cfg = HuntingConfig(capture_bonus=50.0, reward_control_weight=0.3)
+def test_rewards_alike(completed, version):
+    cfg = HuntingConfig(**REWARD_WEIGHTS[version])
     _, meas = _measurement(cfg)
     actions = RNG.uniform(-1.5, 1.5, (64, 3, 2))
     flags = np.full(64, completed)
-    batch = reward.reward(meas, actions, flags, cfg)
+    previous = RNG.uniform(0.0, 3.0, (64, 3))  # the errors before the step (version 2)
+    batch = reward.reward(meas, actions, flags, cfg, previous_error=previous)
     shaping = reward.formation_error(meas, cfg)
     weights = reward.reward_params(cfg)
-    assert weights[reward.W.capture_bonus] == 50.0 and weights[reward.W.r0] == cfg.r0
+    assert weights[reward.W.reward_version] == version and weights[reward.W.r0] == cfg.r0
+    assert weights[reward.W.capture_bonus] == cfg.capture_bonus
+    assert weights[reward.W.capture_reward] == cfg.capture_reward
     for b in range(64):
         for i in range(3):
             u0, u1 = np.clip(actions[b, i], -1.0, 1.0)
             value, error = reward.reward_one(
-                meas.err_r[b, i], meas.err_beta[b, i], u0, u1, completed, False, weights
-            )
+                meas.err_r[b, i], meas.err_beta[b, i], u0, u1, completed, False, weights,
+                previous[b, i],
+            )  # fmt: skip
             assert math.isclose(value, batch[b, i], abs_tol=1e-9)
             assert math.isclose(error, shaping[b, i], abs_tol=1e-12)
 
 
-def test_a_contacts_cost_alike():
-    cfg = HuntingConfig(reward_collision_weight=2.0, robot_radius=0.5)
+@pytest.mark.parametrize(
+    "weights",
+    [
+        {"reward_version": 1, "reward_collision_weight": 2.0},
+        {"reward_version": 2, "contact_weight": 0.3},
+    ],
+)
+def test_a_contacts_cost_alike(weights):
+    cfg = HuntingConfig(**weights, robot_radius=0.5)
     _, meas = _measurement(cfg)
     actions = RNG.uniform(-1, 1, (64, 3, 2))
     contacts = RNG.random((64, 3)) < 0.5
-    batch = reward.reward(meas, actions, np.zeros(64, dtype=bool), cfg, contacts)
+    previous = reward.slot_distance(meas, cfg)
+    flags = np.zeros(64, dtype=bool)
+    batch = reward.reward(meas, actions, flags, cfg, contacts, previous)
+    alone = reward.reward(meas, actions, flags, cfg, None, previous)
+    paid = cfg.reward_collision_weight if cfg.reward_version == 1 else cfg.contact_weight
+    assert np.allclose(alone - batch, paid * contacts)
     weights = reward.reward_params(cfg)
     for b in range(64):
         for i in range(3):
             value, _ = reward.reward_one(
                 meas.err_r[b, i], meas.err_beta[b, i], *actions[b, i], False, contacts[b, i],
-                weights,
+                weights, previous[b, i],
             )  # fmt: skip
             assert math.isclose(value, batch[b, i], abs_tol=1e-9)
 

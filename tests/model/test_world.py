@@ -93,14 +93,19 @@ def test_placement_is_the_episodes_own_whatever_the_batch():
     assert not np.array_equal(batch.state.obstacles[0], batch.state.obstacles[1])
 
 
-def ram_into_an_obstacle(weight, backend):
+CONTACT_WEIGHT = {1: "reward_collision_weight", 2: "contact_weight"}
+"""The contact cost's weight in each reward version."""
+
+
+def ram_into_an_obstacle(weight, backend, version=2):
     """Pursuer 0 at rest facing an obstacle 3 m ahead, driven at it at full throttle."""
     cfg = HuntingConfig(
         start="fixed",
         initial_pursuers=((-40.0, 0.0, 0.0, 0.0), (0.0, 40.0, 0.0, 0.0), (0.0, -40.0, 0.0, 0.0)),
         initial_prey=(0.0, 0.0, 0.0),
         prey_mode="straight",
-        reward_collision_weight=weight,
+        reward_version=version,
+        **{CONTACT_WEIGHT[version]: weight},
         robot_radius=0.5,
     )
     sim = BatchedHunting(cfg, num_envs=1, seed=0, backend=backend)
@@ -111,10 +116,11 @@ def ram_into_an_obstacle(weight, backend):
     return [sim.step(actions) for _ in range(20)], sim
 
 
+@pytest.mark.parametrize("version", [1, 2])
 @pytest.mark.parametrize("backend", BACKENDS)
-def test_a_collision_is_counted_in_infos_and_costs_its_weight(backend):
-    hit, sim = ram_into_an_obstacle(2.5, backend)
-    free, _ = ram_into_an_obstacle(0.0, backend)
+def test_a_collision_is_counted_in_infos_and_costs_its_weight(backend, version):
+    hit, sim = ram_into_an_obstacle(2.5, backend, version)
+    free, _ = ram_into_an_obstacle(0.0, backend, version)
     counts = np.array([out.infos["collisions"][0] for out in hit])
     assert counts[:, 0].any() and not counts[:, 1:].any()
     assert sim.state.pursuers[0, 0, 0] <= -37.0 + 1e-9  # stopped at the rim, 3 + 0.5 m away

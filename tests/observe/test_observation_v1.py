@@ -101,7 +101,8 @@ def test_v0_agrees_with_the_recording_at_this_machines_simd_level(backend):
     """In this process, whatever numpy's SIMD level: the same episodes within 1e-12."""
     golden = np.load(GOLDEN)
     for mode in ("mixed", "reactive_noisy"):
-        cfg = HuntingConfig(prey_mode=mode, n_pursuers=3, max_cycles=60)
+        # version 0: the observation of obs_version=0 and the reward of reward_version=1
+        cfg = HuntingConfig(prey_mode=mode, n_pursuers=3, max_cycles=60, reward_version=1)
         sim = BatchedHunting(cfg, num_envs=4, seed=7, backend=backend, autoreset=True)
         obs, rewards = [sim.reset().copy()], []
         rng = np.random.default_rng(0)
@@ -119,7 +120,7 @@ def test_v0_agrees_with_the_recording_at_this_machines_simd_level(backend):
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_capture_need_not_end_the_episode(backend):
-    base = HuntingConfig(prey_mode="straight", max_cycles=400, capture_bonus=50.0)
+    base = HuntingConfig(prey_mode="straight", max_cycles=400, reward_version=1, capture_bonus=50.0)
     rewards, success, terminated, captured = {}, {}, {}, {}
     for ends in (True, False):
         cfg = base.replace(terminate_on_capture=ends)

@@ -19,6 +19,7 @@ BLOCKS = [
     (page.relative_to(ROOT), k, code)
     for page in PAGES
     for k, code in enumerate(re.findall(r"```python\n(.*?)```", page.read_text(), flags=re.S))
+    if not code.startswith("--8<--")  # a file included whole: its own test runs it
 ]
 
 

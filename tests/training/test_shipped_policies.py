@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+from recipe_pins import as_recorded
 
 from hunting_env.training.runs.policy import LearnedPolicy
 
@@ -31,7 +32,8 @@ def test_the_shipped_policy_was_trained_with_the_recipe_as_it_stands():
 
     record = LearnedPolicy(SHIPPED_POLICY).record
     recipe = json.loads(json.dumps(load_hyperparams("ppo", "mixed", None), default=str))
-    assert record["hyperparams"] == recipe  # a changed ppo.yml needs a newly shipped policy
+    # a changed ppo.yml needs a newly shipped policy
+    assert record["hyperparams"] == as_recorded(recipe)
 
 
 def test_the_v0_policy_still_loads_and_reproduces_its_recorded_actions():
@@ -193,7 +195,7 @@ def test_the_shipped_psro_team_replays_its_actions_and_was_cloned_then_trained_o
     assert run["clone"]["policy"] == "cooperative_feedforward" and not run["args"]["init"]
     recipe = json.loads(json.dumps(load_hyperparams("ppo", "reactive", "ppo_clone_pool")))
     recipe["env_kwargs"].update(prey_action="turn_and_speed", prey_obs_version=1)  # its --set
-    assert run["hyperparams"] == recipe
+    assert run["hyperparams"] == as_recorded(recipe)
     # the pool: the four scripted preys and the best responses to earlier teams
     pool = run["args"]["prey"].split(",")
     assert pool[:4] == ["straight", "reactive", "reactive_noisy", "random"] and len(pool) <= 16

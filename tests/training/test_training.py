@@ -222,7 +222,8 @@ def test_training_scenario_config_is_the_named_one():
 
 SMALL_RECIPE = (
     "default: {n_timesteps: 100000, n_envs: 2, n_steps: 32, batch_size: 64, n_epochs: 1,\n"
-    "  env_kwargs: {obs_version: 1, terminate_on_capture: false, capture_bonus: 0.0},\n"
+    "  env_kwargs: {obs_version: 1, terminate_on_capture: false, reward_version: 1,\n"
+    "    capture_bonus: 0.0},\n"
     "  mixture: {n_pursuers: [3, 4]}, validation: [straight], stages: [1500],\n"
     "  learning_rate: {schedule: linear, initial: 3.0e-4, final: 1.5e-5}}\n"
 )
@@ -327,7 +328,7 @@ def test_a_tiny_budget_saves_and_evaluates_once_a_rollout_at_most(tmp_path):
     recipe = tmp_path / "small.yml"
     recipe.write_text(SMALL_RECIPE)
     out = tmp_path / "runs"
-    run(
+    result = run(
         "hunting_env.training.train",
         "--hyperparams",
         str(recipe),
@@ -339,6 +340,8 @@ def test_a_tiny_budget_saves_and_evaluates_once_a_rollout_at_most(tmp_path):
         str(out),
         "--no-progress-bar",
     )
+    # one agent-step asked for: the run trains one rollout, and says it rounded up
+    assert "training 448 agent-steps: 1 rounded up to one rollout of 448" in result.stdout
     folder = out / "mixed" / "ppo_s0"
     # one rollout of 32 steps x 14 slots: one checkpoint and one evaluation, not one per step
     assert len(list((folder / "checkpoints").glob("rl_model_*_steps.zip"))) == 1

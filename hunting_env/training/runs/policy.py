@@ -10,6 +10,7 @@ import numpy as np
 from hunting_env.baselines.decode import check_observations
 from hunting_env.core.validation import batch_actions
 from hunting_env.observe.prey_observation import WORLD_THREAT_FIELDS
+from hunting_env.training.backends.sb3.algorithms import RECURRENT, SB3_ALGORITHMS, algorithm_class
 from hunting_env.training.runs.episode_memory import EpisodeMemory
 from hunting_env.training.runs.record import (
     CheckpointError,
@@ -17,7 +18,6 @@ from hunting_env.training.runs.record import (
     read_record,
     run_files,
 )
-from hunting_env.training.backends.sb3.algorithms import RECURRENT, SB3_ALGORITHMS, algorithm_class
 
 INFERENCE_ONLY = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
 """What ``LearnedPolicy`` substitutes for a run's training schedules when it loads the model."""
@@ -26,9 +26,9 @@ INFERENCE_ONLY = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_rang
 def load_run(run: str | Path, deterministic: bool = True):
     """A training run's policy, whichever backend wrote it: ``LearnedPolicy`` for SB3's runs,
     ``backends.torchrl.models.TorchRLPolicy`` for MAPPO and IPPO (``train --backend torchrl``),
-    ``backends.benchmarl.policy.BenchMARLPolicy`` for BenchMARL's (``backends/benchmarl/task.py``) and RLlib's
-    (``backends/rllib/train.py``), whose actors are exported in one format (their actions are always
-    their deterministic ones)."""
+    ``backends.benchmarl.policy.BenchMARLPolicy`` for BenchMARL's (``backends/benchmarl/task.py``)
+    and RLlib's (``backends/rllib/train.py``), whose actors are exported in one format (their
+    actions are always their deterministic ones)."""
     record, _ = run_files(Path(run), "run.json")
     backend = read_record(record).backend
     if backend == "torchrl":

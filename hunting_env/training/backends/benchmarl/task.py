@@ -57,10 +57,9 @@ TASK_DEFAULTS: dict[str, Any] = {
     "n_pursuers": 3,
     "obs_version": 1,
     "terminate_on_capture": True,
-    "capture_bonus": 100.0,
 }
-"""The task's config unless given: the team size and the rewards of the TorchRL recipes
-(``hunting_env/training/recipes/hyperparams/mappo.yml``)."""
+"""The task's config unless given: three pursuers, ``Hunting-v2``'s observation and reward
+(``reward_version=2``, ``HuntingConfig``'s default), capture ending the episode."""
 SUITE_SCENARIOS = ("straight", "reactive", "reactive_noisy", "random", "fast_prey")
 """The evaluation suite's randomised scenarios at the task's team size."""
 EVAL_SEED = 1_000_000

@@ -282,9 +282,9 @@ def train(args: Args) -> Path:
     rollout = per_call * int(algo_kwargs.get("n_steps", 1))
     requested, total = total, whole_rollouts(total, rollout, model.num_timesteps)
     if total != requested:
-        print(
-            f"training {total} agent-steps: {requested} rounded down to whole rollouts of {rollout}"
-        )
+        # below one rollout, the run trains one: up, not down
+        direction = "up to one rollout" if total > requested else "down to whole rollouts"
+        print(f"training {total} agent-steps: {requested} rounded {direction} of {rollout}")
     record_path = out / "run.json"
     previous = (
         json.loads(record_path.read_text()) if resumed is not None and record_path.is_file() else {}

@@ -9,7 +9,7 @@
 default: &default
   n_timesteps: 30000000
   n_envs: 24
-  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, n_pursuers: 3}
+  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, reward_version: 1, n_pursuers: 3}
   tolerance_curriculum: {start_factor: 3.0, until: 10000000}
   mixture:
     prey_mode: [straight, reactive]
@@ -35,4 +35,4 @@ reactive_noisy: {<<: *default}
 random: {<<: *default}
 mixed: {<<: *default}
 fast_prey: {<<: *default}
-six_pursuers: {<<: *default, env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, n_pursuers: 6}}
+six_pursuers: {<<: *default, env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, reward_version: 1, n_pursuers: 6}}

@@ -11,7 +11,7 @@ default: &default
   n_timesteps: 30000000
   n_envs: 24
   env_kwargs:
-    {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, n_pursuers: 3,
+    {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, reward_version: 1, n_pursuers: 3,
      sensing_delay_max: 3, sensing_dropout_max: 0.5}
   tolerance_curriculum: {start_factor: 3.0, until: 10000000}
   mixture:

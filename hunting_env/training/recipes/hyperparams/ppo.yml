@@ -13,7 +13,7 @@ default: &default
   n_envs: 4
   # Capture ends the episode and pays every pursuer +100 (the environment's defaults): in the
   # ablation this took validation success at 30 M from 41%/34% to 89%/88% (docs/eval/README.md).
-  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0}
+  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, reward_version: 1}
   # Capture tolerances 3x the task's at the start, the task's own from 10 M agent-steps on
   # (hunting_env/training/recipes/curriculum.py): on the seeds where version 3 stalled (0 and 2), validation
   # success at 30 M went from 89% and 36% to about 100% (docs/eval/README.md).
@@ -58,7 +58,7 @@ noisy_sensing: {<<: *default, validation: [noisy_sensing]}
 # periods: the delayed measurement and the actions since make the observation Markov again).
 delayed:
   <<: *default
-  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, obs_last_actions: 3}
+  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, reward_version: 1, obs_last_actions: 3}
   validation: [delayed]
 ring_comm:
   <<: *default

@@ -11,7 +11,7 @@ default: &default
   stages: []
   policy: MlpPolicy
   n_envs: 16
-  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0}
+  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, reward_version: 1}
   clone: {policy: cooperative_feedforward, rounds: 8, steps: 256, epochs: 10}
   mixture:
     n_pursuers: [3, 4, 5, 6]

@@ -18,6 +18,7 @@ default: &default
     obs_version: 1
     terminate_on_capture: true
     capture_bonus: 100.0
+    reward_version: 1
     sensing_delay_max: 3
     sensing_dropout_max: 0.5
     obs_history: 4

@@ -10,7 +10,7 @@ default: &default
   policy: MlpPolicy
   n_envs: 64
   # The episodes end at capture and the bonus (-100 for the prey) is paid, as for the pursuers.
-  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0}
+  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, reward_version: 1}
   mixture:
     prey_speed: [10.0, 14.0]
   validation: []

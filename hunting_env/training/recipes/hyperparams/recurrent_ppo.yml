@@ -17,7 +17,7 @@ default: &default
   stages: []
   policy: MlpLstmPolicy
   n_envs: 8
-  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0}
+  env_kwargs: {obs_version: 1, terminate_on_capture: true, capture_bonus: 100.0, reward_version: 1}
   tolerance_curriculum: {start_factor: 3.0, until: 10000000}
   mixture:
     n_pursuers: [3, 4, 6]

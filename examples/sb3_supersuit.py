@@ -1,0 +1,78 @@
+"""PPO on Hunting-v2 with Stable-Baselines3's defaults, through PettingZoo and SuperSuit.
+
+    python examples/sb3_supersuit.py --agent-steps 5000000 --seed 0 --out runs/examples/sb3_ss
+
+The path PettingZoo documents for SB3: the ``ParallelEnv`` (``hunting_v2.parallel_env()``)
+turned into a vector environment with one slot per pursuer
+(``supersuit.pettingzoo_env_to_vec_env_v1``), ``--copies`` of it concatenated
+(``concat_vec_envs_v1``), all pursuers sharing one ``PPO("MlpPolicy", ...)``. SB3's defaults
+but for the rollout's shape, as in ``sb3_vec_env.py`` (docs/train_with_your_library.md).
+SuperSuit steps one episode at a time: the same run is several times slower than through
+``HuntingVecEnv``, which steps the copies as one batch. The evaluation is that of
+``suite.py``; the run writes ``result.json`` in ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import supersuit
+from sb3_vec_env import Curve
+from stable_baselines3 import PPO
+from stable_baselines3.common.utils import set_random_seed
+from suite import capture_rates
+
+from hunting_env import hunting_v2
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--scenario", default="mixed", help="the training task")
+    parser.add_argument("--agent-steps", type=int, default=5_000_000)
+    parser.add_argument("--copies", type=int, default=64, help="environments concatenated")
+    parser.add_argument("--n-steps", type=int, default=256)
+    parser.add_argument("--batch-size", type=int, default=1536)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--out", default="runs/examples/sb3_supersuit")
+    args = parser.parse_args(argv)
+
+    env = supersuit.pettingzoo_env_to_vec_env_v1(hunting_v2.parallel_env(scenario=args.scenario))
+    venv = supersuit.concat_vec_envs_v1(
+        env, args.copies, num_cpus=0, base_class="stable_baselines3"
+    )
+    # SuperSuit's concatenated environment has no seed(), which PPO(seed=...) would call:
+    # the seed goes to the policy and the sampling, the episodes draw fresh starts
+    set_random_seed(args.seed)
+    model = PPO("MlpPolicy", venv, n_steps=args.n_steps, batch_size=args.batch_size)
+    curve = Curve()
+    started = time.perf_counter()
+    model.learn(total_timesteps=args.agent_steps, callback=curve)
+    seconds = time.perf_counter() - started
+
+    def predict(obs: np.ndarray) -> np.ndarray:
+        actions, _ = model.predict(obs.reshape(-1, obs.shape[-1]), deterministic=True)
+        return actions.reshape(*obs.shape[:-1], -1)
+
+    result = {
+        "library": "stable-baselines3",
+        "path": "pettingzoo + supersuit",
+        "args": vars(args),
+        "agent_steps": model.num_timesteps,
+        "seconds": seconds,
+        "curve": curve.points,
+        "capture": capture_rates(predict, args.eval_episodes),
+    }
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "result.json").write_text(json.dumps(result, indent=2))
+    print(json.dumps(result["capture"]))
+    return result
+
+
+if __name__ == "__main__":
+    main()

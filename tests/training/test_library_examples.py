@@ -1,0 +1,56 @@
+"""The examples of docs/train_with_your_library.md run as printed, at a tiny budget, and report
+what their page says they report: the suite's capture rates, the agent-steps, the curve."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = ROOT / "examples"
+SUITE = {"straight", "reactive", "reactive_noisy", "random", "paper_case_a", "paper_case_b"}
+
+pytestmark = pytest.mark.slow  # end to end: trains or runs a command (docs/architecture.md)
+
+TINY = {
+    "torchrl_mappo.py": (
+        ["--agent-steps", "3000", "--frames-per-batch", "1000", "--minibatch-size", "500"]
+        + ["--epochs", "1"],
+        3000,
+    ),
+    "sb3_vec_env.py": (
+        ["--agent-steps", "2000", "--episodes", "4", "--n-steps", "32", "--batch-size", "128"],
+        2000,
+    ),
+    "sb3_supersuit.py": (
+        ["--agent-steps", "1000", "--copies", "2", "--n-steps", "32", "--batch-size", "64"],
+        1000,
+    ),
+}
+
+
+@pytest.mark.parametrize("script", sorted(TINY))
+def test_an_example_trains_and_reports_the_suite(tmp_path, script):
+    options, budget = TINY[script]
+    result = subprocess.run(
+        [sys.executable, str(EXAMPLES / script), *options, "--eval-episodes", "2"]
+        + ["--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    report = json.loads((tmp_path / "result.json").read_text())
+    assert set(report["capture"]) == SUITE
+    assert all(0.0 <= rate <= 1.0 for rate in report["capture"].values())
+    assert report["agent_steps"] >= budget and report["seconds"] > 0
+    steps = [point["agent_steps"] for point in report["curve"]]
+    assert steps and steps == sorted(steps) and steps[-1] <= report["agent_steps"]
+
+
+def test_the_page_shows_every_example():
+    page = (ROOT / "docs" / "train_with_your_library.md").read_text()
+    for script in TINY:
+        assert f'--8<-- "examples/{script}"' in page, script
