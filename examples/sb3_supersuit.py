@@ -15,16 +15,11 @@ SuperSuit steps one episode at a time: the same run is several times slower than
 from __future__ import annotations
 
 import argparse
-import json
-import time
-from pathlib import Path
 
-import numpy as np
 import supersuit
-from sb3_vec_env import Curve
+from sb3_vec_env import learn_and_report
 from stable_baselines3 import PPO
 from stable_baselines3.common.utils import set_random_seed
-from suite import capture_rates
 
 from hunting_env import hunting_v2
 
@@ -49,29 +44,7 @@ def main(argv: list[str] | None = None) -> dict:
     # the seed goes to the policy and the sampling, the episodes draw fresh starts
     set_random_seed(args.seed)
     model = PPO("MlpPolicy", venv, n_steps=args.n_steps, batch_size=args.batch_size)
-    curve = Curve()
-    started = time.perf_counter()
-    model.learn(total_timesteps=args.agent_steps, callback=curve)
-    seconds = time.perf_counter() - started
-
-    def predict(obs: np.ndarray) -> np.ndarray:
-        actions, _ = model.predict(obs.reshape(-1, obs.shape[-1]), deterministic=True)
-        return actions.reshape(*obs.shape[:-1], -1)
-
-    result = {
-        "library": "stable-baselines3",
-        "path": "pettingzoo + supersuit",
-        "args": vars(args),
-        "agent_steps": model.num_timesteps,
-        "seconds": seconds,
-        "curve": curve.points,
-        "capture": capture_rates(predict, args.eval_episodes),
-    }
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "result.json").write_text(json.dumps(result, indent=2))
-    print(json.dumps(result["capture"]))
-    return result
+    return learn_and_report(model, args, path="pettingzoo + supersuit")
 
 
 if __name__ == "__main__":

@@ -49,6 +49,35 @@ class Curve(BaseCallback):
         self.ends = self.captures = 0
 
 
+def learn_and_report(model, args, path: str) -> dict:
+    """Train ``model`` for ``--agent-steps``, then write its ``model.zip`` and ``result.json``
+    (the suite's capture rates of its deterministic actions) in ``--out``."""
+    curve = Curve()
+    started = time.perf_counter()
+    model.learn(total_timesteps=args.agent_steps, callback=curve)
+    seconds = time.perf_counter() - started
+
+    def predict(obs: np.ndarray) -> np.ndarray:
+        actions, _ = model.predict(obs.reshape(-1, obs.shape[-1]), deterministic=True)
+        return actions.reshape(*obs.shape[:-1], -1)
+
+    result = {
+        "library": "stable-baselines3",
+        "path": path,
+        "args": vars(args),
+        "agent_steps": model.num_timesteps,
+        "seconds": seconds,
+        "curve": curve.points,
+        "capture": capture_rates(predict, args.eval_episodes),
+    }
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    model.save(out / "model.zip")
+    (out / "result.json").write_text(json.dumps(result, indent=2))
+    print(json.dumps(result["capture"]))
+    return result
+
+
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--scenario", default="mixed", help="the training task")
@@ -64,30 +93,7 @@ def main(argv: list[str] | None = None) -> dict:
     venv = HuntingVecEnv(version_2(args.scenario), num_episodes=args.episodes)
     venv.seed(args.seed)
     model = PPO("MlpPolicy", venv, n_steps=args.n_steps, batch_size=args.batch_size, seed=args.seed)
-    curve = Curve()
-    started = time.perf_counter()
-    model.learn(total_timesteps=args.agent_steps, callback=curve)
-    seconds = time.perf_counter() - started
-
-    def predict(obs: np.ndarray) -> np.ndarray:
-        actions, _ = model.predict(obs.reshape(-1, obs.shape[-1]), deterministic=True)
-        return actions.reshape(*obs.shape[:-1], -1)
-
-    result = {
-        "library": "stable-baselines3",
-        "path": "HuntingVecEnv",
-        "args": vars(args),
-        "agent_steps": model.num_timesteps,
-        "seconds": seconds,
-        "curve": curve.points,
-        "capture": capture_rates(predict, args.eval_episodes),
-    }
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    model.save(out / "model.zip")
-    (out / "result.json").write_text(json.dumps(result, indent=2))
-    print(json.dumps(result["capture"]))
-    return result
+    return learn_and_report(model, args, path="HuntingVecEnv")
 
 
 if __name__ == "__main__":
