@@ -7,7 +7,7 @@ turned into a vector environment with one slot per pursuer
 (``supersuit.pettingzoo_env_to_vec_env_v1``), ``--copies`` of it concatenated
 (``concat_vec_envs_v1``), all pursuers sharing one ``PPO("MlpPolicy", ...)``. SB3's defaults
 but for the rollout's shape, as in ``sb3_vec_env.py`` (docs/train_with_your_library.md).
-SuperSuit steps one episode at a time: the same run is several times slower than through
+SuperSuit steps one episode at a time: the same run took about twice as long as through
 ``HuntingVecEnv``, which steps the copies as one batch. The evaluation is that of
 ``suite.py``; the run writes ``result.json`` in ``--out``.
 """

@@ -118,13 +118,3 @@ def test_a_choice_is_a_value_of_its_own_type(field, value):
     # 1.0 == 1 and 1 == True: an integer field given a float would be stored as one
     with pytest.raises(ValueError, match=f"HuntingConfig.{field}={value!r} is invalid"):
         HuntingConfig(**{field: value})
-
-
-def test_train_refuses_a_float_version_before_any_work(tmp_path):
-    from hunting_env.training.train import main
-
-    out = tmp_path / "runs"
-    with pytest.raises(SystemExit) as stop:  # the options are checked as they are parsed
-        main(["--set", "obs_version=1.0", "--timesteps", "1", "--out", str(out)])
-    assert stop.value.code == 2
-    assert not out.exists()

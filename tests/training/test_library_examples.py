@@ -54,3 +54,19 @@ def test_the_page_shows_every_example():
     page = (ROOT / "docs" / "train_with_your_library.md").read_text()
     for script in TINY:
         assert f'--8<-- "examples/{script}"' in page, script
+
+
+def test_the_curves_of_the_committed_runs_are_drawn(tmp_path):
+    runs = sorted((ROOT / "docs" / "eval" / "stock_trainers").glob("*.json"))
+    assert len(runs) >= 9  # three trainers, three seeds each
+    for run in runs:
+        report = json.loads(run.read_text())
+        assert set(report["capture"]) == SUITE and min(report["capture"].values()) == 1.0
+    out = tmp_path / "curves.png"
+    result = subprocess.run(
+        [sys.executable, str(EXAMPLES / "plot_curves.py"), *map(str, runs), "--out", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert result.returncode == 0, result.stderr
+    assert out.stat().st_size > 10_000

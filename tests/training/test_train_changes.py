@@ -77,3 +77,13 @@ def test_a_bad_change_is_refused_in_one_line_before_training(setting, message, t
     result = train("--set", setting, "--out", str(tmp_path), check=False)
     assert result.returncode == 2 and message in result.stderr
     assert "Traceback" not in result.stderr and not list(tmp_path.iterdir())
+
+
+def test_train_refuses_a_float_version_before_any_work(tmp_path):
+    from hunting_env.training.train import main
+
+    out = tmp_path / "runs"
+    with pytest.raises(SystemExit) as stop:  # the options are checked as they are parsed
+        main(["--set", "obs_version=1.0", "--timesteps", "1", "--out", str(out)])
+    assert stop.value.code == 2
+    assert not out.exists()
