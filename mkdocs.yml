@@ -29,12 +29,14 @@ nav:
       - Calibration: benchmark/calibration.md
   - Speed: speed.md
   - Layout: architecture.md
+  - Glossary: glossary.md
   - API reference: api.md
   - Results in detail:
       - The learning study: eval/README.md
       - The paper's reproduction: paper/README.md
 markdown_extensions:
   - tables
+  - def_list
   - toc:
       permalink: true
   - admonition

@@ -22,6 +22,7 @@ from pathlib import Path
 from hunting_env.config.command_line import CommandParser, fail
 from hunting_env.config.suites import suite_hash
 from hunting_env.config.tasks import SUITES, TASKS, TIERS
+from hunting_env.core.batched import MAX_NUM_ENVS
 
 
 def list_suites() -> str:
@@ -67,7 +68,7 @@ def _instances(args) -> list[tuple[str, int | None, str | None, object]]:
             if runs is None:
                 instances.append((name, None, None, make))
                 continue
-            seed = int(read_record(Path(runs[k]) / "run.json").args["seed"])
+            seed = read_record(Path(runs[k]) / "run.json").seed
             instances.append((name, seed, _run_name(runs[k]), make))
     return instances
 
@@ -112,8 +113,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.list:
         print(list_suites())
         return 0
-    if args.episodes < 0:
-        parser.error(f"--episodes {args.episodes}: allowed an integer >= 0")
+    if not 0 <= args.episodes <= MAX_NUM_ENVS:  # a task's episodes are played at once
+        parser.error(f"--episodes {args.episodes}: allowed 0 (each task's own) to {MAX_NUM_ENVS:,}")
     if args.report:
         if args.tier or args.policy or args.learned:
             parser.error("--report builds a leaderboard from files: give no --tier or policies")

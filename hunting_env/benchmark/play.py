@@ -70,14 +70,15 @@ def play_suite(
 ) -> dict[str, dict[str, Any]]:
     """Every task of ``suite`` played by one policy instance: task name to its scores."""
     names = get_suite_tasks(suite)
-    if progress:
-        try:
-            from tqdm import tqdm
-
-            names = tqdm(names, desc=suite, unit="task", leave=False)
-        except ImportError:
-            pass
-    return {name: task_scores(name, make, episodes) for name in names}
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        progress = False
+    if not progress:
+        return {name: task_scores(name, make, episodes) for name in names}
+    # as a context, the bar is cleared before an error is reported, not left half drawn
+    with tqdm(names, desc=suite, unit="task", leave=False) as bar:
+        return {name: task_scores(name, make, episodes) for name in bar}
 
 
 __all__ = ["play_suite", "task_scores"]

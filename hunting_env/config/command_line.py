@@ -91,12 +91,17 @@ def output_folder(path: str | os.PathLike, flag: str = "--out") -> Path:
         reason = f"{existing} is a file, not a folder"
     elif not os.access(existing, os.W_OK | os.X_OK):
         reason = f"{existing} is not writable"
-    elif existing == folder:
+    else:  # os.access trusts the permission bits, which root and /proc-like trees ignore
         try:
-            with tempfile.TemporaryFile(dir=folder):
-                pass
+            if existing == folder:
+                with tempfile.TemporaryFile(dir=folder):
+                    pass
+            else:  # the folder is to be made inside ``existing``: try making one there
+                with tempfile.TemporaryDirectory(dir=existing):
+                    pass
         except OSError as exc:
-            reason = exc.strerror or str(exc)
+            reason = f"{'no file' if existing == folder else 'no folder'} can be made in "
+            reason += f"{existing}: {exc.strerror or exc}"
     if reason is not None:
         raise ValueError(f"{flag} {str(path)!r}: cannot write there ({reason})")
     return folder

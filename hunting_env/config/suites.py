@@ -19,7 +19,7 @@ them hold (a task that trains on its reward names it in its ``changes``)."""
 
 def get_task(name: str) -> Task:
     """The task named ``name``, or a ``ValueError`` that lists the tasks."""
-    if name not in TASKS:
+    if not isinstance(name, str) or name not in TASKS:
         raise ValueError(f"unknown task {name!r}; allowed: {', '.join(TASKS)}")
     return TASKS[name]
 

@@ -281,29 +281,35 @@ def check_one_layout(configs: Sequence, who: str, with_state: bool = False) -> N
 
 def check_reconfiguration(old, new) -> None:
     """What ``BatchedHunting.reconfigure`` may not change between configurations ``old`` and
-    ``new``: the shapes of its arrays, its observation and whether the prey is an agent."""
-    if (
-        new.n_pursuers != old.n_pursuers
-        or new.obs_distance_clip != old.obs_distance_clip
-        or obs_fields(new) != obs_fields(old)
-        or (new.prey_mode == AGENT) != (old.prey_mode == AGENT)
-        or new.prey_action != old.prey_action
-        or new.prey_obs_version != old.prey_obs_version
-        or new.prey_obs_nearest != old.prey_obs_nearest
-        or new.obstacle_count != old.obstacle_count
-        or new.arena_half_width != old.arena_half_width
-        or new.robot_radius != old.robot_radius
-        or new.sensing_delay_range[1] != old.sensing_delay_range[1]
-        or (new.comm_graph == "all") != (old.comm_graph == "all")
-    ):
+    ``new``: the shapes of its arrays, its observation and whether the prey is an agent. The
+    error names the fields that would change them."""
+    fixed = {  # what must stay, each with the fields it is read from
+        "n_pursuers": new.n_pursuers != old.n_pursuers,
+        "obs_distance_clip": new.obs_distance_clip != old.obs_distance_clip,
+        "whether the prey is an agent (prey_mode='agent')": (new.prey_mode == AGENT)
+        != (old.prey_mode == AGENT),
+        "what the prey controls (prey_action)": new.prey_action != old.prey_action,
+        "what the prey observes (prey_obs_version)": new.prey_obs_version != old.prey_obs_version,
+        "what the prey observes (prey_obs_nearest)": new.prey_obs_nearest != old.prey_obs_nearest,
         # The world's geometry is fixed for running episodes: a smaller arena or larger
         # bodies would leave bodies inside a wall or an obstacle placed for the old one.
+        "the world's geometry (obstacle_count)": new.obstacle_count != old.obstacle_count,
+        "the world's geometry (arena_half_width)": new.arena_half_width != old.arena_half_width,
+        "the world's geometry (robot_radius)": new.robot_radius != old.robot_radius,
+        "the longest sensing delay (sensing_delay, sensing_delay_max)": (
+            new.sensing_delay_range[1] != old.sensing_delay_range[1]
+        ),
+        "whether comm_graph is 'all' (the global state's size)": (
+            (new.comm_graph == "all") != (old.comm_graph == "all")
+        ),
+    }
+    changed = [what for what, differs in fixed.items() if differs]
+    if obs_fields(new) != obs_fields(old):
+        fields = [f for f in old.__dataclass_fields__ if getattr(old, f) != getattr(new, f)]
+        changed.append(f"the observed fields (through {', '.join(fields)})")
+    if changed:
         raise ValueError(
-            "reconfigure() cannot change n_pursuers, obs_distance_clip, the observed fields "
-            "(obs_version, obs_obstacles, the arena, a mixed team), the world's geometry "
-            "(obstacle_count, arena_half_width, robot_radius), the longest sensing delay "
-            "(sensing_delay, sensing_delay_max), whether the "
-            "communication graph is all-to-all (the global state's size) or whether the prey is "
-            "an agent (prey_mode='agent'), what it controls (prey_action) and what it observes "
-            "(prey_obs_version, prey_obs_nearest); make a new environment for those"
+            f"reconfigure() cannot change {'; '.join(changed)}: they fix the shapes of the "
+            "running episodes' arrays, their observation or their world; make a new "
+            "environment for those"
         )

@@ -22,7 +22,7 @@ from gymnasium import spaces
 
 from hunting_env.baselines.lyapunov import CooperativeLyapunovPolicy
 from hunting_env.baselines.memory import start_episodes
-from hunting_env.baselines.registry import scripted_team
+from hunting_env.baselines.registry import refuse_unplayed_members, scripted_team
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.config.versions import ENV_VERSIONS
 from hunting_env.core.batched import INFO_KEYS, BatchedHunting
@@ -255,6 +255,7 @@ class PreyHuntingEnv(_HuntingGymBase):
     ) -> None:
         super().__init__(config, **{**kwargs, "prey_mode": "agent"})
         task, self.pursuers = fit_policy(scripted_team(pursuers, self.config), self.config)
+        refuse_unplayed_members([self.pursuers], 1)  # one episode at a time: one member plays
         if task != self.config:  # the pursuers observe as their run was trained to
             self._build(task)
         low, high = self.sim.prey_observation_bounds()

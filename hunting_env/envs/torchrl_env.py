@@ -54,7 +54,12 @@ from torchrl.envs import EnvBase
 
 from hunting_env.config import HuntingConfig, make_config
 from hunting_env.core.batched import BatchedHunting
-from hunting_env.core.validation import batch_actions, check_one_layout, check_seed
+from hunting_env.core.validation import (
+    batch_actions,
+    check_one_layout,
+    check_reconfiguration,
+    check_seed,
+)
 from hunting_env.model.prey import prey_action_size
 
 PURSUER_GROUP = "pursuer"
@@ -121,6 +126,8 @@ class HuntingTorchRLEnv(EnvBase):
         if len(configs) != len(self.cores):
             raise ValueError(f"got {len(configs)} configs for {len(self.cores)} cores")
         check_one_layout([*self.configs, *configs], "HuntingTorchRLEnv", with_state=True)
+        for core, cfg in zip(self.cores, configs):  # all or nothing: every core checked first
+            check_reconfiguration(core.cfg, cfg)
         for core, cfg in zip(self.cores, configs):
             core.reconfigure(cfg)
         self.configs = list(configs)

@@ -39,12 +39,13 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from hunting_env.baselines.memory import start_episodes
 from hunting_env.baselines.prey_policies import scripted_prey
-from hunting_env.baselines.registry import per_config, scripted_team
+from hunting_env.baselines.registry import per_config, refuse_unplayed_members, scripted_team
 from hunting_env.config import HuntingConfig, field_names, make_config
 from hunting_env.core.batched import BatchedHunting
 from hunting_env.core.validation import (
     batch_actions,
     check_one_layout,
+    check_reconfiguration,
     check_seed,
     prey_action_shape,
     refuse_agent_prey,
@@ -278,7 +279,10 @@ class HuntingVecEnv(SlotMethods, VecEnv):
         obs_parts, reward_parts, done_parts, infos, step_infos = [], [], [], [], []
         for g, ((sim, cfg), own) in enumerate(zip(self._pairs(), actions)):
             if self.learner == "prey":
-                team = self.pursuers[g](sim.observations())
+                team = batch_actions(  # a frozen team's NaN is refused as a learner's is
+                    self.pursuers[g](sim.observations()), (sim.num_envs, cfg.n_pursuers, 2),
+                    "the pursuer team's actions",
+                )  # fmt: skip
                 out = sim.step(team, with_infos=False, prey_actions=own)
                 obs_parts.append(out.prey_obs)
                 reward_parts.append(out.prey_rewards)
@@ -365,6 +369,8 @@ class HuntingVecEnv(SlotMethods, VecEnv):
                 or new.obs_version != old.obs_version
             ):
                 raise ValueError(f"set_attr({attr_name!r}) would change the spaces; make a new env")
+        for sim, new in zip(self.sims, changed):  # all or nothing: every sim checked first
+            check_reconfiguration(sim.cfg, new)
         for sim, new in zip(self.sims, changed):
             sim.reconfigure(new)
         self.configs = changed
@@ -385,12 +391,7 @@ class PreyVecEnv(HuntingVecEnv):
         **overrides: Any,
     ) -> None:
         super().__init__(
-            config,
-            num_episodes,
-            scenario=scenario,
-            render_mode=render_mode,
-            backend=backend,
-            learner="prey",
-            pursuers=pursuers,
-            **overrides,
-        )
+            config, num_episodes, scenario=scenario, render_mode=render_mode, backend=backend,
+            learner="prey", pursuers=pursuers, **overrides,
+        )  # fmt: skip
+        refuse_unplayed_members(self.pursuers, num_episodes)  # a pool's members all play

@@ -17,6 +17,7 @@ from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines.memory import start_episodes
 from hunting_env.baselines.registry import make_policy
 from hunting_env.config.command_line import CommandParser
+from hunting_env.core.validation import batch_actions
 
 RIM = 1e-6
 """How close to a rim (m) a pursuer in contact must be to count as touching it."""
@@ -30,7 +31,7 @@ def contact_split(cfg: HuntingConfig, policy, episodes: int, seed: int) -> dict[
     start_episodes(policy, np.ones(episodes, dtype=bool))
     counts = {"obstacle": 0, "wall": 0, "pursuer": 0}
     for _ in range(cfg.max_cycles):
-        out = sim.step(np.asarray(policy(obs), dtype=np.float64))
+        out = sim.step(batch_actions(policy(obs), obs.shape[:2] + (2,), "the policy's actions"))
         obs, state = out.obs, sim.state
         touched = out.infos["collisions"].astype(bool)
         dx = state.pursuers[..., 0, None] - state.obstacles[:, None, :, 0]

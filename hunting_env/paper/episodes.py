@@ -17,6 +17,7 @@ import numpy as np
 from hunting_env import BatchedHunting, HuntingConfig
 from hunting_env.baselines.lyapunov import LyapunovGains
 from hunting_env.baselines.memory import start_episodes
+from hunting_env.core.validation import batch_actions
 from hunting_env.model.dynamics import THETA, wrap_angle
 from hunting_env.model.sim import capture_condition
 from hunting_env.observe.prey_observation import prey_observed_by
@@ -93,7 +94,7 @@ def record_episode(cfg: HuntingConfig, policy: Policy, seed: int = 0) -> Episode
 
     sample(False)
     for _ in range(cfg.max_cycles):
-        actions = policy(obs[0])
+        actions = batch_actions(policy(obs[0]), (cfg.n_pursuers, 2), "the policy's actions")
         out = sim.step(actions[None])
         obs = out.obs
         sample(bool((np.abs(actions) >= 1.0).any()))
@@ -193,7 +194,8 @@ def play(
     final_err_r = np.zeros(episodes)
     final_err_beta = np.zeros(episodes)
     for step in range(1, limit + window + 1):
-        actions = np.asarray(policy(obs), dtype=np.float64)
+        # what the environments refuse, a policy's NaN or wrong shape, is refused here too
+        actions = batch_actions(policy(obs), (episodes, cfg.n_pursuers, 2), "the policy's actions")
         prey = None if prey_policy is None else prey_policy(sim.prey_observations())
         out = sim.step(actions, prey_actions=prey)
         obs = out.obs

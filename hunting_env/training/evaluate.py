@@ -37,6 +37,7 @@ from hunting_env import HuntingConfig
 from hunting_env.config.command_line import CommandParser, config_changes, fail
 from hunting_env.config.scenarios import WORLD_SCENARIOS
 from hunting_env.config.tasks import ARENA_OBSTACLES, FAST_PREY
+from hunting_env.core.batched import MAX_NUM_ENVS
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import HOLD_SECONDS, EpisodeScores, play
 from hunting_env.training.evaluation.curves import learning_curves
@@ -266,8 +267,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.prey or args.learned_prey:
         parser.error("--prey and --learned-prey choose the opponents of --crossplay: add it")
-    if args.episodes < 1:
-        parser.error("--episodes must be >= 1")
+    if not 1 <= args.episodes <= MAX_NUM_ENVS:  # a scenario's episodes are played at once
+        parser.error(f"--episodes {args.episodes}: allowed an integer from 1 to {MAX_NUM_ENVS:,}")
     if args.team_sizes and any(not 2 <= n <= 32 for n in args.team_sizes):
         parser.error(f"--team-sizes {args.team_sizes}: each must be in [2, 32]")
     if args.seed_base < 0:

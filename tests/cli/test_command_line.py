@@ -1,6 +1,8 @@
 """One convention for every command's mistakes: ``hunting-env <command>: error: ...`` on one
 line of stderr and exit status 2, checked before any work; options with help and defaults."""
 
+from pathlib import Path
+
 import pytest
 
 from hunting_env.cli import main
@@ -200,3 +202,57 @@ def test_train_help_names_each_backend_by_its_file(capsys):
         main(["train", "--help"])
     out = capsys.readouterr().out
     assert "this module" not in out and "backends/sb3/train.py" in out
+
+
+def refused_in_one_line(capsys, argv: list[str]) -> str:
+    """Run ``hunting-env ARGV``; assert exit 2 with one line on stderr, no traceback; the line."""
+    from hunting_env.cli import main
+
+    with pytest.raises(SystemExit) as stop:
+        raise SystemExit(main(argv))
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.count("\n") == 1, err
+    return err
+
+
+UNMAKEABLE = "/proc/hunting-env-out"  # root may write anywhere, yet no folder can be made here
+
+
+@pytest.mark.skipif(not Path("/proc/self").exists(), reason="needs Linux's /proc")
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["evaluate", "--policy", "cooperative", "--episodes", "1"],
+        ["benchmark", "--tier", "easy", "--episodes", "1"],
+        ["train", "--timesteps", "1"],
+        ["evaluate", "--best-response", "law=cooperative"],
+    ],
+)
+def test_an_output_folder_that_cannot_be_made_is_refused_before_any_work(capsys, argv):
+    err = refused_in_one_line(capsys, [*argv, "--out", UNMAKEABLE])
+    assert f"--out '{UNMAKEABLE}': cannot write there (no folder can be made in /proc" in err
+
+
+PREY_RUN = "hunting_env/training/shipped/prey_speed_v1"
+
+
+@pytest.mark.parametrize(
+    ("teams", "message"),
+    [
+        (["law=nonesuch"], "--best-response law=nonesuch: unknown policy 'nonesuch'"),
+        ([f"law={PREY_RUN}"], "is a run that trained the prey, not a pursuer team"),
+        (["a=cooperative", "a=random"], "--best-response a=... is given twice"),
+        (["a=cooperative", "--seeds", "-1"], "--seeds -1: allowed integers >= 0"),
+    ],
+)
+def test_best_response_refuses_its_teams_and_seeds_before_any_training(
+    capsys, tmp_path, monkeypatch, teams, message
+):
+    monkeypatch.chdir(Path(__file__).resolve().parents[2])
+    argv = ["evaluate"]
+    for team in teams:
+        argv += [team] if team.startswith("-") or team == "-1" else ["--best-response", team]
+    err = refused_in_one_line(capsys, [*argv, "--out", str(tmp_path / "out")])
+    assert message in err
+    assert not (tmp_path / "out").exists()

@@ -174,5 +174,5 @@ def test_bad_prey_speed_input_is_refused_by_name():
     actions = {agent: np.zeros(2) for agent in env.pursuers}
     with pytest.raises(ValueError, match=r"'prey_0' has shape \(1,\); allowed: \(2,\)"):
         env.step({**actions, "prey_0": np.zeros(1)})
-    with pytest.raises(ValueError, match="what it controls \\(prey_action\\)"):
+    with pytest.raises(ValueError, match="what the prey controls \\(prey_action\\)"):
         BatchedHunting(FAST, num_envs=1).reconfigure(FAST.replace(prey_action="turn"))

@@ -194,3 +194,61 @@ def test_a_batch_too_large_to_set_up_is_refused_at_once(count):
         BatchedHunting(HuntingConfig(), num_envs=count)
     with pytest.raises(ValueError, match="num_envs="):
         HuntingVecEnv(num_episodes=count)  # checked before any episode is built
+
+
+def nan_team(obs):
+    return np.full(obs.shape[:-1] + (2,), np.nan)
+
+
+def test_a_team_policys_nan_is_refused_where_the_prey_learns():
+    env = HuntingVecEnv(scenario="reactive", num_episodes=2, learner="prey", pursuers=nan_team)
+    env.reset()
+    with pytest.raises(ValueError, match="pursuer team's actions contain a non-finite value"):
+        env.step(np.zeros((2, 1)))
+
+
+@pytest.mark.parametrize("wrong", [nan_team, lambda obs: np.full(obs.shape[:-1] + (2,), "a")])
+def test_play_refuses_a_policys_nan_or_strings_as_the_environments_do(wrong):
+    from hunting_env.paper.episodes import play
+
+    with pytest.raises(ValueError, match="the policy's actions (contain a non-finite|have dtype)"):
+        play(HuntingConfig.from_scenario("reactive"), wrong, episodes=2)
+
+
+def test_a_refused_set_attr_changes_no_configuration():
+    delayed = HuntingConfig(sensing_delay=2, sensing_delay_max=4)
+    env = HuntingVecEnv([delayed, HuntingConfig()])
+    env.reset()
+    with pytest.raises(ValueError, match="the longest sensing delay"):
+        env.set_attr("sensing_delay", 3)
+    assert [sim.cfg.sensing_delay for sim in env.sims] == [2, 0]
+    assert env.get_attr("sensing_delay") == [2] * 3 + [0] * 3
+
+
+def test_a_refused_reconfigure_of_the_torchrl_env_changes_no_core():
+    pytest.importorskip("torchrl")
+    from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
+
+    delayed = HuntingConfig(sensing_delay=2, sensing_delay_max=4)
+    env = HuntingTorchRLEnv([delayed, HuntingConfig()], num_envs=2)
+    changed = [c.replace(sensing_delay=3) for c in env.configs[:1]]
+    with pytest.raises(ValueError, match="the longest sensing delay"):
+        env.reconfigure([*changed, env.configs[1].replace(sensing_delay=3, sensing_delay_max=3)])
+    assert [core.cfg.sensing_delay for core in env.cores] == [2, 0]
+
+
+@pytest.mark.parametrize("field, value", [("obs_history", 2), ("obs_last_actions", 2)])
+def test_a_refused_reconfigure_names_the_field(field, value):
+    sim = BatchedHunting(HuntingConfig(obs_version=1), num_envs=1)
+    with pytest.raises(ValueError, match=f"the observed fields \\(through {field}\\)"):
+        sim.reconfigure(sim.cfg.replace(**{field: value}))
+
+
+def test_a_team_pool_larger_than_the_episodes_is_refused():
+    from hunting_env.envs.vec_env import PreyVecEnv
+
+    with pytest.raises(ValueError, match="members 2-2 would never play"):
+        gym.make("hunting_env/HuntingPrey-v1", pursuers="cooperative,random")
+    with pytest.raises(ValueError, match="members 2-2 would never play"):
+        PreyVecEnv(scenario="reactive", num_episodes=1, pursuers="cooperative,random")
+    assert PreyVecEnv(scenario="reactive", num_episodes=2, pursuers="cooperative,random")

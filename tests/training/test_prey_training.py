@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -113,3 +114,36 @@ def test_crossplay_plays_every_team_against_every_prey(runs, tmp_path):
         capture_output=True, text=True,
     )  # fmt: skip
     assert refused.returncode == 2 and "--prey 'cat'; allowed:" in refused.stderr
+
+
+def test_a_prey_run_whose_record_contradicts_its_model_is_refused(tmp_path):
+    import shutil
+
+    from hunting_env.training.runs.policy import load_run
+    from hunting_env.training.runs.record import CheckpointError
+
+    shipped = Path(__file__).resolve().parents[2] / "hunting_env" / "training" / "shipped"
+    run = shutil.copytree(shipped / "prey_v1", tmp_path / "p")
+    assert load_run(run).obs_size == 23  # version 0 against three pursuers: 2 + 7 x 3
+    record = json.loads((run / "run.json").read_text())
+    record["config"]["prey_obs_version"] = 1
+    (run / "run.json").write_text(json.dumps(record))
+    with pytest.raises(CheckpointError, match="says prey_obs_version=1 .* takes 23 inputs"):
+        load_run(run)
+
+
+def test_a_prey_pool_is_fitted_to_its_learned_members():
+    from hunting_env.envs.vec_env import HuntingVecEnv
+    from hunting_env.training.runs.resolve import prey_policy
+
+    shipped = Path(__file__).resolve().parents[2] / "hunting_env" / "training" / "shipped"
+    speed = LearnedPolicy(shipped / "prey_speed_v1")
+    pool = prey_policy(f"{shipped / 'prey_speed_v1'},reactive", HuntingConfig())
+    assert pool.prey_settings == speed.prey_settings
+    env = HuntingVecEnv(scenario="reactive", num_episodes=4, prey=pool)
+    env.reset()
+    for _ in range(3):  # both members act on the task the learned one trained on
+        env.step(np.zeros((env.num_envs, 2)))
+    assert env.configs[0].prey_action == speed.prey_settings["prey_action"]
+    with pytest.raises(ValueError, match="has an empty member"):
+        prey_policy("reactive,", HuntingConfig())

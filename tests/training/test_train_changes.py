@@ -87,3 +87,38 @@ def test_train_refuses_a_float_version_before_any_work(tmp_path):
         main(["--set", "obs_version=1.0", "--timesteps", "1", "--out", str(out)])
     assert stop.value.code == 2
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "setting, message",
+    [
+        ("learning_rate: fast", "learning_rate='fast'; allowed: a number > 0"),
+        ("n_steps: 0", "n_steps=0; allowed: an integer >= 1"),
+        ("batch_size: 0", "batch_size=0; allowed: an integer >= 1"),
+        ("n_epochs: -1", "n_epochs=-1; allowed: an integer >= 1"),
+        ("normalize: {clip: 3}", "normalize has unknown key(s) ['clip']"),
+        ("policy: CnnPolicy", "policy='CnnPolicy'; allowed: ['MlpPolicy', 'MlpLstmPolicy']"),
+        ("gamma: 1.5", "gamma=1.5; allowed: a number > 0.0 and <= 1.0"),
+        ("n_steps: [32", "is not valid YAML at line 5, column 1"),
+    ],
+)
+def test_a_recipes_bad_value_is_one_line_naming_its_key_before_any_work(setting, message, tmp_path):
+    recipe = tmp_path / "ppo.yml"
+    recipe.write_text(f"default:\n  n_timesteps: 1000\n  n_envs: 2\n  {setting}\n")
+    out = tmp_path / "runs"
+    result = train("--hyperparams", str(recipe), "--out", str(out), check=False)
+    assert result.returncode == 2, result.stderr
+    assert message in result.stderr and result.stderr.count("\n") == 1, result.stderr
+    assert "Traceback" not in result.stderr and not out.exists()
+
+
+def test_a_task_trains_with_the_recipe_section_of_its_scenario(tmp_path):
+    # mixed-team's robots are four of two kinds: the default section's n_pursuers mixture
+    # does not fit them, the mixed_team section does
+    out = tmp_path / "runs"
+    result = train(
+        "--task", "mixed-team", "--timesteps", "1", "--eval-episodes", "1", "--out", str(out)
+    )
+    record = json.loads((out / "mixed-team" / "ppo_s0" / "run.json").read_text())
+    assert record["hyperparams"]["validation"] == ["mixed_team"]
+    assert record["args"]["scenario"] == "mixed-team" and result.returncode == 0

@@ -182,9 +182,22 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--best-response NAME=TEAM is needed (a policy name or a run folder)")
     if args.budget < 1 or args.episodes < 1 or args.seed_base < 0:
         parser.error("--budget and --episodes must be >= 1, --seed-base >= 0")
+    if min(args.seeds) < 0:
+        parser.error(f"--seeds {min(args.seeds)}: allowed integers >= 0")
+    names = [name for name, _, _ in teams]
+    if len(set(names)) < len(names):
+        twice = sorted({name for name in names if names.count(name) > 1})
+        parser.error(f"--best-response {twice[0]}=... is given twice; allowed: one team a NAME")
+    from hunting_env.training.runs.resolve import team_policy
+
     try:
         changes = config_changes(args.set)
         cfg = HuntingConfig.from_scenario(args.scenario, **changes)
+        for name, _, team in teams:  # every team found before any prey trains
+            try:
+                fit_policy(team_policy(team, cfg), cfg)
+            except ValueError as exc:
+                raise ValueError(f"--best-response {name}={team}: {exc}") from None
         rows = []
         for name, _, team in teams:
             preys, seconds = train_best_responses(name, team, args, changes)

@@ -96,6 +96,16 @@ class Args:
     """With --side both: the prey's start, a trained prey's run folder (see --init)."""
 
     @property
+    def recipe_section(self) -> str:
+        """The recipe's section a run reads: its scenario's, or with ``--task`` the section of
+        the scenario the task starts from (``mixed-team`` reads ``mixed_team``)."""
+        if self.task:
+            from hunting_env.config.tasks import TASKS
+
+            return TASKS[self.task].scenario
+        return self.scenario
+
+    @property
     def changes(self) -> dict:
         """``--set`` as ``HuntingConfig`` changes, field name to value."""
         from hunting_env.config.command_line import config_changes

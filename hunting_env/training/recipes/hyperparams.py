@@ -36,7 +36,6 @@ class HyperparamError(ValueError):
 
 def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -> dict[str, Any]:
     """The section ``scenario`` (or ``default``) of ``path`` (``hyperparams/<algo>.yml``)."""
-    import yaml
 
     if algo not in ALGOS:
         raise HyperparamError(f"unknown algorithm {algo!r}; allowed: {list(ALGOS)}")
@@ -46,10 +45,7 @@ def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -
         raise HyperparamError(
             f"hyperparameter file {path} does not exist; the shipped recipes, by name: {shipped}"
         )
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise HyperparamError(f"hyperparameter file {path} is not valid YAML: {exc}") from None
+    data = _read_yaml(path)
     if not isinstance(data, dict):
         raise HyperparamError(f"hyperparameter file {path} must map scenario names to settings")
     section = data.get(scenario, data.get("default"))
@@ -109,7 +105,92 @@ def load_hyperparams(algo: str, scenario: str, path: str | Path | None = None) -
         raise HyperparamError(
             f"{path} [{scenario}] activation_fn={activation!r}; allowed: {list(ACTIVATIONS)}"
         )
+    check_algorithm_settings(params, f"{path} [{scenario}]")
     return params
+
+
+def _integer(low: int):
+    def ok(value: Any) -> bool:
+        return isinstance(value, int) and not isinstance(value, bool) and value >= low
+
+    return ok, f"an integer >= {low}"
+
+
+def _number(low: float, high: float = float("inf"), open_low: bool = False):
+    def ok(value: Any) -> bool:
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            return False
+        return (low < value if open_low else low <= value) and value <= high
+
+    bound = f"> {low}" if open_low else f">= {low}"
+    return ok, f"a number {bound}" + ("" if high == float("inf") else f" and <= {high}")
+
+
+ALGORITHM_SETTINGS = {
+    "n_steps": _integer(1),
+    "batch_size": _integer(1),
+    "n_epochs": _integer(1),
+    "buffer_size": _integer(1),
+    "learning_starts": _integer(0),
+    "train_freq": _integer(1),
+    "gradient_steps": _integer(1),
+    "gamma": _number(0.0, 1.0, open_low=True),
+    "gae_lambda": _number(0.0, 1.0),
+    "clip_range": _number(0.0, open_low=True),
+    "ent_coef": (
+        lambda v: _number(0.0)[0](v) or (isinstance(v, str) and v.startswith("auto")),
+        "a number >= 0 (or SAC's 'auto', 'auto_<initial>')",
+    ),
+    "vf_coef": _number(0.0),
+    "max_grad_norm": _number(0.0, open_low=True),
+    "tau": _number(0.0, 1.0, open_low=True),
+}
+"""The algorithm's settings a recipe may give, each with what it allows: checked before any
+work, since SB3 takes most of them unchecked (``n_epochs: -1`` trains nothing and then fails)."""
+NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma", "epsilon")
+"""``VecNormalize``'s settings, which ``normalize`` may set."""
+POLICIES = ("MlpPolicy", "MlpLstmPolicy")
+"""The policy classes a recipe may name: the observations are vectors (no images)."""
+
+
+def check_algorithm_settings(params: dict[str, Any], where: str) -> None:
+    """Refuse, in one line naming the key, an algorithm setting of the wrong type or range,
+    a learning rate that is not a positive number or schedule, an unknown ``normalize`` key or
+    a policy class that cannot read this environment's observations."""
+    for key, (ok, allowed) in ALGORITHM_SETTINGS.items():
+        if key in params and not ok(params[key]):
+            raise HyperparamError(f"{where} {key}={params[key]!r}; allowed: {allowed}")
+    rate = params.get("learning_rate")
+    positive, _ = _number(0.0, open_low=True)
+    rates = [rate["initial"], rate["final"]] if isinstance(rate, dict) else [rate]
+    if rate is not None and not all(map(positive, rates)):
+        raise HyperparamError(
+            f"{where} learning_rate={rate!r}; allowed: a number > 0 or "
+            "{schedule: linear, initial: <number > 0>, final: <number > 0>}"
+        )
+    unknown = sorted(set(params["normalize"]) - set(NORMALIZE_KEYS))
+    if unknown:
+        raise HyperparamError(
+            f"{where} normalize has unknown key(s) {unknown}; allowed: {list(NORMALIZE_KEYS)}"
+        )
+    policy = params.get("policy", "MlpPolicy")
+    if policy not in POLICIES:
+        raise HyperparamError(f"{where} policy={policy!r}; allowed: {list(POLICIES)}")
+
+
+def _read_yaml(path: Path) -> Any:
+    """The file's YAML; a syntax error is one line with its place, not YAML's four."""
+    import yaml
+
+    try:
+        return yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise HyperparamError(
+            f"hyperparameter file {path} is not valid YAML{where}: {problem}"
+        ) from None
 
 
 def recipe_path(algo: str, path: str | Path | None) -> Path:
@@ -200,3 +281,12 @@ def whole_rollouts(steps: int, rollout: int, done: int = 0) -> int:
     if steps <= done:
         return done
     return done + max(rollout, (steps - done) // rollout * rollout)
+
+
+def announce_rounding(requested: int, total: int, rollout: int) -> None:
+    """Say so where :func:`whole_rollouts` changed the budget: below one rollout the run
+    trains one (up), else it stops at the last whole rollout (down). Every backend says it
+    alike."""
+    if total != requested:
+        direction = "up to one rollout" if total > requested else "down to whole rollouts"
+        print(f"training {total} agent-steps: {requested} rounded {direction} of {rollout}")

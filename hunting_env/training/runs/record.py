@@ -61,6 +61,14 @@ class RunRecord:
     def args(self) -> dict:
         return self.raw["args"]
 
+    @property
+    def seed(self) -> int:
+        """The run's training seed (``args.seed``); ``CheckpointError`` where it has none."""
+        seed = self.args.get("seed")
+        if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+            raise CheckpointError(f"{self.path}: args.seed is {seed!r}; expected an integer >= 0")
+        return seed
+
 
 def read_record(path: Path) -> RunRecord:
     """The checked record at ``path`` (a ``run.json``)."""
@@ -165,12 +173,33 @@ __all__ = [
 
 
 def check_model_inputs(record, inputs: int) -> None:
-    """``CheckpointError`` where a pursuers' model takes another number of inputs than its
-    record's observation has fields: the record and the model are not of one run."""
+    """``CheckpointError`` where a model takes another number of inputs than its record's
+    observation has fields (a pursuers' run) or than its prey observation settings give (a
+    prey's run): the record and the model are not of one run."""
+    if record.side == "prey":
+        _check_prey_inputs(record, inputs)
+        return
     fields = record.observation_fields
     if fields is not None and len(fields) != inputs:
         raise CheckpointError(
             f"{record.path} describes an observation of {len(fields)} fields "
             f"({record.observation_settings}), but the run's model takes {inputs} inputs: "
             "the record and the model are not of one run"
+        )
+
+
+def _check_prey_inputs(record, inputs: int) -> None:
+    from hunting_env.observe.prey_observation import prey_obs_dim
+
+    settings, config = record.prey_settings, record.raw.get("config") or {}
+    n = config.get("n_pursuers", 3)
+    version, nearest = settings["prey_obs_version"], settings["prey_obs_nearest"]
+    speed = settings["prey_action"] == "turn_and_speed"
+    sizes = {prey_obs_dim(n, world, speed, version, nearest) for world in (False, True)}
+    if inputs not in sizes:
+        raise CheckpointError(
+            f"{record.path} says prey_obs_version={version} (prey_obs_nearest={nearest}, "
+            f"prey_action={settings['prey_action']!r}, {n} pursuers): an observation of "
+            f"{' or '.join(map(str, sorted(sizes)))} values, but the run's model takes {inputs} "
+            "inputs: the record and the model are not of one run"
         )

@@ -55,10 +55,32 @@ def prey_policy(prey: str | PreyPolicy, config: HuntingConfig) -> PreyPolicy:
     ``train --side prey`` run's folder, a batched callable itself, or several of these,
     comma-separated, as a :class:`Pool`."""
     if isinstance(prey, str) and "," in prey:
-        return Pool([prey_policy(spec, config) for spec in prey.split(",")])
+        return _prey_pool(prey.split(","), config)
     if isinstance(prey, str) and Path(prey).is_dir():
         learned = LearnedPolicy(prey)
         if learned.side != "prey":
             raise ValueError(f"prey {prey!r} is a run of pursuers, not of a prey")
         return learned
     return scripted_prey(prey, config)
+
+
+def _prey_pool(specs: list[str], config: HuntingConfig) -> Pool:
+    """A :class:`Pool` of the preys ``specs`` on one task: the task observes and acts as the
+    pool's learned preys trained to (which must agree, ``prey_settings``), and the scripted
+    members are made for that task."""
+    if any(not spec.strip() for spec in specs):
+        raise ValueError(
+            f"prey {','.join(specs)!r} has an empty member; allowed: names or run folders "
+            "separated by single commas"
+        )
+    learned = {spec: prey_policy(spec, config) for spec in specs if Path(spec).is_dir()}
+    settings = [run.prey_settings for run in learned.values()]
+    if any(s != settings[0] for s in settings):
+        raise ValueError(
+            f"the pool's learned preys observe or act differently ({settings}); a pool plays "
+            "one task, so its runs need one prey_obs_version, prey_obs_nearest and prey_action"
+        )
+    task = config.replace(**settings[0]) if learned else config
+    pool = Pool([learned[spec] if spec in learned else prey_policy(spec, task) for spec in specs])
+    pool.prey_settings = settings[0] if learned else None
+    return pool

@@ -21,6 +21,30 @@ SQUASHES = {"tanh": torch.tanh, "clip": lambda location: location.clamp(-1.0, 1.
 """How a run's Gaussian location becomes its deterministic action."""
 
 
+def layer_widths(value: Any, where: str) -> list[int]:
+    """A record's hidden layers: a list of integers >= 1; ``CheckpointError`` naming
+    ``where`` otherwise (a damaged or hand-edited ``run.json``)."""
+    if not isinstance(value, list) or not all(
+        isinstance(w, int) and not isinstance(w, bool) and w >= 1 for w in value
+    ):
+        raise CheckpointError(f"{where} is {value!r}; allowed: a list of layer widths >= 1")
+    return value
+
+
+def choice(value: Any, allowed, where: str) -> Any:
+    """``value`` if it is one of ``allowed``; ``CheckpointError`` naming ``where`` otherwise."""
+    if not isinstance(value, str) or value not in allowed:
+        raise CheckpointError(f"{where} is {value!r}; allowed: {', '.join(map(repr, allowed))}")
+    return value
+
+
+def positive_integer(value: Any, where: str) -> int:
+    """``value`` if it is an integer >= 1; ``CheckpointError`` naming ``where`` otherwise."""
+    if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+        raise CheckpointError(f"{where} is {value!r}; allowed: an integer >= 1")
+    return value
+
+
 def actor_mlp(obs_size: int, network: dict[str, Any]) -> nn.Sequential:
     """The actor's MLP, ``(..., obs_size)`` to ``(..., 4)``: the Gaussian's location (the first
     two) and its scale parameters, in the layer order of BenchMARL's MLP."""

@@ -3,6 +3,7 @@ this environment, without BenchMARL: through ``load_run``, the evaluation and th
 
 import dataclasses
 import json
+import re
 
 import numpy as np
 import pytest
@@ -116,3 +117,37 @@ def test_a_benchmarl_run_without_an_exported_actor_says_which_runs_play(tmp_path
     (tmp_path / "maddpg_s0" / "model.pt").unlink()
     with pytest.raises(CheckpointError, match="has no exported actor; MAPPO's, IPPO's"):
         load_run(tmp_path / "maddpg_s0")
+
+
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        ({"network": {**NETWORK, "num_cells": [-1]}}, "network.num_cells is [-1]"),
+        ({"network": {**NETWORK, "num_cells": "wide"}}, "network.num_cells is 'wide'"),
+        ({"network": {**NETWORK, "activation": "gelu"}}, "network.activation is 'gelu'"),
+        ({"network": {**NETWORK, "squash": "sigmoid"}}, "network.squash is 'sigmoid'"),
+        ({"obs_size": -1}, "obs_size is -1; allowed: an integer >= 1"),
+        ({"network": "mlp"}, "'network' is 'mlp'; expected an object"),
+    ],
+)
+def test_a_damaged_record_is_a_checkpoint_error_naming_the_field(tmp_path, damage, message):
+    write_run(tmp_path / "mappo_s0")
+    path = tmp_path / "mappo_s0" / "run.json"
+    path.write_text(json.dumps({**json.loads(path.read_text()), **damage}))
+    with pytest.raises(CheckpointError, match=re.escape(message)):
+        load_run(tmp_path / "mappo_s0")
+
+
+def test_a_record_without_its_seed_is_refused_by_the_benchmark_in_one_line(tmp_path, capsys):
+    from hunting_env.cli import main
+
+    write_run(tmp_path / "mappo_s0")
+    path = tmp_path / "mappo_s0" / "run.json"
+    record = json.loads(path.read_text())
+    del record["args"]["seed"]
+    path.write_text(json.dumps(record))
+    argv = ["benchmark", "--tier", "easy", "--learned", f"x={tmp_path / 'mappo_s0'}"]
+    assert main([*argv, "--episodes", "1", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "args.seed is None; expected an integer >= 0" in err and err.count("\n") == 1, err
+    assert not (tmp_path / "out").exists()

@@ -2,6 +2,8 @@
 the policy."""
 
 import json
+import re
+import shutil
 
 import numpy as np
 import pytest
@@ -195,3 +197,46 @@ def test_a_new_actor_acts_near_zero_and_explores_by_its_noise():
     layers = [m for m in network.modules() if isinstance(m, torch.nn.Linear)]
     weight = layers[0].weight.detach()  # orthogonal columns, gain sqrt(2)
     np.testing.assert_allclose((weight.T @ weight).numpy(), 2 * np.eye(19), atol=1e-5)
+
+
+KWARGS = "hyperparams.policy_kwargs"
+
+
+@pytest.fixture(scope="module")
+def trained_ippo(tmp_path_factory):
+    """One tiny IPPO run, trained once for the tests that damage copies of it."""
+    folder = tmp_path_factory.mktemp("ippo")
+    assert train(folder, "ippo", "--timesteps", str(PER_ITERATION)) == 0
+    return folder / "runs" / "mixed" / "ippo_s0"
+
+
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        ({"net_arch": "wide"}, f"{KWARGS}.net_arch is 'wide'; allowed: a list of layer widths"),
+        ({"net_arch": [-1]}, f"{KWARGS}.net_arch is [-1]"),
+        ({"activation_fn": "gelu"}, f"{KWARGS}.activation_fn is 'gelu'"),
+        ({"memory": "gru"}, f"{KWARGS}.memory is 'gru'"),
+        ({"memory": {"cell": "gru"}}, f"{KWARGS}.memory.hidden_size is None"),
+        ({"memory": {"cell": "rnn", "hidden_size": 8}}, f"{KWARGS}.memory.cell is 'rnn'"),
+        ({"obs_size": -1}, "obs_size is -1; allowed: an integer >= 1"),
+    ],
+)
+def test_a_damaged_record_is_a_checkpoint_error_naming_the_field(
+    tmp_path, trained_ippo, damage, message
+):
+    run = shutil.copytree(trained_ippo, tmp_path / "ippo_s0")
+    record = json.loads((run / "run.json").read_text())
+    if "obs_size" in damage:
+        record.update(damage)
+    else:
+        record["hyperparams"]["policy_kwargs"].update(damage)
+    (run / "run.json").write_text(json.dumps(record))
+    with pytest.raises(CheckpointError, match=re.escape(message)):
+        load_run(run)
+
+
+def test_a_budget_below_one_iteration_says_it_was_rounded_up(tmp_path, capsys):
+    assert train(tmp_path, "ippo", "--timesteps", "1") == 0
+    out = capsys.readouterr().out
+    assert f"training {PER_ITERATION} agent-steps: 1 rounded up to one rollout" in out

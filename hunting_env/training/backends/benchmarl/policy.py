@@ -29,7 +29,16 @@ from hunting_env.training.runs.record import (
     read_record,
     run_files,
 )
-from hunting_env.training.runs.weights import SQUASHES, actor_mlp, load_actor, run_observations
+from hunting_env.training.runs.weights import (
+    ACTIVATIONS,
+    SQUASHES,
+    actor_mlp,
+    choice,
+    layer_widths,
+    load_actor,
+    positive_integer,
+    run_observations,
+)
 
 
 class BenchMARLPolicy:
@@ -54,13 +63,18 @@ class BenchMARLPolicy:
                 "and MASAC's runs play outside BenchMARL"
             )
         _, model_path = run_files(self.run, "model.pt")
-        try:
-            network = self.record["network"]
-            self.obs_size = int(self.record["obs_size"])
-            self.network = actor_mlp(self.obs_size, network)
-            self.squash = SQUASHES[network.get("squash", "tanh")]
-        except (KeyError, TypeError, ValueError) as exc:
-            raise CheckpointError(f"{record_path} is not a BenchMARL run record ({exc})") from None
+        network = self.record.get("network")
+        if not isinstance(network, dict):
+            raise CheckpointError(
+                f"{record_path} is not a BenchMARL run record: 'network' is {network!r}; "
+                "expected an object"
+            )
+        where = f"{record_path}: network."
+        self.obs_size = positive_integer(self.record.get("obs_size"), f"{record_path}: obs_size")
+        layer_widths(network.get("num_cells"), where + "num_cells")
+        choice(network.get("activation"), ACTIVATIONS, where + "activation")
+        self.squash = SQUASHES[choice(network.get("squash", "tanh"), SQUASHES, where + "squash")]
+        self.network = actor_mlp(self.obs_size, network)
         check_model_inputs(record, self.obs_size)
         load_actor(self.network, model_path)
         self.algo = record.algo

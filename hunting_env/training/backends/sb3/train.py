@@ -51,6 +51,7 @@ from hunting_env.training.recipes.hyperparams import (
     HYPERPARAMS_DIR,
     HyperparamError,
     algo_kwargs_for_sb3,
+    announce_rounding,
     load_hyperparams,
     mixture_configs,
     policy_kwargs,
@@ -251,7 +252,7 @@ def train(args: Args) -> Path:
     """Train (or resume) one run and write its folder; returns the folder."""
     prey = args.side == "prey"
     default_file = HYPERPARAMS_DIR / f"{args.algo}_prey.yml" if prey else None
-    params = load_hyperparams(args.algo, args.scenario, args.hyperparams or default_file)
+    params = load_hyperparams(args.algo, args.recipe_section, args.hyperparams or default_file)
     params = with_changes(params, args.changes)
     run, algo_kwargs = split(params)
     env_kwargs = {**run["env_kwargs"], **({"prey_mode": "agent"} if prey else {})}
@@ -281,10 +282,7 @@ def train(args: Args) -> Path:
     per_call = env.num_envs
     rollout = per_call * int(algo_kwargs.get("n_steps", 1))
     requested, total = total, whole_rollouts(total, rollout, model.num_timesteps)
-    if total != requested:
-        # below one rollout, the run trains one: up, not down
-        direction = "up to one rollout" if total > requested else "down to whole rollouts"
-        print(f"training {total} agent-steps: {requested} rounded {direction} of {rollout}")
+    announce_rounding(requested, total, rollout)
     record_path = out / "run.json"
     previous = (
         json.loads(record_path.read_text()) if resumed is not None and record_path.is_file() else {}

@@ -30,7 +30,13 @@ from hunting_env.training.runs.record import (
     read_record,
     run_files,
 )
-from hunting_env.training.runs.weights import load_actor, run_observations
+from hunting_env.training.runs.weights import (
+    choice,
+    layer_widths,
+    load_actor,
+    positive_integer,
+    run_observations,
+)
 
 TORCHRL_ALGOS = ("mappo", "ippo")
 OBSERVATION = (PURSUER_GROUP, "observation")
@@ -87,6 +93,33 @@ def mean_actions(network: nn.Module, obs: np.ndarray) -> np.ndarray:
     return loc.clamp(-1.0, 1.0).numpy()
 
 
+MEMORY_CELLS = ("gru", "lstm")
+
+
+def checked_policy_kwargs(record: dict, record_path: Path) -> dict[str, Any]:
+    """The actor's settings of a TorchRL run record (``hyperparams.policy_kwargs``), each
+    checked; ``CheckpointError`` naming the field of a damaged or hand-edited ``run.json``."""
+    hyperparams = record.get("hyperparams")
+    net = hyperparams.get("policy_kwargs") if isinstance(hyperparams, dict) else None
+    where = f"{record_path}: hyperparams.policy_kwargs"
+    if not isinstance(net, dict):
+        raise CheckpointError(f"{where} is {net!r}; expected an object")
+    layer_widths(net.get("net_arch"), where + ".net_arch")
+    choice(net.get("activation_fn"), ACTIVATIONS, where + ".activation_fn")
+    log_std = net.get("log_std_init")
+    if isinstance(log_std, bool) or not isinstance(log_std, (int, float)):
+        raise CheckpointError(f"{where}.log_std_init is {log_std!r}; allowed: a number")
+    if "memory" in net:
+        memory = net["memory"]
+        if not isinstance(memory, dict):
+            raise CheckpointError(
+                f"{where}.memory is {memory!r}; allowed: {{cell: gru or lstm, hidden_size: N}}"
+            )
+        choice(memory.get("cell"), MEMORY_CELLS, where + ".memory.cell")
+        positive_integer(memory.get("hidden_size"), where + ".memory.hidden_size")
+    return net
+
+
 class TorchRLPolicy:
     """A trained MAPPO or IPPO run (``hunting-env train --backend torchrl``) as a batched policy:
     observations ``(..., d)`` to normalised actions ``(..., 2)``, the actor's mean (or a sample,
@@ -105,11 +138,8 @@ class TorchRLPolicy:
         record_path, model_path = run_files(self.run, "model.pt")
         record = read_record(record_path)
         self.record = record.raw
-        try:
-            net = self.record["hyperparams"]["policy_kwargs"]
-            self.obs_size = int(self.record["obs_size"])
-        except (KeyError, TypeError, ValueError) as exc:
-            raise CheckpointError(f"{record_path} is not a TorchRL run record ({exc})") from None
+        net = checked_policy_kwargs(self.record, record_path)
+        self.obs_size = positive_integer(self.record.get("obs_size"), f"{record_path}: obs_size")
         self.algo = record.algo
         check_model_inputs(record, self.obs_size)
         self.network = (

@@ -62,6 +62,7 @@ from hunting_env.training.backends.torchrl.settings import (
 )
 from hunting_env.training.recipes.curriculum import ToleranceCurriculum
 from hunting_env.training.recipes.hyperparams import (
+    announce_rounding,
     mixture_configs,
     validation_configs,
     whole_rollouts,
@@ -275,7 +276,8 @@ def train(args) -> Path:
 
     from hunting_env.training.recipes.arguments import run_dir
 
-    params = with_changes(load_settings(args.algo, args.scenario, args.hyperparams), args.changes)
+    section = load_settings(args.algo, args.recipe_section, args.hyperparams)
+    params = with_changes(section, args.changes)
     torch.set_num_threads(args.threads)
     out = run_dir(args)
     trainer = Trainer(args, params)
@@ -291,9 +293,9 @@ def train(args) -> Path:
             raise CheckpointError(f"--resume: {checkpoint} cannot be loaded ({exc})") from None
         print(f"resuming from {checkpoint} at {trainer.agent_steps} agent-steps")
     per_iteration = trainer.env.batch_size[0] * params["n_steps"] * trainer.n
-    total = whole_rollouts(
-        args.timesteps or params["n_timesteps"], per_iteration, trainer.agent_steps
-    )
+    requested = args.timesteps or params["n_timesteps"]
+    total = whole_rollouts(requested, per_iteration, trainer.agent_steps)
+    announce_rounding(requested, total, per_iteration)
     eval_every = max(args.eval_freq or total // 20, per_iteration)
     save_every = max(total // max(args.checkpoints, 1), per_iteration)
     scenarios = params["validation"] or [args.scenario]

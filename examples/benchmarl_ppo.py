@@ -1,0 +1,142 @@
+"""MAPPO or IPPO on Hunting-v2 with BenchMARL, on BenchMARL's own configuration.
+
+    python examples/benchmarl_ppo.py --algo mappo --agent-steps 10000000 --seed 0 \\
+        --out runs/examples/benchmarl_mappo_s0
+
+BenchMARL 1.5.2 lives in a virtual environment of its own (docs/marl.md, "BenchMARL"). The task
+is hunting-env's ``mixed`` in BenchMARL's layout: the task class
+``hunting_env.training.backends.benchmarl.task.HuntingTask`` and its config
+``examples/benchmarl/conf/task/hunting/mixed.yaml`` (copy both into BenchMARL's ``environments/``
+and ``conf/task/`` to run it from BenchMARL's own command line). The algorithm is BenchMARL's
+shipped ``mappo.yaml`` / ``ippo.yaml``, the networks its ``mlp.yaml`` (two layers of 256, tanh),
+the experiment its ``base_experiment.yaml`` (gamma 0.99, Adam at 5e-5, gradients clipped at 5,
+no entropy bonus, advantages not normalised). What is changed is what fits the run to this
+machine (docs/train_with_your_library.md):
+
+- the budget: ``max_n_frames`` from ``--agent-steps`` (a frame is one step of one episode, three
+  agent-steps);
+- the batch: 20,000 frames from 100 episodes at once (``--frames-per-batch``; BenchMARL's 6,000
+  from 10), and 10 passes over it in BenchMARL's minibatches of 400 (``--minibatch-iters``;
+  BenchMARL's 45 passes take about 29 s a batch of 6,000 frames on one core here, two hours a
+  million frames);
+- the logging: the CSV logger only, no rendering, about ten evaluations a run.
+
+The run writes ``result.json`` (capture rates on unseen episodes, ``suite.py``; agent-steps,
+wall-clock, the curve of the training batches) in ``--out``, beside BenchMARL's own output.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import torch
+import yaml
+from benchmarl.algorithms import IppoConfig, MappoConfig
+from benchmarl.experiment import Experiment, ExperimentConfig
+from benchmarl.experiment.callback import Callback
+from benchmarl.models.mlp import MlpConfig
+from suite import capture_rates
+
+from hunting_env import HuntingConfig
+from hunting_env.training.backends.benchmarl.experiment import batched_policy
+from hunting_env.training.backends.benchmarl.task import HuntingTask
+
+TASK_CONFIG = Path(__file__).parent / "benchmarl" / "conf" / "task" / "hunting" / "mixed.yaml"
+ALGORITHMS = {"mappo": MappoConfig, "ippo": IppoConfig}
+FRAMES_PER_BATCH = 20_000
+ENVS_PER_BATCH = 100
+MINIBATCH_ITERS = 10
+
+
+def task_config(path: Path = TASK_CONFIG) -> dict:
+    """The task's config from its YAML (BenchMARL's layout: a ``defaults`` list, then the
+    fields), checked as ``HuntingConfig`` fields before any work."""
+    config = yaml.safe_load(path.read_text())
+    config.pop("defaults", None)
+    HuntingConfig.from_scenario("mixed", **config)  # refuses an unknown field or a bad value
+    return config
+
+
+class TrainingCurve(Callback):
+    """Each collected batch's mean step reward and share of ended episodes captured."""
+
+    def __init__(self, n_agents: int):
+        super().__init__()
+        self.n_agents, self.points, self.started = n_agents, [], time.perf_counter()
+
+    def on_batch_collected(self, batch) -> None:
+        done = batch.get(("next", "done")).squeeze(-1)
+        reward = batch.get(("next", "pursuer", "reward"))
+        captured = batch.get(("next", "terminated")).squeeze(-1)[done]
+        self.points.append(
+            {
+                "agent_steps": self.experiment.total_frames * self.n_agents,  # this batch counted
+                "seconds": time.perf_counter() - self.started,
+                "mean_step_reward": float(reward.mean()),
+                "capture_rate": float(captured.float().mean()) if done.any() else None,
+            }
+        )
+        print(json.dumps(self.points[-1]), flush=True)
+
+
+def experiment_config(args: argparse.Namespace, n_agents: int) -> ExperimentConfig:
+    """BenchMARL's ``base_experiment.yaml`` with the budget, batch shapes and logging above."""
+    config = ExperimentConfig.get_from_yaml()
+    config.max_n_frames = args.agent_steps // n_agents
+    config.on_policy_collected_frames_per_batch = args.frames_per_batch
+    config.on_policy_n_envs_per_worker = args.envs_per_batch
+    config.on_policy_n_minibatch_iters = args.minibatch_iters
+    config.loggers = ["csv"]
+    config.render = False
+    config.save_folder = str(args.out)
+    per_batch = args.frames_per_batch
+    config.evaluation_interval = max(config.max_n_frames // 10 // per_batch, 1) * per_batch
+    return config
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--algo", choices=sorted(ALGORITHMS), default="mappo")
+    parser.add_argument("--agent-steps", type=int, default=10_000_000, help="training budget")
+    parser.add_argument("--frames-per-batch", type=int, default=FRAMES_PER_BATCH)
+    parser.add_argument("--envs-per-batch", type=int, default=ENVS_PER_BATCH)
+    parser.add_argument("--minibatch-iters", type=int, default=MINIBATCH_ITERS)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--out", type=Path, default=Path("runs/examples/benchmarl"))
+    args = parser.parse_args(argv)
+    config = task_config()
+    n = config["n_pursuers"]
+    args.out.mkdir(parents=True, exist_ok=True)
+    curve = TrainingCurve(n)
+    experiment = Experiment(
+        task=HuntingTask.MIXED.get_task(config=config),
+        algorithm_config=ALGORITHMS[args.algo].get_from_yaml(),
+        model_config=MlpConfig.get_from_yaml(),
+        critic_model_config=MlpConfig.get_from_yaml(),
+        seed=args.seed,
+        config=experiment_config(args, n),
+        callbacks=[curve],
+    )
+    started = time.perf_counter()
+    experiment.run()
+    result = {
+        "library": "benchmarl",
+        "algorithm": args.algo,
+        "args": {**vars(args), "out": str(args.out)},
+        "agent_steps": experiment.total_frames * n,
+        "seconds": time.perf_counter() - started,
+        "curve": curve.points,
+        "capture": capture_rates(batched_policy(experiment.policy), args.eval_episodes),
+    }
+    (args.out / "result.json").write_text(json.dumps(result, indent=2))
+    print(json.dumps(result["capture"]))
+    return result
+
+
+if __name__ == "__main__":
+    torch.set_num_threads(1)
+    main()

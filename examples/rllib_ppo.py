@@ -1,0 +1,146 @@
+"""PPO on Hunting-v2 with RLlib, on ``PPOConfig()``'s defaults: one module shared by the pursuers.
+
+    python examples/rllib_ppo.py --agent-steps 10000000 --seed 0 --out runs/examples/rllib_s0
+
+RLlib lives in a virtual environment of its own (``ray[rllib]`` pins gymnasium 1.2.2;
+docs/marl.md, "RLlib on Ray"). The environment is the PettingZoo one, ``hunting_v2``'s ``mixed``,
+through RLlib's ``ParallelPettingZooEnv``; every pursuer maps to the module ``shared``. The
+algorithm is ``PPOConfig()`` as RLlib ships it (Adam at 5e-5, gamma 0.99, lambda 1, clip 0.3,
+the value loss clipped at 10, the KL penalty, no entropy bonus, two layers of 256 with tanh and a
+separate value network). What is changed is what fits the run to this machine
+(docs/train_with_your_library.md):
+
+- the budget: ``--agent-steps`` of training;
+- the batch: 20,000 environment steps a training batch (``--batch-size``; RLlib's 4,000), and
+  10 epochs of minibatches of 1,000 (``--epochs``, ``--minibatch-size``; RLlib's 30 epochs of
+  128 are 23 times the gradient steps per sample);
+- the sampling: in the driver, 40 episodes at once (``--envs-per-runner``; RLlib's two sampler
+  processes of one episode each, which on two cores compete with the learner);
+- evaluation at the end, in this process, on the suite's unseen episodes.
+
+The run writes ``result.json`` (capture rates, ``suite.py``; agent-steps, wall-clock, the curve of
+training iterations) in ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+from ray.rllib.algorithms.ppo import PPOConfig
+from ray.rllib.callbacks.callbacks import RLlibCallback
+from ray.rllib.core.columns import Columns
+from ray.rllib.env.wrappers.pettingzoo_env import ParallelPettingZooEnv
+from ray.tune.registry import register_env
+from suite import capture_rates
+
+from hunting_env import hunting_v2
+
+ENV_NAME = "hunting_v2_mixed"
+BATCH_SIZE = 20_000
+MINIBATCH_SIZE = 1_000
+EPOCHS = 10
+ENVS_PER_RUNNER = 40
+
+
+class CaptureRate(RLlibCallback):
+    """Each training episode's capture (the pursuers' ``is_success`` at its end), which RLlib
+    averages over an iteration's episodes as ``env_runners/capture_rate``."""
+
+    def on_episode_end(self, *, episode, metrics_logger, **kwargs) -> None:
+        infos = episode.get_infos(-1)
+        captured = float(bool(infos.get("pursuer_0", {}).get("is_success", False)))
+        metrics_logger.log_value("capture_rate", captured, reduce="mean")
+
+
+def make_env(env_config=None) -> ParallelPettingZooEnv:
+    """``hunting_v2``'s ``mixed`` as RLlib's multi-agent environment."""
+    return ParallelPettingZooEnv(hunting_v2.parallel_env(scenario="mixed"))
+
+
+def build_config(args: argparse.Namespace) -> PPOConfig:
+    """``PPOConfig()`` with the environment, the shared module and the batch shapes above."""
+    register_env(
+        ENV_NAME, lambda _: ParallelPettingZooEnv(hunting_v2.parallel_env(scenario="mixed"))
+    )
+    return (
+        PPOConfig()
+        .environment(ENV_NAME)
+        .env_runners(num_env_runners=0, num_envs_per_env_runner=args.envs_per_runner)
+        .multi_agent(policies={"shared"}, policy_mapping_fn=lambda agent_id, *a, **k: "shared")
+        .training(
+            train_batch_size_per_learner=args.batch_size,
+            minibatch_size=args.minibatch_size,
+            num_epochs=args.epochs,
+        )
+        .callbacks(CaptureRate)
+        .debugging(seed=args.seed)
+    )
+
+
+def deterministic(module):
+    """The shared module as a batched policy: observations ``(B, n, d)`` to the means of its
+    Gaussian, clipped to the action bounds."""
+
+    def predict(obs: np.ndarray) -> np.ndarray:
+        flat = torch.as_tensor(np.array(obs, dtype=np.float32).reshape(-1, obs.shape[-1]))
+        with torch.no_grad():
+            out = module.forward_inference({Columns.OBS: flat})[Columns.ACTION_DIST_INPUTS]
+        mean = out[:, : out.shape[-1] // 2].numpy()
+        return np.clip(mean, -1.0, 1.0).reshape(*obs.shape[:-1], -1)
+
+    return predict
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--agent-steps", type=int, default=10_000_000, help="training budget")
+    parser.add_argument("--batch-size", type=int, default=BATCH_SIZE)
+    parser.add_argument("--minibatch-size", type=int, default=MINIBATCH_SIZE)
+    parser.add_argument("--epochs", type=int, default=EPOCHS)
+    parser.add_argument("--envs-per-runner", type=int, default=ENVS_PER_RUNNER)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--out", type=Path, default=Path("runs/examples/rllib"))
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    import ray
+
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    algo = build_config(args).build_algo()
+    started, curve, agent_steps = time.perf_counter(), [], 0
+    while agent_steps < args.agent_steps:
+        runners = algo.train()["env_runners"]
+        agent_steps = int(sum(runners["num_agent_steps_sampled_lifetime"].values()))
+        curve.append(
+            {
+                "agent_steps": agent_steps,
+                "seconds": time.perf_counter() - started,
+                "episode_return_mean": runners.get("episode_return_mean"),
+                "capture_rate": runners.get("capture_rate"),
+            }
+        )
+        print(json.dumps(curve[-1]), flush=True)
+    seconds = time.perf_counter() - started
+    result = {
+        "library": "rllib",
+        "algorithm": "ppo",
+        "args": {**vars(args), "out": str(args.out)},
+        "agent_steps": agent_steps,
+        "seconds": seconds,
+        "curve": curve,
+        "capture": capture_rates(deterministic(algo.get_module("shared")), args.eval_episodes),
+    }
+    algo.stop()
+    ray.shutdown()
+    (args.out / "result.json").write_text(json.dumps(result, indent=2, default=float))
+    print(json.dumps(result["capture"]))
+    return result
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,51 @@
+"""examples/benchmarl_ppo.py (docs/train_with_your_library.md) runs as printed at a tiny budget,
+on BenchMARL's shipped configuration, and reports the suite's capture rates and its curve."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+SUITE = {"straight", "reactive", "reactive_noisy", "random", "paper_case_a", "paper_case_b"}
+TINY = ["--agent-steps", "6000", "--frames-per-batch", "1000", "--envs-per-batch", "2"]
+
+
+@pytest.mark.parametrize("algo", ["mappo", "ippo"])
+def test_the_example_trains_and_reports_the_suite(tmp_path, algo):
+    result = subprocess.run(
+        [sys.executable, str(EXAMPLES / "benchmarl_ppo.py"), "--algo", algo, *TINY]
+        + ["--minibatch-iters", "1", "--eval-episodes", "2", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    report = json.loads((tmp_path / "result.json").read_text())
+    assert report["library"] == "benchmarl" and report["algorithm"] == algo
+    assert set(report["capture"]) == SUITE
+    assert all(0.0 <= rate <= 1.0 for rate in report["capture"].values())
+    assert report["agent_steps"] >= 6000 and report["seconds"] > 0
+    steps = [point["agent_steps"] for point in report["curve"]]
+    assert steps == sorted(steps) and steps[-1] == report["agent_steps"]
+
+
+def test_the_task_config_is_benchmarls_layout_and_is_checked(tmp_path):
+    sys.path.insert(0, str(EXAMPLES))
+    try:
+        from benchmarl_ppo import TASK_CONFIG, task_config
+    finally:
+        sys.path.remove(str(EXAMPLES))
+    assert TASK_CONFIG.parts[-4:] == ("conf", "task", "hunting", "mixed.yaml")
+    assert task_config() == {
+        "n_pursuers": 3,
+        "obs_version": 1,
+        "reward_version": 2,
+        "terminate_on_capture": True,
+    }
+    bad = tmp_path / "mixed.yaml"
+    bad.write_text("n_pursuers: 3\nreward_verison: 2\n")
+    with pytest.raises(ValueError, match="reward_verison"):
+        task_config(bad)

@@ -1,0 +1,30 @@
+"""examples/rllib_ppo.py (docs/train_with_your_library.md) runs as printed at a tiny budget, on
+``PPOConfig()``'s defaults, and reports the suite's capture rates and its curve."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+SUITE = {"straight", "reactive", "reactive_noisy", "random", "paper_case_a", "paper_case_b"}
+
+
+def test_the_example_trains_and_reports_the_suite(tmp_path):
+    options = ["--agent-steps", "3000", "--batch-size", "1000", "--minibatch-size", "500"]
+    options += ["--epochs", "1", "--envs-per-runner", "2", "--eval-episodes", "2"]
+    result = subprocess.run(
+        [sys.executable, str(EXAMPLES / "rllib_ppo.py"), *options, "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    report = json.loads((tmp_path / "result.json").read_text())
+    assert report["library"] == "rllib" and set(report["capture"]) == SUITE
+    assert all(0.0 <= rate <= 1.0 for rate in report["capture"].values())
+    assert report["agent_steps"] >= 3000 and report["seconds"] > 0
+    steps = [point["agent_steps"] for point in report["curve"]]
+    assert steps == sorted(steps) and steps[-1] == report["agent_steps"]
+    assert all(0.0 <= point["capture_rate"] <= 1.0 for point in report["curve"])
