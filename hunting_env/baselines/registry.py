@@ -8,6 +8,8 @@ accept any of these names (``--policy cooperative``, ``--policy my_package.pursu
 from __future__ import annotations
 
 import importlib
+import os
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -48,13 +50,37 @@ def policy_factory(spec: str) -> Callable[[HuntingConfig], Any]:
             "(a function of a HuntingConfig that returns a batched policy)"
         )
     try:
-        module = importlib.import_module(module_name)
+        module = _import_from_here(module_name)
     except ImportError as exc:
         raise ValueError(f"policy {spec!r}: cannot import {module_name!r} ({exc})") from None
     factory = getattr(module, attribute, None)
     if not callable(factory):
         raise ValueError(f"policy {spec!r}: {module_name} has no callable {attribute!r}")
     return factory
+
+
+def _import_from_here(module_name: str):
+    """Import ``module_name`` with the current folder on the path, as ``python -m`` and the
+    interpreter have it (a console script's path starts at its own folder instead)."""
+    here = os.getcwd()
+    if here not in sys.path and "" not in sys.path:
+        sys.path.append(here)  # after the installed packages: a local file shadows none of them
+    return importlib.import_module(module_name)
+
+
+def policy_name(spec: str) -> str:
+    """The name a policy is reported under: ``NAME`` of ``NAME=MODULE:CALLABLE``, else the
+    spec itself with ``:`` as ``.`` (``mypackage.policies.make_policy``), so that a results
+    file can carry it."""
+    name, sep, _ = spec.partition("=")
+    return name if sep else spec.replace(":", ".")
+
+
+def policy_target(spec: str) -> str:
+    """What a policy spec plays: ``MODULE:CALLABLE`` of ``NAME=MODULE:CALLABLE``, else the
+    spec itself (a policy's name or ``MODULE:CALLABLE``)."""
+    name, sep, target = spec.partition("=")
+    return target if sep else spec
 
 
 def make_policy(spec: str, config: HuntingConfig) -> Callable[[Any], Any]:

@@ -1,6 +1,8 @@
-"""Per-tier aggregates of results files with rliable (Agarwal et al., 2021): the interquartile
-mean of capture over a method's (instance, task) scores with a stratified bootstrap interval,
-the probability of improvement over the scripted law, and the calibration of the tiers."""
+"""Per-tier aggregates of results files: the headline, the mean capture over a method's
+(instance, task) scores with a bootstrap interval over seeds and episodes, beside the tasks it
+solves and its worst task; rliable's (Agarwal et al., 2021) interquartile mean with its
+stratified bootstrap interval and probability of improvement over the scripted law; and the
+calibration of the tiers."""
 
 from __future__ import annotations
 
@@ -17,6 +19,8 @@ LAW = "cooperative"
 """The reference every tier is calibrated and every method compared against."""
 EASY_LAW, MEDIUM_BEST, HARD_BEST = 0.90, 0.95, 0.60
 """The calibration rules (docs/benchmark/README.md, "Calibration")."""
+SOLVED = 0.90
+"""A task counts as solved by a method whose mean capture over its instances reaches it."""
 
 
 def group(results: list[dict]) -> dict[str, dict[str, list[dict]]]:
@@ -48,6 +52,35 @@ def _iqm_over_episodes(instance: dict, seed: int, reps: int) -> tuple[float, flo
     return point, float(low), float(high)
 
 
+def episode_outcomes(instance: dict) -> list[np.ndarray]:
+    """An instance's per-episode captures (0 or 1), one array per task in the suite's order."""
+    return [
+        np.frombuffer(s["outcomes"].encode(), np.uint8) - 48 for s in instance["tasks"].values()
+    ]
+
+
+def mean_over_seeds_and_episodes(
+    instances: list[dict], seed: int = 0, reps: int = BOOTSTRAP_REPS
+) -> tuple[float, float, float]:
+    """The headline: the mean capture over a method's (instance, task) scores, and its 95%
+    interval from a bootstrap stratified by task that resamples the training seeds and, within
+    each resampled instance and task, the episodes. Every task counts, so a failed task moves
+    the mean (the IQM trims it away), and a method of one instance still gets the episodes'
+    uncertainty."""
+    rng = np.random.default_rng(seed)
+    outcomes = [episode_outcomes(r) for r in instances]
+    # per instance and replicate: the mean over tasks of the episode-resampled task rates
+    per_instance = np.stack([
+        np.mean([o[rng.integers(0, o.size, (reps, o.size))].mean(axis=1) for o in tasks], axis=0)
+        for tasks in outcomes
+    ])  # fmt: skip
+    picks = rng.integers(0, len(instances), (reps, len(instances)))
+    replicates = per_instance[picks, np.arange(reps)[:, None]].mean(axis=1)
+    point = float(np.mean([[o.mean() for o in tasks] for tasks in outcomes]))
+    low, high = np.percentile(replicates, [2.5, 97.5])
+    return point, float(low), float(high)
+
+
 def method_summary(instances: list[dict], seed: int = 0, reps: int = BOOTSTRAP_REPS) -> dict:
     """A method's row on one suite: IQM capture with its 95% interval (over training seeds with
     rliable's stratified bootstrap when there are several; over episodes for one), the mean
@@ -64,14 +97,23 @@ def method_summary(instances: list[dict], seed: int = 0, reps: int = BOOTSTRAP_R
         ]
         return float(np.mean(values)) if values else None
 
+    mean, mean_low, mean_high = mean_over_seeds_and_episodes(instances, seed, reps)
+    per_task = dict(zip(instances[0]["tasks"], matrix.mean(axis=0).tolist()))
+    worst = min(per_task, key=per_task.get)
     return {
         "instances": len(instances),
         "seeds": [r["instance"]["seed"] for r in instances],
+        "mean": mean,
+        "mean_low": mean_low,
+        "mean_high": mean_high,
+        "tasks_solved": sum(rate >= SOLVED for rate in per_task.values()),
+        "tasks": len(per_task),
+        "worst_task": worst,
+        "worst_capture": per_task[worst],
         "iqm": iqm,
         "iqm_low": low,
         "iqm_high": high,
-        "mean": float(matrix.mean()),
-        "per_task": dict(zip(instances[0]["tasks"], matrix.mean(axis=0).tolist())),
+        "per_task": per_task,
         **{m: mean_of(m) for m in ("clean_capture", "hold", "capture_time", "collisions")},
     }
 
@@ -119,4 +161,10 @@ def calibration(suite: str, methods: dict[str, list[dict]]) -> dict[str, Any]:
             "tasks": rows}  # fmt: skip
 
 
-__all__ = ["calibration", "group", "improvement_over_law", "method_summary"]
+__all__ = [
+    "calibration",
+    "group",
+    "improvement_over_law",
+    "mean_over_seeds_and_episodes",
+    "method_summary",
+]

@@ -15,10 +15,12 @@ suites and methods and writes the leaderboard (``leaderboard.md``, ``calibration
 
 from __future__ import annotations
 
+import re
 import sys
 import time
 from pathlib import Path
 
+from hunting_env.benchmark.results import METHOD_PATTERN
 from hunting_env.config.command_line import CommandParser, fail
 from hunting_env.config.suites import suite_hash
 from hunting_env.config.tasks import SUITES, TASKS, TIERS
@@ -70,7 +72,27 @@ def _instances(args) -> list[tuple[str, int | None, str | None, object]]:
                 continue
             seed = read_record(Path(runs[k]) / "run.json").seed
             instances.append((name, seed, _run_name(runs[k]), make))
+    _refuse_repeated_instances(instances)
     return instances
+
+
+def _refuse_repeated_instances(instances: list[tuple]) -> None:
+    """One results file per (method, seed): two runs of one name and seed would overwrite each
+    other's file, so they are refused before any is played."""
+    seen: dict[tuple, str | None] = {}
+    for method, seed, run, _ in instances:
+        if not re.fullmatch(METHOD_PATTERN.strip("^$"), method):
+            raise ValueError(
+                f"method name {method!r}: allowed letters, digits and _ . + - (it names the "
+                "results file); give --policy NAME=MODULE:CALLABLE"
+            )
+        if (method, seed) in seen:
+            first = seen[(method, seed)]
+            raise ValueError(
+                f"two instances of method {method!r} with seed {seed} ({first or method} and "
+                f"{run or method}); allowed: one a (method, seed): give each its own NAME"
+            )
+        seen[(method, seed)] = run
 
 
 def _run_name(run: str) -> str:

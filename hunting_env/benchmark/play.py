@@ -10,7 +10,6 @@ from typing import Any
 import numpy as np
 
 from hunting_env.config.suites import get_suite_tasks, get_task, task_config
-from hunting_env.config.tasks import Task
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import play
 from hunting_env.training.evaluation.stats import wilson_interval
@@ -22,17 +21,6 @@ PolicyFactory = Callable[[Any], Any]
 def _mean_or_none(values: np.ndarray) -> float | None:
     values = values[np.isfinite(values)]
     return float(values.mean()) if values.size else None
-
-
-def task_prey(spec: Task, cfg: Any):
-    """The learned prey that plays the task's ``prey_0`` (``Task.prey``, a shipped prey by
-    name), or ``None`` for the scenario's own prey."""
-    if not spec.prey:
-        return None
-    from hunting_env.training import SHIPPED_DIR
-    from hunting_env.training.runs.resolve import prey_policy
-
-    return prey_policy(str(SHIPPED_DIR / spec.prey), cfg)
 
 
 def task_scores(name: str, make: PolicyFactory, episodes: int | None = None) -> dict[str, Any]:
@@ -47,6 +35,8 @@ def task_scores(name: str, make: PolicyFactory, episodes: int | None = None) -> 
     base = task_config(name)
     cfg, policy = fit_policy(make(base), base)
     started = time.perf_counter()
+    from hunting_env.training.runs.resolve import task_prey  # loads torch only where needed
+
     scores = play(cfg, policy, count, seed=spec.test_seed, prey_policy=task_prey(spec, cfg))
     captured = scores.success.astype(bool)
     low, high = wilson_interval(int(captured.sum()), captured.size)

@@ -27,28 +27,37 @@ def _num(value: float | None, digits: int = 1) -> str:
     return "–" if value is None else f"{value:.{digits}f}"
 
 
+def _interval(row: dict[str, Any], key: str) -> str:
+    return f"{_pct(row[key])} [{_pct(row[key + '_low'])}, {_pct(row[key + '_high'])}]"
+
+
 def suite_section(suite: str, methods: dict[str, list[dict]]) -> tuple[str, dict[str, Any]]:
     """One suite's leaderboard in Markdown, and its figures as data."""
     first = next(iter(methods.values()))[0]
     rows = {name: method_summary(runs) for name, runs in methods.items()}
     improvement = improvement_over_law(methods)
-    # by IQM, ties (100% for many on easy tasks) broken by the plain mean over (seed, task)
-    ranked = sorted(rows, key=lambda name: (-rows[name]["iqm"], -rows[name]["mean"]))
+    # by the mean over (seed, task), ties broken by the tasks solved, then the worst task
+    ranked = sorted(
+        rows,
+        key=lambda n: (-rows[n]["mean"], -rows[n]["tasks_solved"], -rows[n]["worst_capture"]),
+    )
     lines = [
         f"## {suite} (version {first['suite_version']}, hash `{first['suite_hash']}`)",
         "",
         SUITES[suite].summary + "." if suite in SUITES else "",
         "",
-        f"| method | instances (seeds) | capture, IQM [95% CI] | mean | clean capture | hold "
-        f"| capture time (s) | contacts / episode | P(better than {LAW}) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        f"| method | instances (seeds) | capture, mean [95% CI] | tasks solved (≥ 90%) "
+        f"| worst task | IQM [95% CI] | clean capture | hold | capture time (s) "
+        f"| contacts / episode | P(better than {LAW}) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name in ranked:
         row = rows[name]
         seeds = ", ".join("–" if s is None else str(s) for s in row["seeds"])
         lines.append(
-            f"| {name} | {row['instances']} ({seeds}) | {_pct(row['iqm'])} "
-            f"[{_pct(row['iqm_low'])}, {_pct(row['iqm_high'])}] | {_pct(row['mean'])} | "
+            f"| {name} | {row['instances']} ({seeds}) | {_interval(row, 'mean')} | "
+            f"{row['tasks_solved']} of {row['tasks']} | {row['worst_task']} "
+            f"{_pct(row['worst_capture'])} | {_interval(row, 'iqm')} | "
             f"{_pct(row['clean_capture'])} | {_pct(row['hold'])} | {_num(row['capture_time'])} | "
             f"{_num(row['collisions'], 2)} | {_num(improvement.get(name), 2)} |"
         )

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import datetime
 import json
+import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +15,8 @@ from hunting_env.config.suites import get_suite_tasks, suite_hash
 from hunting_env.config.tasks import METRICS, SUITES, TASKS
 
 SCHEMA_VERSION = 1
+METHOD_PATTERN = "^[A-Za-z0-9_.+-]+$"
+"""What a method's name may hold: it names its results file."""
 _RATE = {"type": "number", "minimum": 0, "maximum": 1}
 _OPTIONAL = {"type": ["number", "null"], "minimum": 0}
 TASK_SCHEMA: dict[str, Any] = {
@@ -28,7 +32,7 @@ TASK_SCHEMA: dict[str, Any] = {
         "hold": {"type": ["number", "null"], "minimum": 0, "maximum": 1},
         "capture_time": _OPTIONAL,
         "collisions": {"type": "number", "minimum": 0},
-        "outcomes": {"type": "string", "pattern": "^[01]+$"},
+        "outcomes": {"type": "string", "pattern": "^[01]+$"},  # and no newline (validate)
         "seconds": {"type": "number", "minimum": 0},
     },
 }
@@ -53,7 +57,7 @@ SCHEMA: dict[str, Any] = {
         "suite": {"type": "string"},
         "suite_version": {"type": "integer", "minimum": 1},
         "suite_hash": {"type": "string", "pattern": "^[0-9a-f]{16}$"},
-        "method": {"type": "string", "pattern": "^[A-Za-z0-9_.+-]+$"},
+        "method": {"type": "string", "pattern": METHOD_PATTERN},
         "instance": {
             "type": "object",
             "required": ["seed"],
@@ -115,9 +119,58 @@ def validate(result: Any, source: str = "result") -> None:
                 f"{source}: the tasks {sorted(result['tasks'])} are not suite "
                 f"{result['suite']!r}'s {sorted(expected)}"
             )
+    _check_numbers_are_finite(result, source)
+    current = (
+        result["suite"] in SUITES and result["suite_version"] == SUITES[result["suite"]].version
+    )
+    if current and result["suite_hash"] != suite_hash(result["suite"]):
+        raise ResultsError(
+            f"{source}: suite_hash {result['suite_hash']} is not suite {result['suite']!r} "
+            f"version {result['suite_version']}'s {suite_hash(result['suite'])}"
+        )
     for name, scores in result["tasks"].items():
-        if len(scores["outcomes"]) != scores["episodes"]:
-            raise ResultsError(f"{source}: tasks/{name}: outcomes do not match episodes")
+        _check_task(scores, f"{source}: tasks/{name}")
+        if result["full_protocol"] and current:
+            spec = TASKS[name]
+            if scores["episodes"] < spec.episodes or scores["test_seed"] != spec.test_seed:
+                raise ResultsError(
+                    f"{source}: tasks/{name}: full_protocol with {scores['episodes']} episodes "
+                    f"from seed {scores['test_seed']}; the protocol plays {spec.episodes} from "
+                    f"seed {spec.test_seed}"
+                )
+
+
+def _check_numbers_are_finite(value: Any, where: str) -> None:
+    """No NaN or infinity anywhere (Python's ``json`` reads them; JSON has neither)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ResultsError(f"{where}: {value} is not a finite number")
+    items = (
+        value.items()
+        if isinstance(value, dict)
+        else enumerate(value)
+        if isinstance(value, list)
+        else ()
+    )
+    for key, item in items:
+        _check_numbers_are_finite(item, f"{where}/{key}")
+
+
+def _check_task(scores: dict[str, Any], where: str) -> None:
+    """A task's numbers agree with each other: its outcomes are its episodes, its capture is
+    their mean, its interval holds it."""
+    outcomes = scores["outcomes"]
+    if not re.fullmatch(r"[01]+", outcomes):  # the schema's $ would let a newline through
+        raise ResultsError(f"{where}: outcomes {outcomes!r}; allowed: only 0 and 1")
+    if len(outcomes) != scores["episodes"]:
+        raise ResultsError(f"{where}: outcomes do not match episodes")
+    mean = outcomes.count("1") / len(outcomes)
+    if abs(scores["capture"] - mean) > 1e-9:
+        raise ResultsError(f"{where}: capture {scores['capture']} is not its outcomes' mean {mean}")
+    if not scores["capture_low"] <= scores["capture"] <= scores["capture_high"]:
+        raise ResultsError(
+            f"{where}: capture_low {scores['capture_low']} <= capture {scores['capture']} <= "
+            f"capture_high {scores['capture_high']} does not hold"
+        )
 
 
 def write_result(result: dict[str, Any], path: Path) -> Path:
@@ -146,12 +199,18 @@ def load_results(paths: list[str | Path]) -> list[dict[str, Any]]:
             raise ResultsError(f"{path}: a second result for suite/method/seed {key}")
         seen.add(key)
         version = (result["suite_version"], result["suite_hash"])
-        first = versions.setdefault(result["suite"], (version, path))
+        first = versions.setdefault(result["suite"], (version, path, set(result["tasks"])))
         if first[0] != version:
             raise ResultsError(
                 f"{path}: suite {result['suite']!r} version {version[0]} (hash {version[1]}) "
                 f"differs from {first[1]}'s version {first[0][0]} (hash {first[0][1]}): "
                 "results of different suite versions are never compared"
+            )
+        if set(result["tasks"]) != first[2]:  # a suite this package cannot check by name
+            raise ResultsError(
+                f"{path}: the tasks {sorted(result['tasks'])} differ from {first[1]}'s "
+                f"{sorted(first[2])} for one suite version: results of different task sets "
+                "are never compared"
             )
         results.append(result)
     return results

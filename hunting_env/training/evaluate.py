@@ -49,6 +49,7 @@ from hunting_env.training.evaluation.scoring import (  # noqa: F401  (re-exporte
 )
 from hunting_env.training.recipes.arguments import EVAL_SEED, VALIDATION_SEED
 from hunting_env.training.runs.atomic import write_text
+from hunting_env.training.runs.resolve import task_prey
 
 SUITE = (
     "paper_case_a",
@@ -150,7 +151,8 @@ def evaluate(
         runs = []
         for make in policies[name]:
             cfg, policy = fit_policy(make(base), base)
-            runs.append(play(cfg, policy, count, seed=seed))
+            prey = task_prey(label.split(" n=")[0], cfg)  # a task's learned prey plays prey_0
+            runs.append(play(cfg, policy, count, seed=seed, prey_policy=prey))
         rows.append(summarise(name, label, runs))
     return rows
 

@@ -1,6 +1,9 @@
 """The benchmark's results files, their schema, the leaderboard and the command."""
 
 import json
+import os
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,6 +21,8 @@ from hunting_env.benchmark.results import (
 from hunting_env.config.suites import get_suite_tasks, suite_hash
 from hunting_env.config.tasks import TASKS
 from hunting_env.training.evaluation.stats import wilson_interval
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def fake_result(suite, method, rates, seed=None):
@@ -178,3 +183,136 @@ def test_no_results_file_is_refused_and_writes_nothing(tmp_path):
     with pytest.raises(ValueError, match="no results files to rank"):
         build_report([], tmp_path / "board")
     assert not (tmp_path / "board").exists()
+
+
+def _set(key, value):
+    return lambda r: r["tasks"][FIRST].update({key: value})
+
+
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        (_set("capture_time", float("nan")), f"tasks/{FIRST}/capture_time: nan is not a finite"),
+        (_set("collisions", float("inf")), f"tasks/{FIRST}/collisions: inf is not a finite"),
+        (lambda r: r["tasks"][FIRST].update(outcomes="0" * 99 + "\n"), "allowed: only 0 and 1"),
+        (_set("capture", 0.5), "capture 0.5 is not its outcomes' mean 0.1"),
+        (_set("capture_low", 0.2), "capture_low 0.2 <= capture 0.1 <= capture_high"),
+        (lambda r: r.update(suite_hash="0123456789abcdef"), "suite_hash 0123456789abcdef is not"),
+        (_set("test_seed", 5), "full_protocol with 100 episodes from seed 5; the protocol"),
+    ],
+)
+def test_a_result_that_cannot_be_true_is_refused_by_name(damage, message):
+    result = fake_result("hard", "law", rates("hard", 0.1))
+    damage(result)
+    with pytest.raises(ResultsError, match=re.escape(message)):
+        validate(result, "law.json")
+
+
+def test_full_protocol_with_fewer_episodes_is_refused():
+    result = fake_result("hard", "law", rates("hard", 0.1))
+    task = result["tasks"][FIRST]
+    task.update(episodes=5, outcomes="00000", capture=0.0, capture_low=0.0, clean_capture=0.0)
+    with pytest.raises(ResultsError, match="full_protocol with 5 episodes"):
+        validate(result, "law.json")
+
+
+def test_results_of_one_unverifiable_suite_version_with_two_task_sets_are_refused(tmp_path):
+    one = fake_result("hard", "a", rates("hard", 0.1))
+    two = fake_result("hard", "b", rates("hard", 0.2))
+    for result in (one, two):  # a suite version this package does not have
+        result.update(suite_version=9, suite_hash="0123456789abcdef")
+    two["tasks"].pop(FIRST)
+    files = write_all(tmp_path, [one, two])
+    with pytest.raises(ResultsError, match="results of different task sets are never compared"):
+        load_results(files)
+    assert benchmark(["--report", *map(str, files), "--out", str(tmp_path / "board")]) == 2
+
+
+def test_two_instances_of_one_method_and_seed_are_refused_before_any_file(tmp_path, capsys):
+    from tests.training.backends.test_benchmarl_policy import write_run
+
+    for folder in ("a/mappo_s0", "b/mappo_s0"):
+        write_run(tmp_path / folder)
+    out = tmp_path / "out"
+    argv = ["--tier", "easy", "--episodes", "1", "--out", str(out)]
+    learned = ["--learned", f"x={tmp_path / 'a' / 'mappo_s0'}", "--learned"]
+    assert benchmark([*argv, *learned, f"x={tmp_path / 'b' / 'mappo_s0'}"]) == 2
+    assert "the name 'x' is given twice" in capsys.readouterr().err
+    assert benchmark([*argv, "--learned", f"x={tmp_path}/*/mappo_s0"]) == 2
+    assert "two instances of method 'x' with seed 0" in capsys.readouterr().err
+    assert not out.exists()
+
+
+OUTSIDE_POLICY = """
+from hunting_env.baselines import CooperativeLyapunovPolicy
+
+
+def make_policy(cfg):
+    return CooperativeLyapunovPolicy(cfg)
+"""
+
+
+@pytest.mark.slow
+def test_an_outside_policy_by_name_is_ranked_beside_the_committed_results(tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "mypolicies.py").write_text(OUTSIDE_POLICY)
+    script = Path(sys.executable).with_name("hunting-env")  # the console script, as a user runs it
+    command = [str(script)] if script.exists() else [sys.executable, "-m", "hunting_env.cli"]
+    played = subprocess.run(
+        [*command, "benchmark", "--tier", "easy", "--policy", "mine=mypolicies:make_policy"]
+        + ["--out", "out", "--no-figures"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"},
+    )
+    assert played.returncode == 0, played.stderr[-2000:]
+    mine = json.loads((tmp_path / "out" / "results" / "mine.json").read_text())
+    assert mine["method"] == "mine" and mine["full_protocol"]
+    committed = sorted((ROOT / "docs" / "benchmark" / "results" / "easy").glob("*.json"))
+    law = json.loads(
+        (ROOT / "docs" / "benchmark" / "results" / "easy" / "cooperative.json").read_text()
+    )
+    assert {t: s["outcomes"] for t, s in mine["tasks"].items()} == {
+        t: s["outcomes"] for t, s in law["tasks"].items()
+    }  # the law, played as an outside policy, gives the law's episodes
+    board = build_report(
+        [*committed, tmp_path / "out" / "results" / "mine.json"], tmp_path / "board", figures=False
+    )
+    assert "| mine |" in (tmp_path / "board" / "leaderboard.md").read_text() and board
+
+
+def test_the_headline_is_the_mean_and_shows_the_failed_tasks(tmp_path):
+    easy = get_suite_tasks("easy")
+    # the IQM over (seed, task) trims exactly the two failed tasks of every seed
+    seeds = [
+        fake_result("easy", "fails_two", rates("easy", 1.0, t3=0.0, t5=0.0), seed=s)
+        for s in range(5)
+    ]
+    row = method_summary(seeds, reps=500)
+    assert row["iqm"] == 1.0 and row["mean"] == pytest.approx(6 / 8)
+    assert row["mean_low"] <= row["mean"] <= row["mean_high"] <= 1.0
+    assert row["tasks_solved"] == 6 and row["tasks"] == 8
+    assert row["worst_task"] in (easy[3], easy[5]) and row["worst_capture"] == 0.0
+    steady = fake_result("easy", "steady", rates("easy", 0.92))
+    files = write_all(tmp_path, [*seeds, steady])
+    build_report(files, tmp_path / "board", figures=False)
+    board = (tmp_path / "board" / "leaderboard.md").read_text()
+    assert "capture, mean [95% CI] | tasks solved (≥ 90%) | worst task | IQM [95% CI]" in board
+    assert board.index("| steady |") < board.index("| fails_two |")  # 92% beats 75%
+    assert f"| 6 of 8 | {easy[3]} 0% | 100% [100%, 100%] |" in board
+
+
+def test_the_headlines_interval_resamples_episodes_for_one_instance_and_seeds_for_several():
+    one = method_summary([fake_result("medium", "law", rates("medium", 0.5))], reps=500)
+    assert one["mean_low"] < 0.5 < one["mean_high"]  # the episodes' uncertainty
+    alike = [fake_result("medium", "m", rates("medium", 0.5), seed=s) for s in range(3)]
+    apart = [
+        fake_result("medium", "m", rates("medium", r), seed=s)
+        for s, r in enumerate([0.1, 0.5, 0.9])
+    ]
+    narrow, wide = method_summary(alike, reps=500), method_summary(apart, reps=500)
+    assert narrow["mean"] == pytest.approx(wide["mean"])
+    assert wide["mean_high"] - wide["mean_low"] > 2 * (narrow["mean_high"] - narrow["mean_low"])

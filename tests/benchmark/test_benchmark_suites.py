@@ -81,9 +81,10 @@ def test_every_task_passes_the_checkers(name):
 
 def test_a_learned_prey_task_is_played_by_its_shipped_prey():
     from hunting_env.baselines import make_policy
-    from hunting_env.benchmark.play import task_prey, task_scores
+    from hunting_env.benchmark.play import task_scores
     from hunting_env.training import SHIPPED_DIR
     from hunting_env.training.runs.policy import LearnedPolicy
+    from hunting_env.training.runs.resolve import task_prey
 
     learned = [name for name in get_suite_tasks("adversary") if TASKS[name].prey]
     assert learned == ["reactive-learned-prey-speed", "arena-learned-prey-20"]

@@ -32,3 +32,16 @@ def test_the_readme_uses_no_internal_name_and_links_the_glossary():
     assert not re.findall(r"\bSHIPPED_[A-Z_]+", README)
     for term in ("hold", "clean capture", "best response", "PSRO", "agent-step", "IQM"):
         assert f"**{term}" in GLOSSARY, term
+
+
+def test_the_readme_benchmark_table_is_the_leaderboards_headline():
+    import json
+
+    board = json.loads((ROOT / "docs" / "benchmark" / "leaderboard.json").read_text())
+    law = board["suites"]
+    row = next(line for line in README.splitlines() if line.startswith("| cooperative law"))
+    for suite, cell in zip(("easy", "medium", "hard"), row.split(" | ")[2:], strict=True):
+        summary = law[suite]["methods"]["cooperative"]
+        assert cell.startswith(f"{summary['mean']:.0%} [{summary['mean_low'] * 100:.0f}, ")
+        assert f"{summary['tasks_solved']}/{summary['tasks']} solved" in cell
+    assert "worst straight-delay-3 0%" in README  # PPO v5's failed easy task shows

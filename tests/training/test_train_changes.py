@@ -122,3 +122,40 @@ def test_a_task_trains_with_the_recipe_section_of_its_scenario(tmp_path):
     record = json.loads((out / "mixed-team" / "ppo_s0" / "run.json").read_text())
     assert record["hyperparams"]["validation"] == ["mixed_team"]
     assert record["args"]["scenario"] == "mixed-team" and result.returncode == 0
+
+
+def test_a_task_with_a_learned_prey_trains_against_that_prey(tmp_path):
+    out = tmp_path / "runs"
+    task = "reactive-learned-prey-speed"
+    result = train("--task", task, "--timesteps", "1", "--eval-episodes", "1", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    record = json.loads((out / task / "ppo_s0" / "run.json").read_text())
+    assert record["args"]["prey"].endswith("shipped/prey_speed_v1")
+    assert record["hyperparams"]["env_kwargs"]["prey_mode"] == "agent"
+
+
+def test_a_tasks_own_changes_are_not_varied_by_the_recipes_mixture():
+    from hunting_env.training.recipes.arguments import parse_args
+
+    args = parse_args(["--task", "mixed-team-prey-14.5"])
+    params = with_changes({"env_kwargs": {}, "mixture": {"prey_speed": [10, 14]}}, args.changes)
+    assert params["env_kwargs"]["prey_speed"] == 14.5 and "prey_speed" not in params["mixture"]
+
+
+def test_evaluate_plays_a_task_against_its_learned_prey(tmp_path):
+    from hunting_env.baselines import CooperativeLyapunovPolicy
+    from hunting_env.config.suites import task_config
+    from hunting_env.paper.episodes import play
+    from hunting_env.training.evaluate import evaluate
+    from hunting_env.training.evaluation.scoring import load_policies
+    from hunting_env.training.recipes.arguments import EVAL_SEED
+    from hunting_env.training.runs.resolve import task_prey
+
+    task = "arena-learned-prey-20"
+    row = evaluate(load_policies(["cooperative"], []), [task], episodes=6)[0]
+    cfg = task_config(task)
+    alone = play(
+        cfg, CooperativeLyapunovPolicy(cfg), 6, EVAL_SEED, prey_policy=task_prey(task, cfg)
+    )
+    assert row["scenario"] == task and row["success"] == alone.success.mean()
+    assert row["collisions"] == alone.collisions.mean()  # the same episodes, the same prey

@@ -9,6 +9,7 @@ import glob
 import numpy as np
 
 from hunting_env.baselines import make_policy, policy_factory
+from hunting_env.baselines.registry import policy_name, policy_target
 from hunting_env.paper.episodes import EpisodeScores
 from hunting_env.training.evaluation.stats import iqm_interval, mean_interval, wilson_interval
 
@@ -75,19 +76,32 @@ def rate_interval(outcomes: list[np.ndarray]) -> tuple[float, float, float, list
     return rate, low, high, per_run
 
 
+def _refuse_a_second(name: str, spec: str, table: dict[str, list]) -> None:
+    """Two policies of one name would be reported as one, the last overwriting the first."""
+    if name in table:
+        raise ValueError(f"{spec!r}: the name {name!r} is given twice; allowed: one policy a name")
+
+
 def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
     """Policy name to instance factories ``config -> policy`` (several for learned globs).
 
     ``scripted`` names are those of ``hunting_env.baselines.POLICIES`` or ``module:callable``
     factories."""
     table: dict[str, list] = {}
-    for name in scripted:
-        policy_factory(name)  # an unknown name fails here, before any episode is played
-        table[name] = [lambda cfg, name=name: make_policy(name, cfg)]
+    for spec in scripted:
+        name, target = policy_name(spec), policy_target(spec)
+        if not name or not target:
+            raise ValueError(
+                f"--policy {spec!r}: expected NAME, MODULE:CALLABLE or NAME=MODULE:CALLABLE"
+            )
+        policy_factory(target)  # an unknown name fails here, before any episode is played
+        _refuse_a_second(name, spec, table)
+        table[name] = [lambda cfg, target=target: make_policy(target, cfg)]
     for spec in learned:
         name, sep, pattern = spec.partition("=")
         if not sep or not name or not pattern:
             raise ValueError(f"--learned {spec!r}: expected NAME=GLOB of training-run folders")
+        _refuse_a_second(name, spec, table)
         paths = sorted(glob.glob(pattern))
         if not paths:
             raise ValueError(f"--learned {spec!r}: no training run matches {pattern!r}")

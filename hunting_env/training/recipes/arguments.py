@@ -107,10 +107,17 @@ class Args:
 
     @property
     def changes(self) -> dict:
-        """``--set`` as ``HuntingConfig`` changes, field name to value."""
+        """``--set`` as ``HuntingConfig`` changes, field name to value; with ``--task``, the
+        task's own changes first, so that a recipe's mixture does not vary what the task
+        fixes (``mixed-team-prey-14.5`` keeps its 14.5 m/s)."""
         from hunting_env.config.command_line import config_changes
 
-        return config_changes(self.set)
+        task = {}
+        if self.task:
+            from hunting_env.config.tasks import TASKS
+
+            task = dict(TASKS[self.task].changes)
+        return {**task, **config_changes(self.set)}
 
 
 RLLIB_EPILOG = (
@@ -139,6 +146,11 @@ def parse_args(argv: list[str] | None = None) -> Args:
         if args.task not in TASKS:
             parser.error(f"--task {args.task!r}; allowed: {', '.join(TASKS)}")
         args.scenario = args.task
+        spec = TASKS[args.task]
+        if spec.prey and args.side == "pursuers" and not args.prey:  # the task's learned prey
+            from hunting_env.training import SHIPPED_DIR
+
+            args.prey = str(SHIPPED_DIR / spec.prey)
     try:
         from hunting_env import HuntingConfig
 

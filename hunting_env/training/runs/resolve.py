@@ -9,6 +9,7 @@ is loaded here (``policy.load_run``); several, comma-separated, make one
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from hunting_env.baselines.prey_policies import PreyPolicy, scripted_prey
 from hunting_env.baselines.registry import Pool, TeamPolicy, scripted_team
@@ -84,3 +85,17 @@ def _prey_pool(specs: list[str], config: HuntingConfig) -> Pool:
     pool = Pool([learned[spec] if spec in learned else prey_policy(spec, task) for spec in specs])
     pool.prey_settings = settings[0] if learned else None
     return pool
+
+
+def task_prey(spec: Any, cfg: HuntingConfig):
+    """The learned prey that plays a benchmark task's ``prey_0`` (``Task.prey``, a shipped prey
+    by name), or ``None`` for the scenario's own prey; ``spec`` is a ``Task`` or a name (a name
+    that is no task, a scenario's, has none)."""
+    from hunting_env.config.tasks import TASKS
+
+    spec = TASKS.get(spec) if isinstance(spec, str) else spec
+    if spec is None or not spec.prey:
+        return None
+    from hunting_env.training import SHIPPED_DIR
+
+    return prey_policy(str(SHIPPED_DIR / spec.prey), cfg)

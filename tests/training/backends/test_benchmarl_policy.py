@@ -138,16 +138,19 @@ def test_a_damaged_record_is_a_checkpoint_error_naming_the_field(tmp_path, damag
         load_run(tmp_path / "mappo_s0")
 
 
-def test_a_record_without_its_seed_is_refused_by_the_benchmark_in_one_line(tmp_path, capsys):
+@pytest.mark.parametrize("seed", [None, "three"])
+def test_a_record_without_its_seed_is_refused_by_the_benchmark_in_one_line(tmp_path, capsys, seed):
     from hunting_env.cli import main
 
     write_run(tmp_path / "mappo_s0")
     path = tmp_path / "mappo_s0" / "run.json"
     record = json.loads(path.read_text())
-    del record["args"]["seed"]
+    record["args"]["seed"] = seed
+    if seed is None:
+        del record["args"]["seed"]
     path.write_text(json.dumps(record))
     argv = ["benchmark", "--tier", "easy", "--learned", f"x={tmp_path / 'mappo_s0'}"]
     assert main([*argv, "--episodes", "1", "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
-    assert "args.seed is None; expected an integer >= 0" in err and err.count("\n") == 1, err
+    assert f"args.seed is {seed!r}; expected an integer >= 0" in err and err.count("\n") == 1, err
     assert not (tmp_path / "out").exists()

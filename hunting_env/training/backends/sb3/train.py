@@ -268,12 +268,15 @@ def train(args: Args) -> Path:
     env = make_vec_env(
         train_configs, run["n_envs"], run["normalize"], prey_against=against, prey=args.prey or None
     )
+    # a task whose prey is an agent (a learned prey's task) is validated against that prey
+    agent_prey = not prey and env_kwargs.get("prey_mode") == "agent"
     eval_env = make_vec_env(
         validation,
         args.eval_episodes,
         run["normalize"],
         eval_seed=VALIDATION_SEED,
         prey_against=against,
+        prey=args.prey or None if agent_prey else None,
     )
     model, env, resumed = build_model(args, run, algo_kwargs, env, out)
 
