@@ -19,7 +19,8 @@ machine (docs/train_with_your_library.md):
   from 10), and 10 passes over it in BenchMARL's minibatches of 400 (``--minibatch-iters``;
   BenchMARL's 45 passes take about 29 s a batch of 6,000 frames on one core here, two hours a
   million frames);
-- the logging: the CSV logger only, no rendering, about ten evaluations a run.
+- the logging: the CSV logger only, no rendering, about ten evaluations a run, and a
+  checkpoint at the end (BenchMARL's ``restore_file`` restores it).
 
 The run writes ``result.json`` (capture rates on unseen episodes, ``suite.py``; agent-steps,
 wall-clock, the curve of the training batches) in ``--out``, beside BenchMARL's own output.
@@ -92,6 +93,7 @@ def experiment_config(args: argparse.Namespace, n_agents: int) -> ExperimentConf
     config.loggers = ["csv"]
     config.render = False
     config.save_folder = str(args.out)
+    config.checkpoint_at_end = True  # the trained experiment, to restore or to play again
     per_batch = args.frames_per_batch
     config.evaluation_interval = max(config.max_n_frames // 10 // per_batch, 1) * per_batch
     return config

@@ -107,7 +107,8 @@ def test_evaluate_and_render_take_a_policy_of_the_users_own(capsys, tmp_path, us
     args = ["--scenario", "straight", "--episodes", "2", "--out", str(out)]
     status, printed = _run(capsys, "evaluate", "--policy", f"{user_module}:make", *args)
     assert status in (0, None), printed.err
-    assert f"| straight | {user_module}:make | 0% |" in (out / "results.md").read_text()
+    # reported as MODULE.CALLABLE, the name a results file can carry (hunting-env benchmark)
+    assert f"| straight | {user_module}.make | 0% |" in (out / "results.md").read_text()
     video = tmp_path / "mine.gif"
     status, printed = _run(
         capsys,

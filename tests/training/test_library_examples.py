@@ -2,6 +2,7 @@
 what their page says they report: the suite's capture rates, the agent-steps, the curve."""
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -58,10 +59,17 @@ def test_the_page_shows_every_example():
 
 def test_the_curves_of_the_committed_runs_are_drawn(tmp_path):
     runs = sorted((ROOT / "docs" / "eval" / "stock_trainers").glob("*.json"))
-    assert len(runs) >= 9  # three trainers, three seeds each
+    page = (ROOT / "docs" / "train_with_your_library.md").read_text()
+    assert len(runs) >= 9  # three trainers, three seeds each, and BenchMARL's
     for run in runs:
         report = json.loads(run.read_text())
-        assert set(report["capture"]) == SUITE and min(report["capture"].values()) == 1.0
+        assert set(report["capture"]) == SUITE
+        if not run.name.startswith("benchmarl"):  # the page: all nine capture the whole suite
+            assert min(report["capture"].values()) == 1.0, run.name
+        seed, straight = report["args"]["seed"], report["capture"]["straight"]
+        if report["library"] == "benchmarl":  # each BenchMARL run is in the page's table
+            label = f"BenchMARL {report['algorithm'].upper()}"
+            assert re.search(rf"\| {label} [^|]*\| {seed} \| {straight:.0%} ", page), run.name
     out = tmp_path / "curves.png"
     result = subprocess.run(
         [sys.executable, str(EXAMPLES / "plot_curves.py"), *map(str, runs), "--out", str(out)],
