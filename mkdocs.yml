@@ -27,6 +27,7 @@ nav:
       - Tiers and protocol: benchmark/README.md
       - Leaderboard: benchmark/leaderboard.md
       - Calibration: benchmark/calibration.md
+      - Version 1 leaderboard: benchmark/v1/leaderboard.md
   - Speed: speed.md
   - Layout: architecture.md
   - Glossary: glossary.md

@@ -23,12 +23,17 @@ machine (docs/train_with_your_library.md):
   checkpoint at the end (BenchMARL's ``restore_file`` restores it).
 
 The run writes ``result.json`` (capture rates on unseen episodes, ``suite.py``; agent-steps,
-wall-clock, the curve of the training batches) in ``--out``, beside BenchMARL's own output.
+wall-clock, the curve of the training batches) in ``--out``, beside BenchMARL's own output, and
+the trained actor as a run that plays without BenchMARL (``model.pt`` and ``run.json``, read by
+``hunting-env benchmark --learned NAME=FOLDER`` and ``hunting-env evaluate --policy FOLDER``).
+``--restore CHECKPOINT`` loads a finished run's BenchMARL checkpoint instead of training, and
+writes its actor and plays its episodes again.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 from pathlib import Path
@@ -42,7 +47,8 @@ from benchmarl.models.mlp import MlpConfig
 from suite import capture_rates
 
 from hunting_env import HuntingConfig
-from hunting_env.training.backends.benchmarl.experiment import batched_policy
+from hunting_env.observe.observation import obs_dim, obs_fields
+from hunting_env.training.backends.benchmarl.experiment import batched_policy, export_actor
 from hunting_env.training.backends.benchmarl.task import HuntingTask
 
 TASK_CONFIG = Path(__file__).parent / "benchmarl" / "conf" / "task" / "hunting" / "mixed.yaml"
@@ -94,9 +100,31 @@ def experiment_config(args: argparse.Namespace, n_agents: int) -> ExperimentConf
     config.render = False
     config.save_folder = str(args.out)
     config.checkpoint_at_end = True  # the trained experiment, to restore or to play again
+    config.restore_file = str(args.restore) if args.restore else None
     per_batch = args.frames_per_batch
     config.evaluation_interval = max(config.max_n_frames // 10 // per_batch, 1) * per_batch
     return config
+
+
+def write_actor(experiment: Experiment, args: argparse.Namespace, task: dict) -> None:
+    """The trained actor as a run folder in ``args.out`` that the package plays without
+    BenchMARL (``hunting_env/training/backends/benchmarl/policy.py``): ``model.pt`` and the
+    ``run.json`` that says how to build its observations."""
+    cfg = HuntingConfig.from_scenario("mixed", **task)
+    model = experiment.model_config
+    network = export_actor(experiment.policy, model, obs_dim(cfg), args.out / "model.pt")
+    record = {
+        "library": "benchmarl",
+        "algo": args.algo,
+        "seed": args.seed,
+        "agent_steps": experiment.total_frames * cfg.n_pursuers,
+        "args": {"algo": args.algo, "seed": args.seed, "scenario": "mixed", "backend": "benchmarl"},
+        "config": dataclasses.asdict(cfg),
+        "observation_fields": list(obs_fields(cfg)),
+        "obs_size": obs_dim(cfg),
+        "network": network,
+    }
+    (args.out / "run.json").write_text(json.dumps(record, indent=2))
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -109,6 +137,7 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--out", type=Path, default=Path("runs/examples/benchmarl"))
+    parser.add_argument("--restore", type=Path, help="a finished run's BenchMARL checkpoint")
     args = parser.parse_args(argv)
     config = task_config()
     n = config["n_pursuers"]
@@ -124,7 +153,9 @@ def main(argv: list[str] | None = None) -> dict:
         callbacks=[curve],
     )
     started = time.perf_counter()
-    experiment.run()
+    if args.restore is None:
+        experiment.run()
+    write_actor(experiment, args, config)
     result = {
         "library": "benchmarl",
         "algorithm": args.algo,
@@ -134,6 +165,9 @@ def main(argv: list[str] | None = None) -> dict:
         "curve": curve.points,
         "capture": capture_rates(batched_policy(experiment.policy), args.eval_episodes),
     }
+    if args.restore is not None:  # the curve and the wall-clock are the finished run's
+        finished = json.loads((args.out / "result.json").read_text())
+        result = {**finished, "capture": result["capture"]}
     (args.out / "result.json").write_text(json.dumps(result, indent=2))
     print(json.dumps(result["capture"]))
     return result

@@ -19,12 +19,15 @@ separate value network). What is changed is what fits the run to this machine
 - evaluation at the end, in this process, on the suite's unseen episodes.
 
 The run writes ``result.json`` (capture rates, ``suite.py``; agent-steps, wall-clock, the curve of
-training iterations) in ``--out``.
+training iterations) in ``--out``, and the shared module's actor as a run the package plays
+without Ray (``model.pt`` and ``run.json``, ``hunting_env/training/backends/rllib/actor.py``),
+which ``hunting-env benchmark --learned NAME=FOLDER`` plays.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 from pathlib import Path
@@ -39,6 +42,8 @@ from ray.tune.registry import register_env
 from suite import capture_rates
 
 from hunting_env import hunting_v2
+from hunting_env.observe.observation import obs_dim, obs_fields
+from hunting_env.training.backends.rllib.actor import export_actor
 
 ENV_NAME = "hunting_v2_mixed"
 BATCH_SIZE = 20_000
@@ -96,6 +101,26 @@ def deterministic(module):
     return predict
 
 
+def write_actor(module, args: argparse.Namespace, agent_steps: int) -> None:
+    """The shared module's actor as a run folder in ``args.out`` that the package plays without
+    Ray: ``model.pt`` (checked against the module) and the ``run.json`` that says how to build
+    its observations. ``PPOConfig()``'s module is two layers of 256 with tanh."""
+    cfg = hunting_v2.parallel_env(scenario="mixed").config
+    network = export_actor(module, [256, 256], obs_dim(cfg), args.out / "model.pt")
+    record = {
+        "library": "rllib",
+        "algo": "ppo",
+        "seed": args.seed,
+        "agent_steps": agent_steps,
+        "args": {"algo": "ppo", "seed": args.seed, "scenario": "mixed", "backend": "rllib"},
+        "config": dataclasses.asdict(cfg),
+        "observation_fields": list(obs_fields(cfg)),
+        "obs_size": obs_dim(cfg),
+        "network": network,
+    }
+    (args.out / "run.json").write_text(json.dumps(record, indent=2, default=str))
+
+
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--agent-steps", type=int, default=10_000_000, help="training budget")
@@ -126,6 +151,7 @@ def main(argv: list[str] | None = None) -> dict:
         )
         print(json.dumps(curve[-1]), flush=True)
     seconds = time.perf_counter() - started
+    write_actor(algo.get_module("shared"), args, agent_steps)
     result = {
         "library": "rllib",
         "algorithm": "ppo",

@@ -1,12 +1,14 @@
 """examples/benchmarl_ppo.py (docs/train_with_your_library.md) runs as printed at a tiny budget,
 on BenchMARL's shipped configuration, and reports the suite's capture rates and its curve."""
 
+import io
 import json
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+import torch
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 SUITE = {"straight", "reactive", "reactive_noisy", "random", "paper_case_a", "paper_case_b"}
@@ -30,6 +32,27 @@ def test_the_example_trains_and_reports_the_suite(tmp_path, algo):
     assert report["agent_steps"] >= 6000 and report["seconds"] > 0
     steps = [point["agent_steps"] for point in report["curve"]]
     assert steps == sorted(steps) and steps[-1] == report["agent_steps"]
+    # the actor plays without BenchMARL, and --restore exports the same actor again
+    from hunting_env.benchmark.play import task_scores
+    from hunting_env.training.runs.policy import load_run
+
+    policy = load_run(tmp_path)
+    assert task_scores("straight", lambda cfg: policy, episodes=2)["episodes"] == 2
+    first = (tmp_path / "model.pt").read_bytes()
+    (checkpoint,) = tmp_path.glob("*/checkpoints/checkpoint_*.pt")
+    again = subprocess.run(
+        [sys.executable, str(EXAMPLES / "benchmarl_ppo.py"), "--algo", algo, *TINY]
+        + ["--eval-episodes", "2", "--out", str(tmp_path), "--restore", str(checkpoint)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert again.returncode == 0, again.stderr[-3000:]
+    restored = json.loads((tmp_path / "result.json").read_text())
+    assert restored["capture"] == report["capture"] and restored["curve"] == report["curve"]
+    exported = torch.load(tmp_path / "model.pt")["actor"]
+    original = torch.load(io.BytesIO(first))["actor"]
+    assert all(torch.equal(exported[k], original[k]) for k in original)
 
 
 def test_the_task_config_is_benchmarls_layout_and_is_checked(tmp_path):

@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 SUITE = {"straight", "reactive", "reactive_noisy", "random", "paper_case_a", "paper_case_b"}
 
@@ -28,3 +30,14 @@ def test_the_example_trains_and_reports_the_suite(tmp_path):
     steps = [point["agent_steps"] for point in report["curve"]]
     assert steps == sorted(steps) and steps[-1] == report["agent_steps"]
     assert all(0.0 <= point["capture_rate"] <= 1.0 for point in report["curve"])
+    # the actor, exported (and checked against RLlib's module), plays without Ray
+    from hunting_env import HuntingConfig
+    from hunting_env.benchmark.play import task_scores
+    from hunting_env.observe.observation import obs_dim
+    from hunting_env.training.runs.policy import load_run
+
+    policy = load_run(tmp_path)
+    assert policy.record["args"]["backend"] == "rllib"
+    actions = policy(np.zeros((4, 3, obs_dim(HuntingConfig.from_scenario("mixed", obs_version=1)))))
+    assert actions.shape == (4, 3, 2) and np.abs(actions).max() <= 1.0
+    assert task_scores("straight", lambda cfg: policy, episodes=2)["episodes"] == 2

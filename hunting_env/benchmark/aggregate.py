@@ -136,29 +136,49 @@ def improvement_over_law(methods: dict[str, list[dict]]) -> dict[str, float]:
         }
 
 
-def calibration(suite: str, methods: dict[str, list[dict]]) -> dict[str, Any]:
-    """Each task of a tier against its rule: the law's capture, the best reference's (the best
-    method's mean over its instances), and whether some instance is clearly above 0% (the lower
-    end of its Wilson interval above 0); ``ok`` when every task meets the tier's rule."""
+def _task_against_rule(suite: str, task: str, methods: dict[str, list[dict]]) -> dict[str, Any]:
+    """One task of a tier on one seed set: the law's capture, the best reference's (the best
+    method's mean over its instances), whether some instance is clearly above 0% (the lower end
+    of its Wilson interval above 0), and whether the tier's rule holds."""
+    means = {
+        m: float(np.mean([r["tasks"][task]["capture"] for r in rs])) for m, rs in methods.items()
+    }
+    best = max(means, key=means.get)
+    solvable = max(r["tasks"][task]["capture_low"] for rs in methods.values() for r in rs) > 0
+    law = means.get(LAW)
+    rule = {
+        "easy": law is not None and law >= EASY_LAW,
+        "medium": law is not None and law < EASY_LAW and means[best] >= MEDIUM_BEST,
+        "hard": means[best] < HARD_BEST and solvable,
+    }.get(suite, True)
+    return {"task": task, "law": law, "best": best, "best_capture": means[best],
+            "solvable": solvable, "meets_rule": rule}  # fmt: skip
+
+
+def calibration(
+    suite: str, methods: dict[str, list[dict]], calibrating: dict[str, list[dict]] | None = None
+) -> dict[str, Any]:
+    """Each task of a tier against its rule on the test episodes (``methods``' results) and,
+    from version 2 on, on the calibration episodes (``calibrating``, the same references played
+    from the suite's calibration seed, under ``"calibration"``); a task meets the rule when it
+    holds on both, and ``ok`` when every task does. ``references`` names every method counted."""
     names = list(next(iter(methods.values()))[0]["tasks"])
+    if calibrating and set(calibrating) != set(methods):
+        raise ValueError(
+            f"tier {suite!r}: the references on the calibration episodes "
+            f"{sorted(calibrating)} are not those on the test episodes {sorted(methods)}; "
+            "allowed: every reference played on both"
+        )
     rows = []
     for task in names:
-        means = {
-            m: float(np.mean([r["tasks"][task]["capture"] for r in rs]))
-            for m, rs in methods.items()
-        }
-        best = max(means, key=means.get)
-        solvable = max(r["tasks"][task]["capture_low"] for rs in methods.values() for r in rs) > 0
-        law = means.get(LAW)
-        rule = {
-            "easy": law is not None and law >= EASY_LAW,
-            "medium": law is not None and law < EASY_LAW and means[best] >= MEDIUM_BEST,
-            "hard": means[best] < HARD_BEST and solvable,
-        }.get(suite, True)
-        rows.append({"task": task, "law": law, "best": best, "best_capture": means[best],
-                     "solvable": solvable, "meets_rule": rule})  # fmt: skip
+        row = _task_against_rule(suite, task, methods)
+        if calibrating:
+            row["calibration"] = _task_against_rule(suite, task, calibrating)
+            row["meets_rule"] = row["meets_rule"] and row["calibration"]["meets_rule"]
+        rows.append(row)
+    references = sorted(set(methods) | set(calibrating or {}))
     return {"suite": suite, "tier": suite in TIERS, "ok": all(r["meets_rule"] for r in rows),
-            "tasks": rows}  # fmt: skip
+            "references": references, "tasks": rows}  # fmt: skip
 
 
 __all__ = [

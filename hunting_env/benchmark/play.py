@@ -1,5 +1,6 @@
 """A suite played by one method under the benchmark's protocol: every task's own test seeds and
-episode count, the same episodes for every method, one result per instance (training seed)."""
+episode count, the same episodes for every method, one result per instance (training seed); or,
+for calibrating a tier, the same count of episodes from the suite's calibration seed."""
 
 from __future__ import annotations
 
@@ -9,7 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from hunting_env.config.suites import get_suite_tasks, get_task, task_config
+from hunting_env.config.suites import get_suite, get_task, task_config
+from hunting_env.config.tasks import SEED_SETS
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import play
 from hunting_env.training.evaluation.stats import wilson_interval
@@ -23,26 +25,30 @@ def _mean_or_none(values: np.ndarray) -> float | None:
     return float(values.mean()) if values.size else None
 
 
-def task_scores(name: str, make: PolicyFactory, episodes: int | None = None) -> dict[str, Any]:
+def task_scores(
+    name: str, make: PolicyFactory, episodes: int | None = None, first_seed: int | None = None
+) -> dict[str, Any]:
     """One instance's scores on the task ``name``: each metric of
     ``hunting_env.config.tasks.METRICS``, the capture rate's Wilson interval, and the
     per-episode captures as a string of ``0`` and ``1`` (for intervals over episodes).
 
     ``episodes`` plays fewer (or more) episodes than the task's own, for quick checks; a
-    results file records how many were played."""
+    results file records how many were played. ``first_seed`` seeds the episodes from another
+    seed than the task's test seed (a suite's calibration seed); ``test_seed`` records it."""
     spec = get_task(name)
+    seed = spec.test_seed if first_seed is None else first_seed
     count = spec.episodes if episodes is None or spec.episodes == 1 else episodes
     base = task_config(name)
     cfg, policy = fit_policy(make(base), base)
     started = time.perf_counter()
     from hunting_env.training.runs.resolve import task_prey  # loads torch only where needed
 
-    scores = play(cfg, policy, count, seed=spec.test_seed, prey_policy=task_prey(spec, cfg))
+    scores = play(cfg, policy, count, seed=seed, prey_policy=task_prey(spec, cfg))
     captured = scores.success.astype(bool)
     low, high = wilson_interval(int(captured.sum()), captured.size)
     return {
         "episodes": int(captured.size),
-        "test_seed": spec.test_seed,
+        "test_seed": seed,
         "capture": float(captured.mean()),
         "capture_low": low,
         "capture_high": high,
@@ -56,19 +62,43 @@ def task_scores(name: str, make: PolicyFactory, episodes: int | None = None) -> 
 
 
 def play_suite(
-    suite: str, make: PolicyFactory, episodes: int | None = None, progress: bool = False
+    suite: str,
+    make: PolicyFactory,
+    episodes: int | None = None,
+    progress: bool = False,
+    version: int | None = None,
+    seeds: str = "test",
 ) -> dict[str, dict[str, Any]]:
-    """Every task of ``suite`` played by one policy instance: task name to its scores."""
-    names = get_suite_tasks(suite)
+    """Every task of ``suite`` (at ``version``, the current one by default) played by one
+    policy instance on the ``seeds`` of :data:`SEED_SETS`: task name to its scores."""
+    first_seed = suite_first_seed(suite, version, seeds)
+    names = get_suite(suite, version).tasks
     try:
         from tqdm import tqdm
     except ImportError:
         progress = False
     if not progress:
-        return {name: task_scores(name, make, episodes) for name in names}
+        return {name: task_scores(name, make, episodes, first_seed) for name in names}
     # as a context, the bar is cleared before an error is reported, not left half drawn
     with tqdm(names, desc=suite, unit="task", leave=False) as bar:
-        return {name: task_scores(name, make, episodes) for name in bar}
+        return {name: task_scores(name, make, episodes, first_seed) for name in bar}
 
 
-__all__ = ["play_suite", "task_scores"]
+def suite_first_seed(suite: str, version: int | None, seeds: str) -> int | None:
+    """The first seed of the ``seeds`` of a suite's version: ``None`` for its tasks' own test
+    seeds, the suite's calibration seed for ``"calibration"``; a ``ValueError`` names a seed
+    set that is not one of :data:`SEED_SETS` or that the suite does not have."""
+    if seeds not in SEED_SETS:
+        raise ValueError(f"seeds {seeds!r}; allowed: {', '.join(SEED_SETS)}")
+    spec = get_suite(suite, version)
+    if seeds == "test":
+        return None
+    if spec.calibration_seed is None:
+        raise ValueError(
+            f"suite {suite!r} version {spec.version} has no calibration seeds (it is a track, or "
+            "a tier of version 1, calibrated on its test seeds); allowed: --seeds test"
+        )
+    return spec.calibration_seed
+
+
+__all__ = ["play_suite", "suite_first_seed", "task_scores"]

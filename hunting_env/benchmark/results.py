@@ -11,8 +11,8 @@ import re
 from pathlib import Path
 from typing import Any
 
-from hunting_env.config.suites import get_suite_tasks, suite_hash
-from hunting_env.config.tasks import METRICS, SUITES, TASKS
+from hunting_env.config.suites import get_suite, suite_hash
+from hunting_env.config.tasks import METRICS, SUITE_VERSIONS, TASKS
 
 SCHEMA_VERSION = 1
 METHOD_PATTERN = "^[A-Za-z0-9_.+-]+$"
@@ -64,12 +64,15 @@ SCHEMA: dict[str, Any] = {
             "properties": {"seed": {"type": ["integer", "null"]}, "run": {"type": "string"}},
         },
         "full_protocol": {"type": "boolean"},
+        "seeds": {"enum": ["test", "calibration"]},
         "created": {"type": "string"},
         "tasks": {"type": "object", "minProperties": 1, "additionalProperties": TASK_SCHEMA},
     },
 }
 """What a results file holds. ``full_protocol`` is false when fewer episodes than the tasks'
-own were played (a quick check); a leaderboard takes full-protocol results only."""
+own were played (a quick check); a leaderboard takes full-protocol results only. ``seeds`` is
+``"calibration"`` for episodes from the suite's calibration seed, which only the calibration of
+the tiers reads; without it (the files of version 1) the episodes are the test episodes."""
 
 
 class ResultsError(ValueError):
@@ -77,21 +80,30 @@ class ResultsError(ValueError):
 
 
 def make_result(
-    suite: str, method: str, tasks: dict[str, dict], seed: int | None, run: str | None = None
+    suite: str,
+    method: str,
+    tasks: dict[str, dict],
+    seed: int | None,
+    run: str | None = None,
+    version: int | None = None,
+    seeds: str = "test",
 ) -> dict[str, Any]:
-    """A results document for one instance of ``method`` on ``suite``, validated."""
+    """A results document for one instance of ``method`` on ``suite`` at ``version`` (the
+    current one by default), played on ``seeds`` (``benchmark.play.SEED_SETS``), validated."""
     from hunting_env import __version__
 
-    full = all(tasks[name]["episodes"] >= TASKS[name].episodes for name in get_suite_tasks(suite))
+    spec = get_suite(suite, version)
+    full = all(tasks[name]["episodes"] >= TASKS[name].episodes for name in spec.tasks)
     result = {
         "schema_version": SCHEMA_VERSION,
         "package_version": __version__,
         "suite": suite,
-        "suite_version": SUITES[suite].version,
-        "suite_hash": suite_hash(suite),
+        "suite_version": spec.version,
+        "suite_hash": suite_hash(suite, spec.version),
         "method": method,
         "instance": {"seed": seed, **({"run": run} if run else {})},
         "full_protocol": full,
+        "seeds": seeds,
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "tasks": tasks,
     }
@@ -112,32 +124,40 @@ def validate(result: Any, source: str = "result") -> None:
     if errors:
         where = "/".join(map(str, errors[0].absolute_path)) or "(top level)"
         raise ResultsError(f"{source}: {where}: {errors[0].message}")
-    if result["suite"] in SUITES and result["suite_version"] == SUITES[result["suite"]].version:
-        expected = set(get_suite_tasks(result["suite"]))
-        if set(result["tasks"]) != expected:
-            raise ResultsError(
-                f"{source}: the tasks {sorted(result['tasks'])} are not suite "
-                f"{result['suite']!r}'s {sorted(expected)}"
-            )
     _check_numbers_are_finite(result, source)
-    current = (
-        result["suite"] in SUITES and result["suite_version"] == SUITES[result["suite"]].version
-    )
-    if current and result["suite_hash"] != suite_hash(result["suite"]):
+    spec = SUITE_VERSIONS.get(result["suite"], {}).get(result["suite_version"])
+    if spec is None:  # a suite or version this package does not define: checked as numbers
+        for name, scores in result["tasks"].items():
+            _check_task(scores, f"{source}: tasks/{name}")
+        return
+    if set(result["tasks"]) != set(spec.tasks):
+        raise ResultsError(
+            f"{source}: the tasks {sorted(result['tasks'])} are not suite "
+            f"{result['suite']!r} version {spec.version}'s {sorted(spec.tasks)}"
+        )
+    expected_hash = suite_hash(result["suite"], spec.version)
+    if result["suite_hash"] != expected_hash:
         raise ResultsError(
             f"{source}: suite_hash {result['suite_hash']} is not suite {result['suite']!r} "
-            f"version {result['suite_version']}'s {suite_hash(result['suite'])}"
+            f"version {spec.version}'s {expected_hash}"
+        )
+    calibration = result.get("seeds") == "calibration"
+    if calibration and spec.calibration_seed is None:
+        raise ResultsError(
+            f"{source}: seeds 'calibration', but suite {result['suite']!r} version "
+            f"{spec.version} has no calibration seeds; allowed: test"
         )
     for name, scores in result["tasks"].items():
         _check_task(scores, f"{source}: tasks/{name}")
-        if result["full_protocol"] and current:
-            spec = TASKS[name]
-            if scores["episodes"] < spec.episodes or scores["test_seed"] != spec.test_seed:
-                raise ResultsError(
-                    f"{source}: tasks/{name}: full_protocol with {scores['episodes']} episodes "
-                    f"from seed {scores['test_seed']}; the protocol plays {spec.episodes} from "
-                    f"seed {spec.test_seed}"
-                )
+        first = spec.calibration_seed if calibration else TASKS[name].test_seed
+        if result["full_protocol"] and (
+            scores["episodes"] < TASKS[name].episodes or scores["test_seed"] != first
+        ):
+            raise ResultsError(
+                f"{source}: tasks/{name}: full_protocol with {scores['episodes']} episodes "
+                f"from seed {scores['test_seed']}; the protocol plays {TASKS[name].episodes} "
+                f"from seed {first}"
+            )
 
 
 def _check_numbers_are_finite(value: Any, where: str) -> None:
@@ -194,9 +214,9 @@ def load_results(paths: list[str | Path]) -> list[dict[str, Any]]:
         validate(result, str(path))
         if not result["full_protocol"]:
             raise ResultsError(f"{path}: played fewer episodes than the protocol's")
-        key = (result["suite"], result["method"], result["instance"]["seed"])
+        key = (result["suite"], seed_set(result), result["method"], result["instance"]["seed"])
         if key in seen:
-            raise ResultsError(f"{path}: a second result for suite/method/seed {key}")
+            raise ResultsError(f"{path}: a second result for suite/seeds/method/seed {key}")
         seen.add(key)
         version = (result["suite_version"], result["suite_hash"])
         first = versions.setdefault(result["suite"], (version, path, set(result["tasks"])))
@@ -216,4 +236,18 @@ def load_results(paths: list[str | Path]) -> list[dict[str, Any]]:
     return results
 
 
-__all__ = ["SCHEMA", "ResultsError", "load_results", "make_result", "validate", "write_result"]
+def seed_set(result: dict[str, Any]) -> str:
+    """The episodes a result was played on: ``"test"`` (also for files without ``seeds``) or
+    ``"calibration"``."""
+    return result.get("seeds", "test")
+
+
+__all__ = [
+    "SCHEMA",
+    "ResultsError",
+    "load_results",
+    "make_result",
+    "seed_set",
+    "validate",
+    "write_result",
+]

@@ -9,12 +9,12 @@ from typing import Any
 
 from hunting_env.config.hunting_config import HuntingConfig
 from hunting_env.config.sections import REWARD_WEIGHTS
-from hunting_env.config.tasks import SUITES, TASKS, Task
+from hunting_env.config.tasks import SUITE_VERSIONS, SUITES, TASKS, WORST_CASE, Suite, Task
 
 ADDED_WITH_REWARD_V2 = ("reward_version", *REWARD_WEIGHTS[2])
-"""Configuration fields that reward version 2 added, left out of a task's content: the
-benchmark scores capture, not return, and without them the hashes of the suites made before
-them hold (a task that trains on its reward names it in its ``changes``)."""
+"""Configuration fields that reward version 2 added, left out of a task's content in the suites
+made before them (whose hashes thus hold); the calibrated suites (version 2 of the tiers on)
+hold every field, so a task trained on its reward is that reward's."""
 
 
 def get_task(name: str) -> Task:
@@ -24,11 +24,24 @@ def get_task(name: str) -> Task:
     return TASKS[name]
 
 
-def get_suite_tasks(name: str) -> tuple[str, ...]:
-    """The names of the tasks of the suite ``name``, or a ``ValueError`` that lists the suites."""
-    if name not in SUITES:
+def get_suite(name: str, version: int | None = None) -> Suite:
+    """The suite ``name`` at ``version`` (the current one by default), or a ``ValueError`` that
+    lists the suites or the suite's versions."""
+    if not isinstance(name, str) or name not in SUITES:
         raise ValueError(f"unknown suite {name!r}; allowed: {', '.join(SUITES)}")
-    return SUITES[name].tasks
+    if version is None:
+        return SUITES[name]
+    versions = SUITE_VERSIONS[name]
+    if isinstance(version, bool) or version not in versions:
+        allowed = ", ".join(map(str, versions))
+        raise ValueError(f"suite {name!r} has no version {version!r}; allowed: {allowed}")
+    return versions[version]
+
+
+def get_suite_tasks(name: str, version: int | None = None) -> tuple[str, ...]:
+    """The names of the tasks of the suite ``name`` at ``version`` (the current one by
+    default), or a ``ValueError`` that lists the suites or the versions."""
+    return get_suite(name, version).tasks
 
 
 def task_config(name: str, **changes: Any) -> HuntingConfig:
@@ -37,12 +50,14 @@ def task_config(name: str, **changes: Any) -> HuntingConfig:
     return HuntingConfig.from_scenario(name, **changes)
 
 
-def task_content(name: str) -> dict[str, Any]:
+def task_content(name: str, every_field: bool = False) -> dict[str, Any]:
     """What a task is, as JSON values: how it is played and every field of its configuration
-    (defaults included, so that a changed default changes the content)."""
+    (defaults included, so that a changed default changes the content); without
+    ``every_field``, the fields reward version 2 added are left out (the suites made before
+    them)."""
     spec = get_task(name)
     config = dataclasses.asdict(task_config(name))
-    for field in ADDED_WITH_REWARD_V2:
+    for field in () if every_field else ADDED_WITH_REWARD_V2:
         del config[field]
     content = {
         "name": name,
@@ -58,22 +73,34 @@ def task_content(name: str) -> dict[str, Any]:
     return content
 
 
-def suite_content(name: str) -> dict[str, Any]:
-    """A suite's version and its tasks' contents, in order."""
-    get_suite_tasks(name)
-    suite = SUITES[name]
-    return {
+def suite_content(name: str, version: int | None = None) -> dict[str, Any]:
+    """A suite's version and its tasks' contents, in order (the current version by default);
+    a calibrated suite's also its calibration seed and the worst-case protocol."""
+    suite = get_suite(name, version)
+    calibrated = suite.calibration_seed is not None
+    content = {
         "suite": name,
         "version": suite.version,
-        "tasks": [task_content(task) for task in suite.tasks],
+        "tasks": [task_content(task, every_field=calibrated) for task in suite.tasks],
     }
+    if calibrated:
+        content["calibration_seed"] = suite.calibration_seed
+        content["worst_case"] = WORST_CASE.options()
+    return content
 
 
-def suite_hash(name: str) -> str:
+def suite_hash(name: str, version: int | None = None) -> str:
     """The first 16 hexadecimal digits of the SHA-256 of the suite's content as canonical
     JSON: two results files with the same hash were played on the same tasks."""
-    text = json.dumps(suite_content(name), sort_keys=True, separators=(",", ":"))
+    text = json.dumps(suite_content(name, version), sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-__all__ = ["get_suite_tasks", "get_task", "suite_content", "suite_hash", "task_config"]
+__all__ = [
+    "get_suite",
+    "get_suite_tasks",
+    "get_task",
+    "suite_content",
+    "suite_hash",
+    "task_config",
+]

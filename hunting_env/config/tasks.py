@@ -2,8 +2,9 @@
 
 A task is a frozen configuration (a scenario and its changes) with its test seeds, its episode
 count and its metrics; a suite is a versioned list of tasks: the tiers ``easy``, ``medium`` and
-``hard``, and the tracks ``sensing``, ``adversary``, ``world`` and ``generalisation``. A task's
-name is also a configuration's name: ``HuntingConfig.from_scenario``,
+``hard``, and the tracks ``sensing``, ``adversary``, ``world`` and ``generalisation``. Every
+version of a suite stays playable (:data:`SUITE_VERSIONS`); :data:`SUITES` holds the current
+ones. A task's name is also a configuration's name: ``HuntingConfig.from_scenario``,
 ``hunting_env.parallel_env(task=...)`` and ``hunting-env train --task`` take it.
 
 A change to a task, a suite's list or a default that a task's configuration inherits changes
@@ -23,6 +24,12 @@ TEST_SEED = 10_000_000
 """The benchmark's test episodes are seeded from here on: disjoint from training seeds (below
 1,000,000), from the validation episodes (2,000,000 on) and from the evaluation suite's
 (1,000,000 on), which earlier choices among runs have seen."""
+CALIBRATION_SEED = 20_000_000
+"""From version 2 on, a tier is calibrated on episodes seeded from here (disjoint from the test
+episodes and from every range above), then reported on its test episodes."""
+SEED_SETS = ("test", "calibration")
+"""The episodes a suite is played on: its tasks' test seeds (results, the leaderboard), or the
+suite's calibration seed (the calibration of a tier, version 2 on)."""
 METRICS = ("capture", "clean_capture", "hold", "capture_time", "collisions")
 """What a task reports: the capture rate, capture without any contact, the fraction of the
 10 s after capture the ring is held, the capture time, and the contacts per episode."""
@@ -90,6 +97,8 @@ def _fast_prey_tasks() -> dict[str, Task]:
     return tasks
 
 
+FAST_PREY_TASKS = _fast_prey_tasks()
+"""The arena's fast preys, with and without obstacles, by name."""
 TASKS: dict[str, Task] = {
     # the paper and the scripted law's home ground
     "paper-case-a": task("paper_case_a", "the paper's case A: a straight prey", episodes=1),
@@ -140,7 +149,24 @@ TASKS: dict[str, Task] = {
     ),
     "mixed-team-prey-14.5": task("mixed_team", "the mixed team, a 14.5 m/s prey", prey_speed=14.5),
     "reactive-prey-19": task("reactive", "the reactive prey at 19 m/s", prey_speed=19.0),
-    **_fast_prey_tasks(),
+    **FAST_PREY_TASKS,
+    "arena-prey-21": task(
+        "arena",
+        "the reactive prey at 21 m/s (1.05x the team's top speed) in the 300 m arena",
+        prey_speed=21.0,
+    ),  # fmt: skip
+    "arena-prey-20-noise-x3": task(
+        "arena",
+        "the 20 m/s prey in the arena, three times the noisy sensors' noise",
+        prey_speed=20.0,
+        sensing_noise=_noise(3.0),
+    ),  # fmt: skip
+    "noisy-sensing-x5-delay-2": task(
+        "reactive",
+        "five times the noisy sensors' noise, measurements 0.2 s old",
+        sensing_noise=_noise(5.0),
+        sensing_delay=2,
+    ),  # fmt: skip
     # learned preys (a task's ``prey``)
     "reactive-learned-prey-speed": task(
         "reactive",
@@ -156,6 +182,14 @@ TASKS: dict[str, Task] = {
         prey_speed=20.0,
         **LEARNED_PREY,
     ),
+    "arena-learned-prey-20-n6": task(
+        "arena",
+        "six pursuers against the learned 20 m/s prey in the 300 m arena (prey_fast_v1)",
+        prey="prey_fast_v1",
+        prey_speed=20.0,
+        n_pursuers=6,
+        **LEARNED_PREY,
+    ),
 }
 """Every benchmark task by name."""
 
@@ -167,27 +201,72 @@ class Suite:
     version: int
     tasks: tuple[str, ...]
     summary: str
+    calibration_seed: int | None = None
+    """The first calibration episode's seed (:data:`CALIBRATION_SEED`) for a tier calibrated on
+    episodes of its own (version 2 on); ``None`` for the tiers of version 1, calibrated on their
+    test episodes, and for the tracks, which are not calibrated."""
+
+
+@dataclass(frozen=True)
+class WorstCase:
+    """The best-response protocol behind the leaderboard's worst-case column: a prey trained by
+    PPO against the frozen team alone (``hunting-env evaluate --best-response``) for
+    ``prey_steps`` steps, one prey per seed, then the team's capture against each prey on
+    ``episodes`` episodes seeded from ``first_seed``; the worst case is the lowest of them."""
+
+    scenario: str
+    changes: MappingProxyType
+    prey_steps: int
+    prey_seeds: tuple[int, ...]
+    episodes: int
+    first_seed: int
+
+    def options(self) -> dict[str, Any]:
+        """The protocol as the best-response command's options (``--budget``, ``--seeds``,
+        ``--scenario``, ``--episodes``, ``--seed-base``, ``--set``), as its results record them."""
+        return {
+            "budget": self.prey_steps,
+            "seeds": list(self.prey_seeds),
+            "scenario": self.scenario,
+            "episodes": self.episodes,
+            "seed_base": self.first_seed,
+            "set": [f"{name}={value}" for name, value in self.changes.items()],
+        }
+
+
+WORST_CASE = WorstCase(
+    scenario="reactive",
+    changes=MappingProxyType({"prey_action": "turn_and_speed", "prey_obs_version": 1}),
+    prey_steps=10_000_000,
+    prey_seeds=(0, 1, 2),
+    episodes=100,
+    first_seed=9_100_000,
+)
+"""The worst-case protocol of the tiers from version 2 on (part of their content): the prey that
+controls its speed, which escapes every team but the PSRO one by stopping or crawling
+(docs/environments/prey.md)."""
 
 
 TIERS = ("easy", "medium", "hard")
-"""The tiers, calibrated against the references (docs/benchmark/README.md, "Calibration"):
-easy, the scripted law captures at least 90%; medium, the law below 90% and the best reference
-at least 95%; hard, the best reference below 60% on every task, each task shown solvable."""
-SUITES: dict[str, Suite] = {
-    "easy": Suite(
-        1,
-        (
-            "paper-case-a",
-            "paper-case-b",
-            "straight",
-            "reactive",
-            "reactive-prey-12",
-            "reactive-delay-1",
-            "straight-delay-3",
-            "straight-obstacles",
-        ),  # fmt: skip
-        "the scripted law's home ground: the paper's cases, the reactive prey, a little delay",
-    ),
+"""The tiers, calibrated against every reference the project ships (docs/benchmark/README.md,
+"Calibration"): easy, the scripted law captures at least 90%; medium, the law below 90% and the
+best reference at least 95%; hard, every reference below 60% on every task, each task shown
+solvable. From version 2 on, the rule holds on the calibration episodes and the test episodes."""
+EASY_TASKS = (
+    "paper-case-a",
+    "paper-case-b",
+    "straight",
+    "reactive",
+    "reactive-prey-12",
+    "reactive-delay-1",
+    "straight-delay-3",
+    "straight-obstacles",
+)
+EASY = "the scripted law's home ground: the paper's cases, the reactive prey, a little delay"
+MEDIUM = "beyond the law, within reach of learning: erratic preys, larger teams, late sensing"
+HARD = "where every reference fails most of the time, yet some policy succeeds"
+TIERS_V1: dict[str, Suite] = {
+    "easy": Suite(1, EASY_TASKS, EASY),
     "medium": Suite(
         1,
         (
@@ -202,12 +281,36 @@ SUITES: dict[str, Suite] = {
             "arena",
             "ring-comm",
         ),  # fmt: skip
-        "beyond the law, within reach of learning: erratic preys, larger teams, late sensing",
+        MEDIUM,
     ),
     "hard": Suite(
         1,
         ("noisy-sensing-x7", "mixed-team-prey-14.5", "arena-prey-20", "arena-obstacles-prey-20"),
-        "where every reference fails most of the time, yet some policy succeeds",
+        HARD,
+    ),
+}
+"""The tiers of version 1, calibrated on their test episodes and without the feed-forward law
+and the shipped teams: the law captured ``reactive-delay-2`` 84% on its test episodes and 97% on
+the calibration episodes, and ``cooperative_feedforward`` three of the four hard tasks 68-92%."""
+SUITES: dict[str, Suite] = {
+    "easy": Suite(2, EASY_TASKS, EASY, CALIBRATION_SEED),
+    "medium": Suite(
+        2,
+        tuple(name for name in TIERS_V1["medium"].tasks if name != "reactive-delay-2"),
+        MEDIUM,
+        CALIBRATION_SEED,
+    ),
+    "hard": Suite(
+        2,
+        (
+            "noisy-sensing-x7",
+            "noisy-sensing-x5-delay-2",
+            "arena-prey-21",
+            "arena-prey-20-noise-x3",
+            "arena-learned-prey-20-n6",
+        ),  # fmt: skip
+        HARD,
+        CALIBRATION_SEED,
     ),
     "sensing": Suite(
         1,
@@ -231,7 +334,7 @@ SUITES: dict[str, Suite] = {
         (
             "reactive-prey-16",
             "reactive-prey-19",
-            *(name for name in TASKS if "-prey-2" in name and not TASKS[name].prey),
+            *FAST_PREY_TASKS,
             "reactive-learned-prey-speed",
             "arena-learned-prey-20",
         ),
@@ -256,6 +359,25 @@ SUITES: dict[str, Suite] = {
         "team sizes and prey speeds outside the training mixture (3-6 pursuers, 10 and 14 m/s)",
     ),
 }
-"""Every suite by name: the tiers, then the tracks."""
+"""Every suite by name, at its current version: the tiers, then the tracks."""
+SUITE_VERSIONS: dict[str, dict[int, Suite]] = {
+    name: {**({1: TIERS_V1[name]} if name in TIERS_V1 else {}), suite.version: suite}
+    for name, suite in SUITES.items()
+}
+"""Every suite by name and version: the tiers of version 1 beside the current ones."""
 
-__all__ = ["METRICS", "SUITES", "TASKS", "TEST_SEED", "TIERS", "Suite", "Task", "task"]
+__all__ = [
+    "CALIBRATION_SEED",
+    "METRICS",
+    "SEED_SETS",
+    "SUITES",
+    "SUITE_VERSIONS",
+    "TASKS",
+    "TEST_SEED",
+    "TIERS",
+    "WORST_CASE",
+    "Suite",
+    "WorstCase",
+    "Task",
+    "task",
+]

@@ -18,27 +18,29 @@ from hunting_env.benchmark.results import (
     validate,
     write_result,
 )
-from hunting_env.config.suites import get_suite_tasks, suite_hash
+from hunting_env.config.suites import get_suite, get_suite_tasks, suite_hash
 from hunting_env.config.tasks import TASKS
 from hunting_env.training.evaluation.stats import wilson_interval
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def fake_result(suite, method, rates, seed=None):
-    """A valid result of ``method`` capturing each task of ``suite`` at the given rates."""
+def fake_result(suite, method, rates, seed=None, version=None, seeds="test"):
+    """A valid result of ``method`` capturing each task of ``suite`` (at ``version``) at the
+    given rates, on its test or its calibration episodes."""
     tasks = {}
-    for name, rate in zip(get_suite_tasks(suite), rates, strict=True):
+    first = get_suite(suite, version).calibration_seed if seeds == "calibration" else None
+    for name, rate in zip(get_suite_tasks(suite, version), rates, strict=True):
         n = TASKS[name].episodes
         k = round(rate * n)
         low, high = wilson_interval(k, n)
         tasks[name] = {
-            "episodes": n, "test_seed": TASKS[name].test_seed, "capture": k / n,
+            "episodes": n, "test_seed": first or TASKS[name].test_seed, "capture": k / n,
             "capture_low": low, "capture_high": high, "clean_capture": k / n,
             "hold": 1.0 if k else None, "capture_time": 9.0 if k else None,
             "collisions": 0.0, "outcomes": "1" * k + "0" * (n - k),
         }  # fmt: skip
-    return make_result(suite, method, tasks, seed)
+    return make_result(suite, method, tasks, seed, version=version, seeds=seeds)
 
 
 HARD = get_suite_tasks("hard")
@@ -79,13 +81,53 @@ def test_a_damaged_result_is_refused_by_name(damage, message):
 
 
 def test_results_of_two_suite_versions_are_never_mixed(tmp_path):
-    old = fake_result("hard", "law", rates("hard", 0.1))
+    old = fake_result("hard", "law", [0.1] * len(get_suite_tasks("hard", 1)), version=1)
     new = fake_result("hard", "ppo", rates("hard", 0.5), seed=0)
-    old.update(suite_version=2, suite_hash="0123456789abcdef")
+    assert (old["suite_version"], old["suite_hash"]) == (1, suite_hash("hard", 1))
     files = write_all(tmp_path, [old, new])
     with pytest.raises(ResultsError, match="different suite versions are never compared"):
         load_results(files)
     assert benchmark(["--report", *map(str, files), "--out", str(tmp_path / "board")]) == 2
+
+
+def test_an_earlier_versions_hash_and_tasks_are_checked_too():
+    old = fake_result("hard", "law", [0.1] * len(get_suite_tasks("hard", 1)), version=1)
+    with pytest.raises(ResultsError, match="is not suite 'hard' version 1's ac5ef3629d8e9d53"):
+        validate(dict(old, suite_hash=suite_hash("hard")), "old.json")
+    with pytest.raises(ResultsError, match="are not suite 'hard' version 1's"):
+        validate(dict(old, tasks=fake_result("hard", "law", rates("hard", 0.1))["tasks"]))
+
+
+def test_calibration_results_are_checked_against_the_calibration_seed():
+    calibrating = fake_result("hard", "law", rates("hard", 0.1), seeds="calibration")
+    assert {t["test_seed"] for t in calibrating["tasks"].values()} == {20_000_000}
+    validate(calibrating)
+    on_test_seeds = fake_result("hard", "law", rates("hard", 0.1))
+    with pytest.raises(ResultsError, match=r"the protocol plays 100 from seed 20000000"):
+        validate(dict(on_test_seeds, seeds="calibration"), "cal.json")
+    track = fake_result("sensing", "law", rates("sensing", 0.1))
+    with pytest.raises(ResultsError, match="has no calibration seeds; allowed: test"):
+        validate(dict(track, seeds="calibration"))
+
+
+def test_the_calibration_reads_both_seed_sets_and_the_leaderboard_only_the_test_episodes(tmp_path):
+    test = [fake_result("hard", m, rates("hard", 0.3)) for m in ("cooperative", "other")]
+    calibrating = fake_result("hard", "cooperative", rates("hard", 0.3), seeds="calibration")
+    other = fake_result("hard", "other", rates("hard", 0.3, t1=0.7), seeds="calibration")
+    files = write_all(tmp_path, test) + write_all(tmp_path / "cal", [calibrating, other])
+    document = build_report(files, tmp_path / "board", figures=False)
+    (check,) = document["calibration"]
+    assert [row["meets_rule"] for row in check["tasks"]] == [True, False, True, True, True]
+    assert check["tasks"][1]["calibration"]["best_capture"] == 0.7
+    assert document["suites"]["hard"]["methods"]["other"]["mean"] == pytest.approx(0.3)
+    table = (tmp_path / "board" / "calibration.md").read_text()
+    assert "| hard | " + HARD[1] + " | 30% / 30% | other / cooperative | 70% / 30% |" in table
+    with pytest.raises(
+        ValueError, match=r"the references on the calibration episodes \['cooperative'\]"
+    ):
+        build_report(files[:3], tmp_path / "board2", figures=False)
+    with pytest.raises(ValueError, match="without their test results"):
+        build_report(files[2:], tmp_path / "board3", figures=False)
 
 
 def test_repeated_and_quick_check_results_are_refused(tmp_path):
@@ -163,7 +205,37 @@ def test_the_command_lists_plays_and_writes_valid_results(tmp_path, capsys):
     with pytest.raises(SystemExit) as exit_status:
         benchmark(["--tier", "hard"])
     assert exit_status.value.code == 2
-    assert "--policy or --learned" in capsys.readouterr().err
+    assert "--policy, --learned or --references" in capsys.readouterr().err
+
+
+def test_an_earlier_version_and_the_calibration_episodes_are_played_by_option(tmp_path, capsys):
+    assert "hard version 1 (hash ac5ef3629d8e9d53, --suite-version 1)" in _listing(capsys)
+    out = tmp_path / "v1"
+    assert benchmark(["--tier", "hard", "--suite-version", "1", "--policy", "pure_pursuit",
+                      "--episodes", "2", "--out", str(out)]) == 0  # fmt: skip
+    result = json.loads((out / "results" / "pure_pursuit.json").read_text())
+    assert (result["suite_version"], list(result["tasks"])) == (1, list(get_suite_tasks("hard", 1)))
+    out = tmp_path / "cal"
+    assert benchmark(["--tier", "hard", "--seeds", "calibration", "--policy", "pure_pursuit",
+                      "--out", str(out), "--no-figures"]) == 0  # fmt: skip
+    result = json.loads((out / "results" / "pure_pursuit.json").read_text())
+    assert result["seeds"] == "calibration" and result["full_protocol"]
+    assert {t["test_seed"] for t in result["tasks"].values()} == {20_000_000}
+    assert "give them to --report with the test results of hard" in capsys.readouterr().out
+    capsys.readouterr()
+    assert benchmark(["--tier", "hard", "--suite-version", "3", "--policy", "random",
+                      "--out", str(tmp_path / "x")]) == 2  # fmt: skip
+    assert "suite 'hard' has no version 3; allowed: 1, 2" in capsys.readouterr().err
+    assert benchmark(["--tier", "sensing", "--seeds", "calibration", "--policy", "random",
+                      "--out", str(tmp_path / "y")]) == 2  # fmt: skip
+    assert "has no calibration seeds" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists() and not (tmp_path / "y" / "results").exists()
+
+
+def _listing(capsys) -> str:
+    capsys.readouterr()
+    assert benchmark(["--list"]) == 0
+    return capsys.readouterr().out
 
 
 def test_the_intervals_are_the_same_from_run_to_run():

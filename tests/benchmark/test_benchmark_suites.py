@@ -2,6 +2,7 @@
 API and passing the checkers, and ``train --task``."""
 
 import dataclasses
+import itertools
 
 import gymnasium as gym
 import pytest
@@ -11,14 +12,28 @@ from pettingzoo.test import api_test, parallel_api_test
 import hunting_env
 from hunting_env import HuntingConfig, hunting_v1
 from hunting_env.config.scenarios import SCENARIOS
-from hunting_env.config.suites import get_suite_tasks, suite_content, suite_hash, task_config
-from hunting_env.config.tasks import SUITES, TASKS, TIERS
+from hunting_env.config.suites import (
+    get_suite,
+    get_suite_tasks,
+    suite_content,
+    suite_hash,
+    task_config,
+)
+from hunting_env.config.tasks import (
+    CALIBRATION_SEED,
+    SUITE_VERSIONS,
+    SUITES,
+    TASKS,
+    TEST_SEED,
+    TIERS,
+)
+from hunting_env.core.batched import MAX_NUM_ENVS
 from hunting_env.training.recipes.arguments import parse_args
 
 PINNED = {
-    "easy": "8afc1a652fc99751",
-    "medium": "f6a8a20b2f865b84",
-    "hard": "ac5ef3629d8e9d53",
+    "easy": "26e9745e99b4c1e7",
+    "medium": "e1e992e3ee46de20",
+    "hard": "9657e27cb245ea52",
     "sensing": "2ccd473cf62f28f8",
     "adversary": "86d056d1edcea960",
     "world": "2313a431e4a52bd7",
@@ -26,10 +41,50 @@ PINNED = {
 }
 """The suites' content hashes. A change here comes with a new suite version (docs/benchmark):
 results of two versions are never compared."""
+PINNED_EARLIER = {
+    ("easy", 1): "8afc1a652fc99751",
+    ("medium", 1): "f6a8a20b2f865b84",
+    ("hard", 1): "ac5ef3629d8e9d53",
+}
+"""The tiers of version 1, still playable: their contents are what they were."""
 
 
 def test_suite_hashes_are_pinned():
     assert {name: suite_hash(name) for name in SUITES} == PINNED
+    earlier = {
+        (name, version): suite_hash(name, version)
+        for name, versions in SUITE_VERSIONS.items()
+        for version in versions
+        if version != SUITES[name].version
+    }
+    assert earlier == PINNED_EARLIER
+
+
+def test_the_tiers_of_version_2_are_calibrated_on_seeds_of_their_own():
+    ranges = {
+        "test": range(TEST_SEED, TEST_SEED + MAX_NUM_ENVS),
+        "calibration": range(CALIBRATION_SEED, CALIBRATION_SEED + MAX_NUM_ENVS),
+        "training, evaluation and validation": range(0, 3_000_000),
+        "the issues' unseen seeds": range(9_100_000, 9_100_000 + MAX_NUM_ENVS),
+    }
+    for a, b in itertools.combinations(ranges.values(), 2):
+        assert a.stop <= b.start or b.stop <= a.start
+    for tier in TIERS:
+        content = suite_content(tier)
+        assert (content["version"], content["calibration_seed"]) == (2, CALIBRATION_SEED)
+        assert all(task["config"]["reward_version"] == 2 for task in content["tasks"])
+        assert "calibration_seed" not in suite_content(tier, 1)
+        assert all(
+            "reward_version" not in task["config"] for task in suite_content(tier, 1)["tasks"]
+        )
+    assert get_suite("sensing").calibration_seed is None
+
+
+def test_an_unknown_suite_version_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"suite 'hard' has no version 3; allowed: 1, 2"):
+        get_suite_tasks("hard", 3)
+    with pytest.raises(ValueError, match=r"suite 'sensing' has no version 2; allowed: 1"):
+        suite_hash("sensing", 2)
 
 
 def test_any_change_to_a_task_changes_the_hash(monkeypatch):
