@@ -143,7 +143,8 @@ def _task_against_rule(suite: str, task: str, methods: dict[str, list[dict]]) ->
     means = {
         m: float(np.mean([r["tasks"][task]["capture"] for r in rs])) for m, rs in methods.items()
     }
-    best = max(means, key=means.get)
+    tied = sorted(m for m in means if means[m] == max(means.values()))
+    best = LAW if LAW in tied else tied[0]  # among equals, the law, else the first by name
     solvable = max(r["tasks"][task]["capture_low"] for rs in methods.values() for r in rs) > 0
     law = means.get(LAW)
     rule = {
@@ -151,8 +152,8 @@ def _task_against_rule(suite: str, task: str, methods: dict[str, list[dict]]) ->
         "medium": law is not None and law < EASY_LAW and means[best] >= MEDIUM_BEST,
         "hard": means[best] < HARD_BEST and solvable,
     }.get(suite, True)
-    return {"task": task, "law": law, "best": best, "best_capture": means[best],
-            "solvable": solvable, "meets_rule": rule}  # fmt: skip
+    return {"task": task, "law": law, "best": best, "tied": len(tied) - 1,
+            "best_capture": means[best], "solvable": solvable, "meets_rule": rule}  # fmt: skip
 
 
 def calibration(

@@ -106,14 +106,20 @@ def calibration_table(checks: list[dict[str, Any]]) -> str:
         for row in check["tasks"]:
             sets = [row["calibration"], row] if "calibration" in row else [row]
             law = " / ".join(_pct(r["law"]) for r in sets)
-            best = " / ".join(r["best"] for r in sets)
+            best = " / ".join(
+                r["best"] + (f" (+{r['tied']})" if r.get("tied") else "") for r in sets
+            )
             capture = " / ".join(_pct(r["best_capture"]) for r in sets)
             solvable = all(r["solvable"] for r in sets)
             lines.append(
                 f"| {check['suite']} | {row['task']} | {law} | {best} | {capture} | "
                 f"{'yes' if solvable else 'no'} | {'yes' if row['meets_rule'] else '**no**'} |"
             )
-    lines.append("")
+    lines += [
+        "",
+        "(+k): k more references capture as much (the law is named when it is among them).",
+        "",
+    ]
     for check in checks:
         names = ", ".join(f"`{name}`" for name in check["references"])
         lines.append(f"- {check['suite']}: {len(check['references'])} references, {names}")

@@ -121,7 +121,7 @@ def test_the_calibration_reads_both_seed_sets_and_the_leaderboard_only_the_test_
     assert check["tasks"][1]["calibration"]["best_capture"] == 0.7
     assert document["suites"]["hard"]["methods"]["other"]["mean"] == pytest.approx(0.3)
     table = (tmp_path / "board" / "calibration.md").read_text()
-    assert "| hard | " + HARD[1] + " | 30% / 30% | other / cooperative | 70% / 30% |" in table
+    assert "| hard | " + HARD[1] + " | 30% / 30% | other / cooperative (+1) | 70% / 30% |" in table
     with pytest.raises(
         ValueError, match=r"the references on the calibration episodes \['cooperative'\]"
     ):
