@@ -64,12 +64,15 @@ def test_the_curves_of_the_committed_runs_are_drawn(tmp_path):
     for run in runs:
         report = json.loads(run.read_text())
         assert set(report["capture"]) == SUITE
-        if not run.name.startswith("benchmarl"):  # the page: all nine capture the whole suite
-            assert min(report["capture"].values()) == 1.0, run.name
         seed, straight = report["args"]["seed"], report["capture"]["straight"]
-        if report["library"] == "benchmarl":  # each BenchMARL run is in the page's table
+        if report["library"] == "benchmarl":  # each BenchMARL and RLlib run is in the table
             label = f"BenchMARL {report['algorithm'].upper()}"
-            assert re.search(rf"\| {label} [^|]*\| {seed} \| {straight:.0%} ", page), run.name
+        elif report["library"] == "rllib":
+            label = "RLlib PPO"
+        else:  # the page: the nine runs of TorchRL and SB3 capture the whole suite
+            assert min(report["capture"].values()) == 1.0, run.name
+            continue
+        assert re.search(rf"\| {label} [^|]*\| {seed} \| {straight:.0%} ", page), run.name
     out = tmp_path / "curves.png"
     result = subprocess.run(
         [sys.executable, str(EXAMPLES / "plot_curves.py"), *map(str, runs), "--out", str(out)],
