@@ -7,12 +7,15 @@ episodes, all pursuers sharing one policy. PPO is ``PPO("MlpPolicy", venv)`` wit
 for the rollout's shape, which fits the budget to this machine (docs/train_with_your_library.md):
 ``n_steps`` 256 per slot and minibatches of 1,536 (SB3: 2,048 and 64, which with 192 slots would
 make 6,000 gradient steps a rollout). The run writes ``result.json`` (capture rates on unseen
-episodes, ``suite.py``, agent-steps, wall-clock, the learning curve) in ``--out``.
+episodes, ``suite.py``, agent-steps, wall-clock, the learning curve) in ``--out``, and the
+trained model as a run the package plays (``model.zip``, ``run.json`` and the identity
+``vecnormalize.pkl`` its loader reads: ``hunting-env benchmark --learned NAME=FOLDER``).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 from pathlib import Path
@@ -23,6 +26,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from suite import capture_rates, version_2
 
 from hunting_env.envs.vec_env import HuntingVecEnv
+from hunting_env.observe.observation import obs_fields
 
 
 class Curve(BaseCallback):
@@ -49,6 +53,25 @@ class Curve(BaseCallback):
         self.ends = self.captures = 0
 
 
+def write_run(model, args, out: Path) -> None:
+    """``model.zip`` with the record and statistics that ``hunting_env.training.runs.policy``
+    reads: the configuration it trained on (``version_2(args.scenario)``: the observation is the
+    same through SuperSuit) and a ``VecNormalize`` that normalises nothing, as trained."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    cfg = version_2(args.scenario)
+    model.save(out / "model.zip")
+    identity = VecNormalize(HuntingVecEnv(cfg, num_episodes=1), norm_obs=False, norm_reward=False)
+    identity.save(str(out / "vecnormalize.pkl"))  # pickled without its environment
+    record = {
+        "library": "stable-baselines3",
+        "args": {"algo": "ppo", "seed": args.seed, "scenario": args.scenario, "backend": "sb3"},
+        "config": dataclasses.asdict(cfg),
+        "observation_fields": list(obs_fields(cfg)),
+    }
+    (out / "run.json").write_text(json.dumps(record, indent=2, default=list))
+
+
 def learn_and_report(model, args, path: str) -> dict:
     """Train ``model`` for ``--agent-steps``, then write its ``model.zip`` and ``result.json``
     (the suite's capture rates of its deterministic actions) in ``--out``."""
@@ -72,7 +95,7 @@ def learn_and_report(model, args, path: str) -> dict:
     }
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    model.save(out / "model.zip")
+    write_run(model, args, out)
     (out / "result.json").write_text(json.dumps(result, indent=2))
     print(json.dumps(result["capture"]))
     return result

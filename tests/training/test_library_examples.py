@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -49,6 +50,16 @@ def test_an_example_trains_and_reports_the_suite(tmp_path, script):
     assert report["agent_steps"] >= budget and report["seconds"] > 0
     steps = [point["agent_steps"] for point in report["curve"]]
     assert steps and steps == sorted(steps) and steps[-1] <= report["agent_steps"]
+    if script.startswith("sb3"):  # the model, as a run the package plays
+        from stable_baselines3 import PPO
+
+        from hunting_env.benchmark.play import task_scores
+        from hunting_env.training.runs.policy import load_run
+
+        policy, model = load_run(tmp_path), PPO.load(tmp_path / "model.zip", device="cpu")
+        obs = np.random.default_rng(0).normal(size=(5, policy.obs_size)).astype(np.float32)
+        assert np.allclose(policy(obs), model.predict(obs, deterministic=True)[0])
+        assert task_scores("straight", lambda cfg: policy, episodes=2)["episodes"] == 2
 
 
 def test_the_page_shows_every_example():
