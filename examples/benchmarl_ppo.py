@@ -33,7 +33,6 @@ writes its actor and plays its episodes again.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import time
 from pathlib import Path
@@ -47,9 +46,10 @@ from benchmarl.models.mlp import MlpConfig
 from suite import capture_rates
 
 from hunting_env import HuntingConfig
-from hunting_env.observe.observation import obs_dim, obs_fields
+from hunting_env.observe.observation import obs_dim
 from hunting_env.training.backends.benchmarl.experiment import batched_policy, export_actor
 from hunting_env.training.backends.benchmarl.task import HuntingTask
+from hunting_env.training.runs.record import playable_record
 
 TASK_CONFIG = Path(__file__).parent / "benchmarl" / "conf" / "task" / "hunting" / "mixed.yaml"
 ALGORITHMS = {"mappo": MappoConfig, "ippo": IppoConfig}
@@ -118,10 +118,7 @@ def write_actor(experiment: Experiment, args: argparse.Namespace, task: dict) ->
         "algo": args.algo,
         "seed": args.seed,
         "agent_steps": experiment.total_frames * cfg.n_pursuers,
-        "args": {"algo": args.algo, "seed": args.seed, "scenario": "mixed", "backend": "benchmarl"},
-        "config": dataclasses.asdict(cfg),
-        "observation_fields": list(obs_fields(cfg)),
-        "obs_size": obs_dim(cfg),
+        **playable_record(cfg, args.algo, args.seed, "mixed", "benchmarl"),
         "network": network,
     }
     (args.out / "run.json").write_text(json.dumps(record, indent=2))

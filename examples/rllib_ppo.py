@@ -27,7 +27,6 @@ which ``hunting-env benchmark --learned NAME=FOLDER`` plays.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import time
 from pathlib import Path
@@ -42,8 +41,9 @@ from ray.tune.registry import register_env
 from suite import capture_rates
 
 from hunting_env import hunting_v2
-from hunting_env.observe.observation import obs_dim, obs_fields
+from hunting_env.observe.observation import obs_dim
 from hunting_env.training.backends.rllib.actor import export_actor
+from hunting_env.training.runs.record import playable_record
 
 ENV_NAME = "hunting_v2_mixed"
 BATCH_SIZE = 20_000
@@ -112,10 +112,7 @@ def write_actor(module, args: argparse.Namespace, agent_steps: int) -> None:
         "algo": "ppo",
         "seed": args.seed,
         "agent_steps": agent_steps,
-        "args": {"algo": "ppo", "seed": args.seed, "scenario": "mixed", "backend": "rllib"},
-        "config": dataclasses.asdict(cfg),
-        "observation_fields": list(obs_fields(cfg)),
-        "obs_size": obs_dim(cfg),
+        **playable_record(cfg, "ppo", args.seed, "mixed", "rllib"),
         "network": network,
     }
     (args.out / "run.json").write_text(json.dumps(record, indent=2, default=str))

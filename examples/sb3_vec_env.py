@@ -15,7 +15,6 @@ trained model as a run the package plays (``model.zip``, ``run.json`` and the id
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import time
 from pathlib import Path
@@ -26,7 +25,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from suite import capture_rates, version_2
 
 from hunting_env.envs.vec_env import HuntingVecEnv
-from hunting_env.observe.observation import obs_fields
+from hunting_env.training.runs.record import playable_record
 
 
 class Curve(BaseCallback):
@@ -65,9 +64,7 @@ def write_run(model, args, out: Path) -> None:
     identity.save(str(out / "vecnormalize.pkl"))  # pickled without its environment
     record = {
         "library": "stable-baselines3",
-        "args": {"algo": "ppo", "seed": args.seed, "scenario": args.scenario, "backend": "sb3"},
-        "config": dataclasses.asdict(cfg),
-        "observation_fields": list(obs_fields(cfg)),
+        **playable_record(cfg, "ppo", args.seed, args.scenario, "sb3"),
     }
     (out / "run.json").write_text(json.dumps(record, indent=2, default=list))
 

@@ -132,10 +132,10 @@ def _run_name(run: str) -> str:
 
 def play_command(args) -> int:
     """Play the suite for every instance, write its results file, then the suite's table."""
-    from hunting_env.benchmark.play import play_suite, suite_first_seed
+    from hunting_env.benchmark.play import play_suite
     from hunting_env.benchmark.report import build_report
     from hunting_env.benchmark.results import make_result, write_result
-    from hunting_env.config.suites import get_suite
+    from hunting_env.config.suites import get_suite, suite_first_seed
 
     version = get_suite(args.tier, args.suite_version).version  # an unknown one refused here
     suite_first_seed(args.tier, version, args.seeds)  # and seeds it does not have

@@ -10,8 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from hunting_env.config.suites import get_suite, get_task, task_config
-from hunting_env.config.tasks import SEED_SETS
+from hunting_env.config.suites import get_suite, get_task, suite_first_seed, task_config
 from hunting_env.observe.observation import fit_policy
 from hunting_env.paper.episodes import play
 from hunting_env.training.evaluation.stats import wilson_interval
@@ -84,21 +83,4 @@ def play_suite(
         return {name: task_scores(name, make, episodes, first_seed) for name in bar}
 
 
-def suite_first_seed(suite: str, version: int | None, seeds: str) -> int | None:
-    """The first seed of the ``seeds`` of a suite's version: ``None`` for its tasks' own test
-    seeds, the suite's calibration seed for ``"calibration"``; a ``ValueError`` names a seed
-    set that is not one of :data:`SEED_SETS` or that the suite does not have."""
-    if seeds not in SEED_SETS:
-        raise ValueError(f"seeds {seeds!r}; allowed: {', '.join(SEED_SETS)}")
-    spec = get_suite(suite, version)
-    if seeds == "test":
-        return None
-    if spec.calibration_seed is None:
-        raise ValueError(
-            f"suite {suite!r} version {spec.version} has no calibration seeds (it is a track, or "
-            "a tier of version 1, calibrated on its test seeds); allowed: --seeds test"
-        )
-    return spec.calibration_seed
-
-
-__all__ = ["play_suite", "suite_first_seed", "task_scores"]
+__all__ = ["play_suite", "task_scores"]

@@ -38,8 +38,8 @@ def suite_section(
     (``benchmark.worst_case.load_worst_cases``), a column of each method's worst case."""
     first = next(iter(methods.values()))[0]
     rows = {name: method_summary(runs) for name, runs in methods.items()}
-    for name, row in rows.items():
-        if worst_cases is not None:
+    if worst_cases is not None:
+        for name, row in rows.items():
             row["worst_case"] = worst_cases.get(name)
     improvement = improvement_over_law(methods)
     # by the mean over (seed, task), ties broken by the tasks solved, then the worst task

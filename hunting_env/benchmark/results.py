@@ -11,8 +11,8 @@ import re
 from pathlib import Path
 from typing import Any
 
-from hunting_env.config.suites import get_suite, suite_hash
-from hunting_env.config.tasks import METRICS, SUITE_VERSIONS, TASKS
+from hunting_env.config.suites import get_suite, suite_first_seed, suite_hash
+from hunting_env.config.tasks import METRICS, SEED_SETS, SUITE_VERSIONS, TASKS
 
 SCHEMA_VERSION = 1
 METHOD_PATTERN = "^[A-Za-z0-9_.+-]+$"
@@ -64,7 +64,7 @@ SCHEMA: dict[str, Any] = {
             "properties": {"seed": {"type": ["integer", "null"]}, "run": {"type": "string"}},
         },
         "full_protocol": {"type": "boolean"},
-        "seeds": {"enum": ["test", "calibration"]},
+        "seeds": {"enum": list(SEED_SETS)},
         "created": {"type": "string"},
         "tasks": {"type": "object", "minProperties": 1, "additionalProperties": TASK_SCHEMA},
     },
@@ -89,7 +89,7 @@ def make_result(
     seeds: str = "test",
 ) -> dict[str, Any]:
     """A results document for one instance of ``method`` on ``suite`` at ``version`` (the
-    current one by default), played on ``seeds`` (``benchmark.play.SEED_SETS``), validated."""
+    current one by default), played on ``seeds`` (``config.tasks.SEED_SETS``), validated."""
     from hunting_env import __version__
 
     spec = get_suite(suite, version)
@@ -141,15 +141,13 @@ def validate(result: Any, source: str = "result") -> None:
             f"{source}: suite_hash {result['suite_hash']} is not suite {result['suite']!r} "
             f"version {spec.version}'s {expected_hash}"
         )
-    calibration = result.get("seeds") == "calibration"
-    if calibration and spec.calibration_seed is None:
-        raise ResultsError(
-            f"{source}: seeds 'calibration', but suite {result['suite']!r} version "
-            f"{spec.version} has no calibration seeds; allowed: test"
-        )
+    try:
+        calibration_seed = suite_first_seed(result["suite"], spec.version, seed_set(result))
+    except ValueError as exc:
+        raise ResultsError(f"{source}: {exc}") from None
     for name, scores in result["tasks"].items():
         _check_task(scores, f"{source}: tasks/{name}")
-        first = spec.calibration_seed if calibration else TASKS[name].test_seed
+        first = TASKS[name].test_seed if calibration_seed is None else calibration_seed
         if result["full_protocol"] and (
             scores["episodes"] < TASKS[name].episodes or scores["test_seed"] != first
         ):

@@ -9,7 +9,15 @@ from typing import Any
 
 from hunting_env.config.hunting_config import HuntingConfig
 from hunting_env.config.sections import REWARD_WEIGHTS
-from hunting_env.config.tasks import SUITE_VERSIONS, SUITES, TASKS, WORST_CASE, Suite, Task
+from hunting_env.config.tasks import (
+    SEED_SETS,
+    SUITE_VERSIONS,
+    SUITES,
+    TASKS,
+    WORST_CASE,
+    Suite,
+    Task,
+)
 
 ADDED_WITH_REWARD_V2 = ("reward_version", *REWARD_WEIGHTS[2])
 """Configuration fields that reward version 2 added, left out of a task's content in the suites
@@ -42,6 +50,23 @@ def get_suite_tasks(name: str, version: int | None = None) -> tuple[str, ...]:
     """The names of the tasks of the suite ``name`` at ``version`` (the current one by
     default), or a ``ValueError`` that lists the suites or the versions."""
     return get_suite(name, version).tasks
+
+
+def suite_first_seed(suite: str, version: int | None, seeds: str) -> int | None:
+    """The first seed of the ``seeds`` (:data:`SEED_SETS`) of a suite's version: ``None`` for
+    its tasks' own test seeds, the suite's calibration seed for ``"calibration"``; a
+    ``ValueError`` names a seed set that is not one of them or that the suite does not have."""
+    if seeds not in SEED_SETS:
+        raise ValueError(f"seeds {seeds!r}; allowed: {', '.join(SEED_SETS)}")
+    spec = get_suite(suite, version)
+    if seeds == "test":
+        return None
+    if spec.calibration_seed is None:
+        raise ValueError(
+            f"suite {suite!r} version {spec.version} has no calibration seeds; allowed: test "
+            "(it is a track, or a tier of version 1, calibrated on its test seeds)"
+        )
+    return spec.calibration_seed
 
 
 def task_config(name: str, **changes: Any) -> HuntingConfig:
@@ -101,6 +126,7 @@ __all__ = [
     "get_suite_tasks",
     "get_task",
     "suite_content",
+    "suite_first_seed",
     "suite_hash",
     "task_config",
 ]

@@ -161,12 +161,29 @@ def _text(args: dict, name: str, path: Path, default: str | None = None) -> str:
     return value
 
 
+def playable_record(cfg, algo: str, seed: int, scenario: str, backend: str) -> dict[str, Any]:
+    """What :func:`read_record` needs to play a pursuers' run trained on ``cfg`` (a
+    ``HuntingConfig``): its ``args``, its ``config``, the ``observation_fields`` its policy reads
+    and their ``obs_size``; a run's writer adds what else it records."""
+    import dataclasses
+
+    from hunting_env.observe.observation import obs_dim, obs_fields
+
+    return {
+        "args": {"algo": algo, "seed": seed, "scenario": scenario, "backend": backend},
+        "config": dataclasses.asdict(cfg),
+        "observation_fields": list(obs_fields(cfg)),
+        "obs_size": obs_dim(cfg),
+    }
+
+
 __all__ = [
     "OBSERVATION_SETTINGS",
     "SIDES",
     "CheckpointError",
     "RunRecord",
     "observation_settings",
+    "playable_record",
     "read_record",
     "run_files",
 ]

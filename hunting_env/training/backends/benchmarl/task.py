@@ -38,7 +38,7 @@ from torchrl.envs import EnvBase
 
 from hunting_env import HuntingConfig
 from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
-from hunting_env.observe.observation import obs_dim, obs_fields
+from hunting_env.observe.observation import obs_dim
 from hunting_env.paper.episodes import play
 from hunting_env.training.backends.benchmarl.experiment import (
     ON_POLICY,
@@ -52,6 +52,7 @@ from hunting_env.training.backends.benchmarl.experiment import (
 )
 from hunting_env.training.recipes.curriculum import ToleranceCurriculum
 from hunting_env.training.runs.atomic import write_text
+from hunting_env.training.runs.record import playable_record
 
 TASK_DEFAULTS: dict[str, Any] = {
     "n_pursuers": 3,
@@ -206,10 +207,7 @@ def run(
         **settings.record(),
         "success": {name: float(suite[f"{name}/success"].mean()) for name in SUITE_SCENARIOS},
         # what playing the exported actor needs (hunting_env.training.runs.record)
-        "args": {"algo": algo, "seed": seed, "scenario": "mixed", "backend": "benchmarl"},
-        "config": dataclasses.asdict(cfg),
-        "observation_fields": list(obs_fields(cfg)),
-        "obs_size": obs_dim(cfg),
+        **playable_record(cfg, algo, seed, "mixed", "benchmarl"),
         "network": network,
     }
     write_text(folder / "run.json", json.dumps(record, indent=2))

@@ -15,7 +15,6 @@ before the environment sees it: the record's squash is ``"clip"``.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 from pathlib import Path
 from typing import Any
@@ -23,7 +22,8 @@ from typing import Any
 import torch
 from torch import nn
 
-from hunting_env.observe.observation import obs_dim, obs_fields
+from hunting_env.observe.observation import obs_dim
+from hunting_env.training.runs.record import playable_record
 from hunting_env.training.runs.weights import actor_mlp
 
 
@@ -80,10 +80,7 @@ def write_pursuers_run(module, args, cfg, history: list[dict], seconds: float, o
         "train_seconds": seconds,
         "settings": {k: v for k, v in vars(args).items() if k not in ("address", "out")},
         # what playing the exported actor needs (hunting_env.training.runs.record)
-        "args": {"algo": "ppo", "seed": args.seed, "scenario": args.scenario, "backend": "rllib"},
-        "config": dataclasses.asdict(cfg),
-        "observation_fields": list(obs_fields(cfg)),
-        "obs_size": obs_size,
+        **playable_record(cfg, "ppo", args.seed, args.scenario, "rllib"),
         "network": network,
     }
     (out / "run.json").write_text(json.dumps(record, indent=2, default=str))
