@@ -17,7 +17,9 @@ evaluation at the end.
 
 A frame is one step of one episode, ``n_pursuers`` agent-steps. The run writes ``result.json``
 (capture rates on unseen episodes, ``suite.py``; agent-steps, wall-clock, the curve of training
-returns) in ``--out``.
+returns) in ``--out``, and the shared actor as a run the package plays (``model.pt`` and
+``run.json``, the format of BenchMARL's and RLlib's exported actors), which
+``hunting-env benchmark --learned NAME=FOLDER`` plays.
 """
 
 from __future__ import annotations
@@ -42,6 +44,8 @@ from torchrl.modules import MultiAgentMLP, ProbabilisticActor, TanhNormal
 from torchrl.objectives import ClipPPOLoss, ValueEstimators
 
 from hunting_env.envs.torchrl_env import HuntingTorchRLEnv
+from hunting_env.training.runs.record import playable_record
+from hunting_env.training.runs.weights import shared_mlp_actor
 
 try:  # TorchRL 0.15 renamed the tutorial's collector
     from torchrl.collectors import Collector as SyncDataCollector
@@ -129,6 +133,31 @@ def deterministic(policy):
             return policy(td)[GROUP, "action"].numpy()
 
     return predict
+
+
+def write_actor(policy, env: HuntingTorchRLEnv, args: argparse.Namespace, out: Path) -> None:
+    """The shared actor as a run folder in ``out`` that the package plays
+    (``hunting_env/training/backends/benchmarl/policy.py``): ``model.pt``, checked against
+    ``deterministic(policy)`` (the tanh of the ``TanhNormal``'s location), and ``run.json``."""
+    obs_size = env.observation_spec[GROUP, "observation"].shape[-1]
+    mlp = next(m for m in policy.modules() if isinstance(m, MultiAgentMLP))
+    network = {"num_cells": [256, 256], "activation": "tanh", "squash": "tanh"}
+    actor = shared_mlp_actor(mlp, obs_size, network)
+    obs = torch.randn(16, env.config.n_pursuers, obs_size)
+    with torch.no_grad():
+        copied = torch.tanh(actor(obs)[..., :2]).numpy()
+    if not np.allclose(copied, deterministic(policy)(obs.numpy()), atol=1e-5):
+        raise ValueError("the exported actor does not reproduce the policy")
+    torch.save({"actor": actor.state_dict()}, out / "model.pt")
+    algo = "ippo" if args.ippo else "mappo"
+    record = {
+        "library": "torchrl",
+        "algo": algo,
+        "seed": args.seed,
+        **playable_record(env.config, algo, args.seed, args.scenario, "torchrl_tutorial"),
+        "network": network,
+    }
+    (out / "run.json").write_text(json.dumps(record, indent=2, default=str))
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -221,6 +250,7 @@ def main(argv: list[str] | None = None) -> dict:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "result.json").write_text(json.dumps(result, indent=2, default=str))
+    write_actor(policy, env, args, out)
     print(json.dumps(result["capture"]))
     return result
 

@@ -26,12 +26,14 @@ def test_the_committed_worst_cases_are_the_best_response_measurements():
     worst = load_worst_cases(COMMITTED)
     assert worst["psro"]["best_responses"] == [0.2, 1.0, 0.08] and worst["psro"]["worst"] == 0.08
     assert worst["cooperative"]["worst"] == 0.0
-    assert set(worst) <= set(SHIPPED_TEAMS) | {"cooperative", "cooperative_feedforward"}
+    # every shipped team is measured, and the two laws
+    assert set(worst) == set(SHIPPED_TEAMS) | {"cooperative", "cooperative_feedforward"}
     board = json.loads((BENCHMARK / "leaderboard.json").read_text())["suites"]
     for tier in TIERS:
         methods = board[tier]["methods"]
         assert methods["psro"]["worst_case"]["worst"] == 0.08
-        assert methods["ppo_v1"]["worst_case"] is None  # not measured: shown as such
+        assert methods["ppo_v1"]["worst_case"]["worst"] == 0.0
+        assert methods["random"]["worst_case"] is None  # not measured: shown as such
     assert "| 8% (20%, 100%, 8%) |" in (BENCHMARK / "leaderboard.md").read_text()
 
 

@@ -50,6 +50,14 @@ def test_an_example_trains_and_reports_the_suite(tmp_path, script):
     assert report["agent_steps"] >= budget and report["seconds"] > 0
     steps = [point["agent_steps"] for point in report["curve"]]
     assert steps and steps == sorted(steps) and steps[-1] <= report["agent_steps"]
+    if script == "torchrl_mappo.py":  # the actor, as a run the package plays (checked there)
+        from hunting_env.benchmark.play import task_scores
+        from hunting_env.training.backends.benchmarl.policy import BenchMARLPolicy
+        from hunting_env.training.runs.policy import load_run
+
+        policy = load_run(tmp_path)
+        assert isinstance(policy, BenchMARLPolicy) and policy.obs_version == 1
+        assert task_scores("straight", lambda cfg: policy, episodes=2)["episodes"] == 2
     if script.startswith("sb3"):  # the model, as a run the package plays
         from stable_baselines3 import PPO
 

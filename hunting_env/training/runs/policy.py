@@ -13,6 +13,7 @@ from hunting_env.observe.prey_observation import WORLD_THREAT_FIELDS
 from hunting_env.training.backends.sb3.algorithms import RECURRENT, SB3_ALGORITHMS, algorithm_class
 from hunting_env.training.runs.episode_memory import EpisodeMemory
 from hunting_env.training.runs.record import (
+    EXPORTED_ACTOR_BACKENDS,
     CheckpointError,
     check_model_inputs,
     read_record,
@@ -26,16 +27,17 @@ INFERENCE_ONLY = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_rang
 def load_run(run: str | Path, deterministic: bool = True):
     """A training run's policy, whichever backend wrote it: ``LearnedPolicy`` for SB3's runs,
     ``backends.torchrl.models.TorchRLPolicy`` for MAPPO and IPPO (``train --backend torchrl``),
-    ``backends.benchmarl.policy.BenchMARLPolicy`` for BenchMARL's (``backends/benchmarl/task.py``)
-    and RLlib's (``backends/rllib/train.py``), whose actors are exported in one format (their
-    actions are always their deterministic ones)."""
+    ``backends.benchmarl.policy.BenchMARLPolicy`` for BenchMARL's (``backends/benchmarl/task.py``),
+    RLlib's (``backends/rllib/train.py``) and the TorchRL tutorial's
+    (``examples/torchrl_mappo.py``), whose actors are exported in one format
+    (``EXPORTED_ACTOR_BACKENDS``; their actions are always their deterministic ones)."""
     record, _ = run_files(Path(run), "run.json")
     backend = read_record(record).backend
     if backend == "torchrl":
         from hunting_env.training.backends.torchrl.models import TorchRLPolicy
 
         return TorchRLPolicy(run, deterministic)
-    if backend in ("benchmarl", "rllib"):
+    if backend in EXPORTED_ACTOR_BACKENDS:
         from hunting_env.training.backends.benchmarl.policy import BenchMARLPolicy
 
         return BenchMARLPolicy(run)

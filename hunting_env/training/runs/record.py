@@ -22,6 +22,12 @@ OBSERVATION_SETTINGS = ("obs_version", "obs_last_actions", "obs_history")
 (which a task has or has not), so that the tasks it plays are built with them."""
 
 
+EXPORTED_ACTOR_BACKENDS = ("benchmarl", "rllib", "torchrl_tutorial")
+"""The backends whose runs write their actor as plain torch weights (``model.pt`` and the record's
+``network``; ``runs.weights.actor_mlp``): BenchMARL's, RLlib's and the TorchRL tutorial's
+(``examples/torchrl_mappo.py``), all played by ``backends.benchmarl.policy.BenchMARLPolicy``."""
+
+
 class CheckpointError(ValueError):
     """A run folder or checkpoint is missing, truncated or not a hunting-env run."""
 
@@ -178,6 +184,7 @@ def playable_record(cfg, algo: str, seed: int, scenario: str, backend: str) -> d
 
 
 __all__ = [
+    "EXPORTED_ACTOR_BACKENDS",
     "OBSERVATION_SETTINGS",
     "SIDES",
     "CheckpointError",

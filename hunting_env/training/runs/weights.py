@@ -57,6 +57,20 @@ def actor_mlp(obs_size: int, network: dict[str, Any]) -> nn.Sequential:
     return nn.Sequential(*layers)
 
 
+def shared_mlp_actor(mlp: nn.Module, obs_size: int, network: dict[str, Any]) -> nn.Sequential:
+    """TorchRL's ``MultiAgentMLP`` with one set of weights for every agent (``share_params``), as
+    BenchMARL's and TorchRL's tutorial actors build it, copied into :func:`actor_mlp`'s layout:
+    its parameters are ``params.<layer>.weight`` and ``params.<layer>.bias`` in the same order."""
+    if not getattr(mlp, "share_params", False):
+        raise ValueError("exporting an actor needs one MLP shared by the agents (share_params)")
+    actor = actor_mlp(obs_size, network)
+    weights = {
+        name.removeprefix("params."): p.detach().clone() for name, p in mlp.named_parameters()
+    }
+    actor.load_state_dict(weights)
+    return actor
+
+
 def load_actor(network: nn.Module, model_path: Path) -> nn.Module:
     """``network`` with the weights of ``model_path``'s ``"actor"`` entry, in evaluation mode;
     ``CheckpointError`` naming the file where they cannot be read or do not fit."""

@@ -74,6 +74,31 @@ def test_an_rllib_run_plays_through_the_same_exported_actor(tmp_path):
     np.testing.assert_allclose(policy(obs), np.clip(location, -1.0, 1.0), atol=1e-6)
 
 
+def test_a_shared_multi_agent_mlp_is_copied_into_the_exported_layout(tmp_path):
+    from torch import nn
+    from torchrl.modules import MultiAgentMLP
+
+    from hunting_env.training.runs.weights import shared_mlp_actor
+
+    def mlp(share_params):
+        torch.manual_seed(3)
+        return MultiAgentMLP(
+            n_agent_inputs=19, n_agent_outputs=4, n_agents=3, centralised=False,
+            share_params=share_params, depth=2, num_cells=16, activation_class=nn.Tanh,
+        )  # fmt: skip
+
+    shared = mlp(share_params=True)
+    actor = shared_mlp_actor(shared, 19, NETWORK)
+    obs = torch.randn(5, 3, 19)
+    with torch.no_grad():
+        torch.testing.assert_close(actor(obs), shared(obs))
+    with pytest.raises(ValueError, match="one MLP shared by the agents"):
+        shared_mlp_actor(mlp(share_params=False), 19, NETWORK)
+    # the TorchRL tutorial's runs (examples/torchrl_mappo.py) play through the same class
+    write_run(tmp_path / "mappo_s0", backend="torchrl_tutorial")
+    assert isinstance(load_run(tmp_path / "mappo_s0"), BenchMARLPolicy)
+
+
 def test_a_benchmarl_run_refuses_observations_of_another_size(tmp_path):
     write_run(tmp_path / "mappo_s0")
     policy = load_run(tmp_path / "mappo_s0")

@@ -31,7 +31,7 @@ from benchmarl.experiment.callback import Callback
 from hunting_env.envs.torchrl_env import PURSUER_GROUP, HuntingTorchRLEnv
 from hunting_env.training.recipes.curriculum import ToleranceCurriculum
 from hunting_env.training.runs.atomic import save_with
-from hunting_env.training.runs.weights import ACTIVATIONS, actor_mlp
+from hunting_env.training.runs.weights import ACTIVATIONS, shared_mlp_actor
 
 ON_POLICY = ("mappo", "ippo")
 
@@ -269,10 +269,6 @@ def export_actor(
         "activation": names[model.activation_class],
         "squash": squash,
     }
-    actor = actor_mlp(obs_size, network)
-    weights = {
-        name.removeprefix("params."): p.detach().clone() for name, p in mlp.named_parameters()
-    }
-    actor.load_state_dict(weights)
+    actor = shared_mlp_actor(mlp, obs_size, network)
     save_with(lambda f: torch.save({"actor": actor.state_dict()}, f), path)
     return network
