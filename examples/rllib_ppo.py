@@ -18,6 +18,13 @@ separate value network). What is changed is what fits the run to this machine
   processes of one episode each, which on two cores compete with the learner);
 - evaluation at the end, in this process, on the suite's unseen episodes.
 
+``--vf-clip-param`` changes one algorithm setting, RLlib's clip of the value loss (10 on the
+squared error, so that a sample whose value is off by more than 3.2 teaches the critic nothing;
+RLlib's documentation: "sensitive to the scale of the rewards. If your expected V is large,
+increase this"). On its default the runs capture nothing; docs/train_with_your_library.md
+("RLlib") measures why. The curve records the critic's explained variance and its unclipped
+loss beside the return.
+
 The run writes ``result.json`` (capture rates, ``suite.py``; agent-steps, wall-clock, the curve of
 training iterations) in ``--out``, and the shared module's actor as a run the package plays
 without Ray (``model.pt`` and ``run.json``, ``hunting_env/training/backends/rllib/actor.py``),
@@ -50,6 +57,13 @@ BATCH_SIZE = 20_000
 MINIBATCH_SIZE = 1_000
 EPOCHS = 10
 ENVS_PER_RUNNER = 40
+CRITIC_STATISTICS = ("vf_explained_var", "vf_loss_unclipped")
+"""What the curve records of the learner's critic (RLlib's PPO learner results)."""
+
+
+def _number(value) -> float | None:
+    """A learner statistic (a numpy or torch scalar) as a float for the JSON curve."""
+    return None if value is None else float(value)
 
 
 class CaptureRate(RLlibCallback):
@@ -81,6 +95,7 @@ def build_config(args: argparse.Namespace) -> PPOConfig:
             train_batch_size_per_learner=args.batch_size,
             minibatch_size=args.minibatch_size,
             num_epochs=args.epochs,
+            **({} if args.vf_clip_param is None else {"vf_clip_param": args.vf_clip_param}),
         )
         .callbacks(CaptureRate)
         .debugging(seed=args.seed)
@@ -125,6 +140,7 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--minibatch-size", type=int, default=MINIBATCH_SIZE)
     parser.add_argument("--epochs", type=int, default=EPOCHS)
     parser.add_argument("--envs-per-runner", type=int, default=ENVS_PER_RUNNER)
+    parser.add_argument("--vf-clip-param", type=float, help="RLlib's value-loss clip (10)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--out", type=Path, default=Path("runs/examples/rllib"))
@@ -136,7 +152,8 @@ def main(argv: list[str] | None = None) -> dict:
     algo = build_config(args).build_algo()
     started, curve, agent_steps = time.perf_counter(), [], 0
     while agent_steps < args.agent_steps:
-        runners = algo.train()["env_runners"]
+        results = algo.train()
+        runners, learner = results["env_runners"], results.get("learners", {}).get("shared", {})
         agent_steps = int(sum(runners["num_agent_steps_sampled_lifetime"].values()))
         curve.append(
             {
@@ -144,6 +161,7 @@ def main(argv: list[str] | None = None) -> dict:
                 "seconds": time.perf_counter() - started,
                 "episode_return_mean": runners.get("episode_return_mean"),
                 "capture_rate": runners.get("capture_rate"),
+                **{key: _number(learner.get(key)) for key in CRITIC_STATISTICS},
             }
         )
         print(json.dumps(curve[-1]), flush=True)

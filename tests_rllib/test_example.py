@@ -30,6 +30,7 @@ def test_the_example_trains_and_reports_the_suite(tmp_path):
     steps = [point["agent_steps"] for point in report["curve"]]
     assert steps == sorted(steps) and steps[-1] == report["agent_steps"]
     assert all(0.0 <= point["capture_rate"] <= 1.0 for point in report["curve"])
+    assert all(np.isfinite(point["vf_loss_unclipped"]) for point in report["curve"])
     # the actor, exported (and checked against RLlib's module), plays without Ray
     from hunting_env import HuntingConfig
     from hunting_env.benchmark.play import task_scores
@@ -41,3 +42,20 @@ def test_the_example_trains_and_reports_the_suite(tmp_path):
     actions = policy(np.zeros((4, 3, obs_dim(HuntingConfig.from_scenario("mixed", obs_version=1)))))
     assert actions.shape == (4, 3, 2) and np.abs(actions).max() <= 1.0
     assert task_scores("straight", lambda cfg: policy, episodes=2)["episodes"] == 2
+
+
+def test_the_value_clip_is_rllibs_unless_the_one_option_changes_it():
+    import argparse
+    import math
+
+    sys.path.insert(0, str(EXAMPLES))
+    try:
+        import rllib_ppo
+    finally:
+        sys.path.remove(str(EXAMPLES))
+    settings = dict(batch_size=1000, minibatch_size=500, epochs=1, envs_per_runner=2, seed=0)
+    default = rllib_ppo.build_config(argparse.Namespace(vf_clip_param=None, **settings))
+    changed = rllib_ppo.build_config(argparse.Namespace(vf_clip_param=math.inf, **settings))
+    assert default.vf_clip_param == 10.0 and changed.vf_clip_param == math.inf
+    for name in ("lr", "gamma", "lambda_", "clip_param", "entropy_coeff", "kl_coeff"):
+        assert getattr(default, name) == getattr(changed, name), name

@@ -70,6 +70,22 @@ def test_an_example_trains_and_reports_the_suite(tmp_path, script):
         assert task_scores("straight", lambda cfg: policy, episodes=2)["episodes"] == 2
 
 
+def test_the_value_scale_counts_the_returns_beyond_a_clip():
+    def share(clip):
+        result = subprocess.run(
+            [sys.executable, str(EXAMPLES / "value_scale.py"), "--episodes", "4", "--clip", clip],
+            capture_output=True,
+            text=True,
+            cwd=EXAMPLES,
+        )
+        assert result.returncode == 0, result.stderr[-3000:]
+        return json.loads(result.stdout)
+
+    default, wide = share("10"), share("1e6")
+    assert 0.0 < default["beyond_clip"] <= 1.0 and wide["beyond_clip"] == 0.0
+    assert 0.0 < default["median"] <= default["p90"] == wide["p90"]
+
+
 def test_the_page_shows_every_example():
     page = (ROOT / "docs" / "train_with_your_library.md").read_text()
     for script in TINY:
