@@ -19,6 +19,7 @@ import numpy as np
 from suite import version_2
 
 from hunting_env.core.batched import BatchedHunting
+from hunting_env.training.recipes.imitate import discounted_returns
 
 
 def returns_to_go(scenario: str, episodes: int, gamma: float, seed: int) -> np.ndarray:
@@ -32,12 +33,9 @@ def returns_to_go(scenario: str, episodes: int, gamma: float, seed: int) -> np.n
         out = sim.step(rng.uniform(-1.0, 1.0, size=(episodes, cfg.n_pursuers, 2)))
         rewards.append(out.rewards)
         ended.append(out.terminated | out.truncated)
-    to_go = np.zeros((len(rewards), *rewards[0].shape))
-    following = np.zeros(rewards[0].shape)
-    for t in range(len(rewards) - 1, -1, -1):  # an ended episode's successor does not count
-        following = rewards[t] + gamma * following * ~ended[t][:, None]
-        to_go[t] = following
-    return to_go
+    # an ended episode's successor does not count; nothing follows the last step
+    rewards, ended = np.array(rewards), np.array(ended, dtype=float)[..., None]
+    return discounted_returns(rewards, ended, np.zeros(rewards.shape[1:]), gamma)
 
 
 def main(argv: list[str] | None = None) -> dict:

@@ -9,6 +9,7 @@ Records written before that are given the names their ``config`` implies
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,7 +21,6 @@ SIDES = ("pursuers", "prey")
 OBSERVATION_SETTINGS = ("obs_version", "obs_last_actions", "obs_history")
 """The ``HuntingConfig`` fields of a run that shape its policy's observation beyond the world's
 (which a task has or has not), so that the tasks it plays are built with them."""
-
 
 EXPORTED_ACTOR_BACKENDS = ("benchmarl", "rllib", "torchrl_tutorial")
 """The backends whose runs write their actor as plain torch weights (``model.pt`` and the record's
@@ -171,8 +171,6 @@ def playable_record(cfg, algo: str, seed: int, scenario: str, backend: str) -> d
     """What :func:`read_record` needs to play a pursuers' run trained on ``cfg`` (a
     ``HuntingConfig``): its ``args``, its ``config``, the ``observation_fields`` its policy reads
     and their ``obs_size``; a run's writer adds what else it records."""
-    import dataclasses
-
     from hunting_env.observe.observation import obs_dim, obs_fields
 
     return {
