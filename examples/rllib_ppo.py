@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from pathlib import Path
 
@@ -62,8 +63,22 @@ CRITIC_STATISTICS = ("vf_explained_var", "vf_loss_unclipped")
 
 
 def _number(value) -> float | None:
-    """A learner statistic (a numpy or torch scalar) as a float for the JSON curve."""
-    return None if value is None else float(value)
+    """A statistic (a numpy or torch scalar) as a float for the JSON curve, ``None`` where RLlib
+    has none or it is not finite (JSON has no NaN)."""
+    if value is None or not math.isfinite(float(value)):
+        return None
+    return float(value)
+
+
+def settings(args: argparse.Namespace) -> dict:
+    """The run's options for ``result.json``: the output folder as text, an infinite
+    ``--vf-clip-param`` as ``"inf"`` (JSON has no infinity)."""
+    clip = args.vf_clip_param
+    return {
+        **vars(args),
+        "out": str(args.out),
+        "vf_clip_param": clip if clip is None or math.isfinite(clip) else str(clip),
+    }
 
 
 class CaptureRate(RLlibCallback):
@@ -159,8 +174,8 @@ def main(argv: list[str] | None = None) -> dict:
             {
                 "agent_steps": agent_steps,
                 "seconds": time.perf_counter() - started,
-                "episode_return_mean": runners.get("episode_return_mean"),
-                "capture_rate": runners.get("capture_rate"),
+                "episode_return_mean": _number(runners.get("episode_return_mean")),
+                "capture_rate": _number(runners.get("capture_rate")),
                 **{key: _number(learner.get(key)) for key in CRITIC_STATISTICS},
             }
         )
@@ -170,7 +185,7 @@ def main(argv: list[str] | None = None) -> dict:
     result = {
         "library": "rllib",
         "algorithm": "ppo",
-        "args": {**vars(args), "out": str(args.out)},
+        "args": settings(args),
         "agent_steps": agent_steps,
         "seconds": seconds,
         "curve": curve,
@@ -178,7 +193,9 @@ def main(argv: list[str] | None = None) -> dict:
     }
     algo.stop()
     ray.shutdown()
-    (args.out / "result.json").write_text(json.dumps(result, indent=2, default=float))
+    (args.out / "result.json").write_text(
+        json.dumps(result, indent=2, default=float, allow_nan=False)
+    )
     print(json.dumps(result["capture"]))
     return result
 

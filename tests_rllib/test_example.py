@@ -1,7 +1,9 @@
 """examples/rllib_ppo.py (docs/train_with_your_library.md) runs as printed at a tiny budget, on
 ``PPOConfig()``'s defaults, and reports the suite's capture rates and its curve."""
 
+import argparse
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -10,6 +12,19 @@ import numpy as np
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 SUITE = {"straight", "reactive", "reactive_noisy", "random", "paper_case_a", "paper_case_b"}
+
+
+def _not_json(constant: str):
+    raise AssertionError(f"result.json holds {constant}, which is not JSON")
+
+
+def _example():
+    sys.path.insert(0, str(EXAMPLES))
+    try:
+        import rllib_ppo
+    finally:
+        sys.path.remove(str(EXAMPLES))
+    return rllib_ppo
 
 
 def test_the_example_trains_and_reports_the_suite(tmp_path):
@@ -23,7 +38,7 @@ def test_the_example_trains_and_reports_the_suite(tmp_path):
         timeout=600,
     )
     assert result.returncode == 0, result.stderr[-3000:]
-    report = json.loads((tmp_path / "result.json").read_text())
+    report = json.loads((tmp_path / "result.json").read_text(), parse_constant=_not_json)
     assert report["library"] == "rllib" and set(report["capture"]) == SUITE
     assert all(0.0 <= rate <= 1.0 for rate in report["capture"].values())
     assert report["agent_steps"] >= 3000 and report["seconds"] > 0
@@ -45,17 +60,20 @@ def test_the_example_trains_and_reports_the_suite(tmp_path):
 
 
 def test_the_value_clip_is_rllibs_unless_the_one_option_changes_it():
-    import argparse
-    import math
-
-    sys.path.insert(0, str(EXAMPLES))
-    try:
-        import rllib_ppo
-    finally:
-        sys.path.remove(str(EXAMPLES))
+    rllib_ppo = _example()
     settings = dict(batch_size=1000, minibatch_size=500, epochs=1, envs_per_runner=2, seed=0)
     default = rllib_ppo.build_config(argparse.Namespace(vf_clip_param=None, **settings))
     changed = rllib_ppo.build_config(argparse.Namespace(vf_clip_param=math.inf, **settings))
     assert default.vf_clip_param == 10.0 and changed.vf_clip_param == math.inf
     for name in ("lr", "gamma", "lambda_", "clip_param", "entropy_coeff", "kl_coeff"):
         assert getattr(default, name) == getattr(changed, name), name
+
+
+def test_an_unclipped_value_loss_and_missing_statistics_are_written_as_json():
+    rllib_ppo = _example()
+    options = dict(out=Path("runs"), seed=0)
+    for clip, written in ((None, None), (10.0, 10.0), (math.inf, "inf")):
+        text = json.dumps(rllib_ppo.settings(argparse.Namespace(vf_clip_param=clip, **options)))
+        assert json.loads(text, parse_constant=_not_json)["vf_clip_param"] == written
+    assert rllib_ppo._number(float("nan")) is None and rllib_ppo._number(np.float32(2.5)) == 2.5
+    assert rllib_ppo._number(None) is None

@@ -102,8 +102,13 @@ def test_the_curves_of_the_committed_runs_are_drawn(tmp_path):
         seed, straight = report["args"]["seed"], report["capture"]["straight"]
         if report["library"] == "benchmarl":  # each BenchMARL and RLlib run is in the table
             label = f"BenchMARL {report['algorithm'].upper()}"
-        elif report["library"] == "rllib":
-            label = "RLlib PPO"
+        elif report["library"] == "rllib":  # on its defaults, or with the value clip lifted
+            lifted = report["args"].get("vf_clip_param") == "inf"
+            label = (
+                "RLlib PPO, value clip lifted"
+                if lifted
+                else r"RLlib PPO \(`examples/rllib_ppo.py`\)"
+            )
         else:  # the page: the nine runs of TorchRL and SB3 capture the whole suite
             assert min(report["capture"].values()) == 1.0, run.name
             continue
