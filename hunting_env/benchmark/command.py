@@ -58,7 +58,8 @@ def build_parser() -> CommandParser:
     parser.add_argument("--policy", action="append", default=[],
                         help="a scripted policy, or MODULE:CALLABLE; repeatable")  # fmt: skip
     parser.add_argument("--learned", action="append", default=[], metavar="NAME=GLOB",
-                        help="training runs, one result per run; repeatable")  # fmt: skip
+                        help="training runs, one result per run; repeatable (a NAME given "
+                             "again adds its runs)")  # fmt: skip
     parser.add_argument("--references", action="store_true",
                         help="every shipped reference: the scripted laws and the shipped teams "
                         "(hunting_env.benchmark.references)")  # fmt: skip

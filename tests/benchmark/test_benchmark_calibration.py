@@ -106,3 +106,29 @@ def test_the_scripted_references_replay_their_results(tier, policy):
         for task in get_suite_tasks(tier, 1):
             scores = task_scores(task, lambda cfg: make_policy(policy, cfg), REPLAYED_EPISODES)
             assert scores["outcomes"] == committed["tasks"][task]["outcomes"][:8], task
+
+
+RETRAINED = {
+    "ppo": ("v5", ["ppo_s0", "ppo_s1", "ppo_s2", "ppo_s4"]),
+    "mappo": ("marl", ["mappo_s0", "mappo_s1", "mappo_s2"]),
+    "ippo": ("marl", ["ippo_s0"]),
+}
+
+
+@pytest.mark.parametrize("method", sorted(RETRAINED))
+def test_the_retrained_learned_methods_play_version_1s_results(method):
+    """Version 1's learned runs, trained again with the commands that made them (their
+    folders were not kept), are those runs: the first episodes of each of version 1's easy
+    tasks are its committed ones exactly."""
+    from hunting_env.training.runs.policy import load_run
+
+    folder, names = RETRAINED[method]
+    runs = sorted((BENCHMARK.parent / "eval" / folder / "runs").glob(f"{method}_s*"))
+    assert [run.name for run in runs] == names
+    committed = {r["instance"]["seed"]: r["tasks"] for r in V1["easy"][method]}
+    for run in runs:
+        policy, seed = load_run(run), int(run.name.rsplit("_s", 1)[1])
+        for task in get_suite_tasks("easy", 1):
+            scores = task_scores(task, lambda cfg, p=policy: p, REPLAYED_EPISODES)
+            expected = committed[seed][task]["outcomes"][: scores["episodes"]]
+            assert scores["outcomes"] == expected, (run.name, task)

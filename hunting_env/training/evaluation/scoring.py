@@ -83,7 +83,8 @@ def _refuse_a_second(name: str, spec: str, table: dict[str, list]) -> None:
 
 
 def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
-    """Policy name to instance factories ``config -> policy`` (several for learned globs).
+    """Policy name to instance factories ``config -> policy`` (several for learned globs; a
+    learned name given again adds its runs, as the shipped ``ppo`` and more of its seeds).
 
     ``scripted`` names are those of ``hunting_env.baselines.POLICIES`` or ``module:callable``
     factories."""
@@ -101,13 +102,17 @@ def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
         name, sep, pattern = spec.partition("=")
         if not sep or not name or not pattern:
             raise ValueError(f"--learned {spec!r}: expected NAME=GLOB of training-run folders")
-        _refuse_a_second(name, spec, table)
+        if name + "@runs" not in table:  # a second glob of one learned name adds its runs
+            _refuse_a_second(name, spec, table)
         paths = sorted(glob.glob(pattern))
         if not paths:
             raise ValueError(f"--learned {spec!r}: no training run matches {pattern!r}")
+        again = sorted(set(paths) & set(table.get(name + "@runs", [])))
+        if again:
+            raise ValueError(f"--learned {spec!r}: run {again[0]} of {name!r} is given twice")
         from hunting_env.training.runs.policy import load_run
 
         instances = [load_run(path) for path in paths]
-        table[name] = [lambda cfg, p=p: p for p in instances]
-        table[name + "@runs"] = paths
+        table.setdefault(name, []).extend(lambda cfg, p=p: p for p in instances)
+        table.setdefault(name + "@runs", []).extend(paths)
     return table
