@@ -66,7 +66,7 @@ def suite_section(
             f"{_pct(row['worst_capture'])} | {_interval(row, 'iqm')} | "
             f"{_pct(row['clean_capture'])} | {_pct(row['hold'])} | {_num(row['capture_time'])} | "
             f"{_num(row['collisions'], 2)} | {_num(improvement.get(name), 2)} |"
-            + (f" {_worst_case(row['worst_case'])} |" if worst_cases else "")
+            + (f" {_worst_case(row['worst_case'], row['instances'])} |" if worst_cases else "")
         )
     tasks = list(first["tasks"])
     lines += ["", "| task | " + " | ".join(ranked) + " |", "|---|" + "---|" * len(ranked)]
@@ -76,12 +76,14 @@ def suite_section(
     return "\n".join(lines) + "\n", {"methods": rows, "improvement_over_law": improvement}
 
 
-def _worst_case(measured: dict | None) -> str:
-    """The worst capture against the protocol's best responses, and each prey's."""
+def _worst_case(measured: dict | None, instances: int) -> str:
+    """The worst capture against the protocol's best responses, and each prey's; for a method
+    of several instances, the one team measured is named (the others are not measured)."""
     if measured is None:
         return "not measured"
     each = ", ".join(_pct(c) for c in measured["best_responses"])
-    return f"{_pct(measured['worst'])} ({each})"
+    alone = f", {measured['team']} alone" if instances > 1 else ""
+    return f"{_pct(measured['worst'])} ({each}){alone}"
 
 
 def calibration_table(checks: list[dict[str, Any]]) -> str:

@@ -9,11 +9,12 @@ import pytest
 from hunting_env.baselines import make_policy
 from hunting_env.benchmark.aggregate import HARD_BEST, calibration, group
 from hunting_env.benchmark.play import task_scores
-from hunting_env.benchmark.references import reference_names
+from hunting_env.benchmark.references import SHIPPED_TEAMS, reference_names
 from hunting_env.benchmark.report import calibration_table
 from hunting_env.benchmark.results import load_results
 from hunting_env.config.suites import get_suite, get_suite_tasks, suite_hash
 from hunting_env.config.tasks import SUITES, TIERS
+from hunting_env.training.runs.record import read_record
 
 BENCHMARK = Path(__file__).resolve().parents[2] / "docs" / "benchmark"
 RESULTS = load_results(sorted(BENCHMARK.glob("results/*/*.json")))
@@ -111,8 +112,22 @@ def test_the_scripted_references_replay_their_results(tier, policy):
 RETRAINED = {
     "ppo": ("v5", ["ppo_s0", "ppo_s1", "ppo_s2", "ppo_s4"]),
     "mappo": ("marl", ["mappo_s0", "mappo_s1", "mappo_s2"]),
-    "ippo": ("marl", ["ippo_s0"]),
+    "ippo": ("marl", ["ippo_s0", "ippo_s1", "ippo_s2"]),
+    "ippo_gru": ("marl", ["ippo_gru_s0", "ippo_gru_s1", "ippo_gru_s2"]),
+    "ppo_memory": ("v5", ["ppo_memory_s0", "ppo_memory_s2"]),
 }
+
+
+@pytest.mark.parametrize("tier", TIERS)
+def test_every_retrained_run_is_counted_on_both_seed_sets(tier):
+    """Version 1's learned methods count in version 2's calibration with every seed of theirs
+    (the shipped seed beside the runs trained again), none left out."""
+    for method, (_, names) in RETRAINED.items():
+        seeds = {int(name.rsplit("_s", 1)[1]) for name in names}
+        if method in SHIPPED_TEAMS:  # its shipped member, played by --references
+            seeds.add(read_record(Path(SHIPPED_TEAMS[method]) / "run.json").seed)
+        for table in (BY_SUITE, CALIBRATING):
+            assert {r["instance"]["seed"] for r in table[tier][method]} == seeds, method
 
 
 @pytest.mark.parametrize("method", sorted(RETRAINED))

@@ -34,7 +34,11 @@ def test_the_committed_worst_cases_are_the_best_response_measurements():
         assert methods["psro"]["worst_case"]["worst"] == 0.08
         assert methods["ppo_v1"]["worst_case"]["worst"] == 0.0
         assert methods["random"]["worst_case"] is None  # not measured: shown as such
-    assert "| 8% (20%, 100%, 8%) |" in (BENCHMARK / "leaderboard.md").read_text()
+    page = (BENCHMARK / "leaderboard.md").read_text()
+    assert "| 8% (20%, 100%, 8%) |" in page
+    # a method of several seeds shows the worst case of the one team measured, by its name
+    ppo = next(line for line in page.splitlines() if line.startswith("| ppo | 5 "))
+    assert ppo.endswith("| 0% (0%, 0%, 0%), ppo_v5 alone |")
 
 
 def _copy(tmp_path, change_args=None, teams=None):
