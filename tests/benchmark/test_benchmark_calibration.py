@@ -118,12 +118,17 @@ RETRAINED = {
 }
 
 
+def _seed(run_name: str) -> int:
+    """The training seed a run folder's name ends with (``<method>_s<seed>``)."""
+    return int(run_name.rsplit("_s", 1)[1])
+
+
 @pytest.mark.parametrize("tier", TIERS)
 def test_every_retrained_run_is_counted_on_both_seed_sets(tier):
     """Version 1's learned methods count in version 2's calibration with every seed of theirs
     (the shipped seed beside the runs trained again), none left out."""
     for method, (_, names) in RETRAINED.items():
-        seeds = {int(name.rsplit("_s", 1)[1]) for name in names}
+        seeds = {_seed(name) for name in names}
         if method in SHIPPED_TEAMS:  # its shipped member, played by --references
             seeds.add(read_record(Path(SHIPPED_TEAMS[method]) / "run.json").seed)
         for table in (BY_SUITE, CALIBRATING):
@@ -142,7 +147,7 @@ def test_the_retrained_learned_methods_play_version_1s_results(method):
     assert [run.name for run in runs] == names
     committed = {r["instance"]["seed"]: r["tasks"] for r in V1["easy"][method]}
     for run in runs:
-        policy, seed = load_run(run), int(run.name.rsplit("_s", 1)[1])
+        policy, seed = load_run(run), _seed(run.name)
         for task in get_suite_tasks("easy", 1):
             scores = task_scores(task, lambda cfg, p=policy: p, REPLAYED_EPISODES)
             expected = committed[seed][task]["outcomes"][: scores["episodes"]]

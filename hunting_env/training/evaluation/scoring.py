@@ -102,17 +102,18 @@ def load_policies(scripted: list[str], learned: list[str]) -> dict[str, list]:
         name, sep, pattern = spec.partition("=")
         if not sep or not name or not pattern:
             raise ValueError(f"--learned {spec!r}: expected NAME=GLOB of training-run folders")
-        if name + "@runs" not in table:  # a second glob of one learned name adds its runs
+        runs_key = name + "@runs"  # the run folders of the name's instances, in their order
+        if runs_key not in table:  # a second glob of one learned name adds its runs
             _refuse_a_second(name, spec, table)
         paths = sorted(glob.glob(pattern))
         if not paths:
             raise ValueError(f"--learned {spec!r}: no training run matches {pattern!r}")
-        again = sorted(set(paths) & set(table.get(name + "@runs", [])))
+        again = sorted(set(paths) & set(table.get(runs_key, [])))
         if again:
             raise ValueError(f"--learned {spec!r}: run {again[0]} of {name!r} is given twice")
         from hunting_env.training.runs.policy import load_run
 
         instances = [load_run(path) for path in paths]
         table.setdefault(name, []).extend(lambda cfg, p=p: p for p in instances)
-        table.setdefault(name + "@runs", []).extend(paths)
+        table.setdefault(runs_key, []).extend(paths)
     return table
