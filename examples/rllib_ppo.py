@@ -1,29 +1,27 @@
 """PPO on Hunting-v2 with RLlib, on ``PPOConfig()``'s defaults: one module shared by the pursuers.
 
-    python examples/rllib_ppo.py --agent-steps 10000000 --seed 0 --out runs/examples/rllib_s0
+    python examples/rllib_ppo.py --agent-steps 3000000 --seed 0 --out runs/examples/rllib_s0
 
 RLlib lives in a virtual environment of its own (``ray[rllib]`` pins gymnasium 1.2.2;
 docs/marl.md, "RLlib on Ray"). The environment is the PettingZoo one, ``hunting_v2``'s ``mixed``,
 through RLlib's ``ParallelPettingZooEnv``; every pursuer maps to the module ``shared``. The
 algorithm is ``PPOConfig()`` as RLlib ships it (Adam at 5e-5, gamma 0.99, lambda 1, clip 0.3,
 the value loss clipped at 10, the KL penalty, no entropy bonus, two layers of 256 with tanh and a
-separate value network). What is changed is what fits the run to this machine
+separate value network), and so is its training batch: 4,000 environment steps, 30 epochs of
+minibatches of 128. What is changed is what fits the run to this machine
 (docs/train_with_your_library.md):
 
-- the budget: ``--agent-steps`` of training;
-- the batch: 20,000 environment steps a training batch (``--batch-size``; RLlib's 4,000), and
-  10 epochs of minibatches of 1,000 (``--epochs``, ``--minibatch-size``; RLlib's 30 epochs of
-  128 are 23 times the gradient steps per sample);
+- the budget: ``--agent-steps`` of training (3 M take about 105 minutes on one core here);
 - the sampling: in the driver, 40 episodes at once (``--envs-per-runner``; RLlib's two sampler
   processes of one episode each, which on two cores compete with the learner);
 - evaluation at the end, in this process, on the suite's unseen episodes.
 
-``--vf-clip-param`` changes one algorithm setting, RLlib's clip of the value loss (10 on the
-squared error, so that a sample whose value is off by more than 3.2 teaches the critic nothing;
-RLlib's documentation: "sensitive to the scale of the rewards. If your expected V is large,
-increase this"). On its default the runs capture nothing; docs/train_with_your_library.md
-("RLlib") measures why. The curve records the critic's explained variance and its unclipped
-loss beside the return.
+``--batch-size``, ``--minibatch-size`` and ``--epochs`` change the training batch. A batch of
+20,000 in 10 epochs of 1,000, a 23rd of RLlib's gradient steps per sample, captured nothing
+within 10 M agent-steps (docs/train_with_your_library.md, "Results"). ``--vf-clip-param``
+changes one algorithm setting, RLlib's clip of the value loss (10 on the squared error), for the
+measurement there. The curve records the critic's explained variance and its unclipped loss
+beside the return.
 
 The run writes ``result.json`` (capture rates, ``suite.py``; agent-steps, wall-clock, the curve of
 training iterations) in ``--out``, and the shared module's actor as a run the package plays
@@ -54,9 +52,14 @@ from hunting_env.training.backends.rllib.actor import export_actor
 from hunting_env.training.runs.record import playable_record
 
 ENV_NAME = "hunting_v2_mixed"
-BATCH_SIZE = 20_000
-MINIBATCH_SIZE = 1_000
-EPOCHS = 10
+CHANGEABLE = {
+    "batch_size": "train_batch_size_per_learner",
+    "minibatch_size": "minibatch_size",
+    "epochs": "num_epochs",
+    "vf_clip_param": "vf_clip_param",
+}
+"""The options that change a ``PPOConfig()`` setting when given (its training batch and value
+clip), by the setting each changes; left out, the setting is RLlib's."""
 ENVS_PER_RUNNER = 40
 CRITIC_STATISTICS = ("vf_explained_var", "vf_loss_unclipped")
 """What the curve records of the learner's critic (RLlib's PPO learner results)."""
@@ -97,7 +100,8 @@ def make_env(env_config=None) -> ParallelPettingZooEnv:
 
 
 def build_config(args: argparse.Namespace) -> PPOConfig:
-    """``PPOConfig()`` with the environment, the shared module and the batch shapes above."""
+    """``PPOConfig()`` with the environment, the shared module, the sampling above and the
+    settings of the ``CHANGEABLE`` options that ``args`` gives."""
     register_env(
         ENV_NAME, lambda _: ParallelPettingZooEnv(hunting_v2.parallel_env(scenario="mixed"))
     )
@@ -107,10 +111,11 @@ def build_config(args: argparse.Namespace) -> PPOConfig:
         .env_runners(num_env_runners=0, num_envs_per_env_runner=args.envs_per_runner)
         .multi_agent(policies={"shared"}, policy_mapping_fn=lambda agent_id, *a, **k: "shared")
         .training(
-            train_batch_size_per_learner=args.batch_size,
-            minibatch_size=args.minibatch_size,
-            num_epochs=args.epochs,
-            **({} if args.vf_clip_param is None else {"vf_clip_param": args.vf_clip_param}),
+            **{
+                setting: getattr(args, option)
+                for option, setting in CHANGEABLE.items()
+                if getattr(args, option) is not None
+            }
         )
         .callbacks(CaptureRate)
         .debugging(seed=args.seed)
@@ -150,10 +155,10 @@ def write_actor(module, args: argparse.Namespace, agent_steps: int) -> None:
 
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--agent-steps", type=int, default=10_000_000, help="training budget")
-    parser.add_argument("--batch-size", type=int, default=BATCH_SIZE)
-    parser.add_argument("--minibatch-size", type=int, default=MINIBATCH_SIZE)
-    parser.add_argument("--epochs", type=int, default=EPOCHS)
+    parser.add_argument("--agent-steps", type=int, default=3_000_000, help="training budget")
+    parser.add_argument("--batch-size", type=int, help="environment steps a batch (4,000)")
+    parser.add_argument("--minibatch-size", type=int, help="RLlib's minibatch (128)")
+    parser.add_argument("--epochs", type=int, help="RLlib's epochs over a batch (30)")
     parser.add_argument("--envs-per-runner", type=int, default=ENVS_PER_RUNNER)
     parser.add_argument("--vf-clip-param", type=float, help="RLlib's value-loss clip (10)")
     parser.add_argument("--seed", type=int, default=0)
@@ -164,7 +169,10 @@ def main(argv: list[str] | None = None) -> dict:
     import ray
 
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    algo = build_config(args).build_algo()
+    config = build_config(args)
+    for option, setting in CHANGEABLE.items():  # result.json records the settings trained with
+        setattr(args, option, getattr(config, setting))
+    algo = config.build_algo()
     started, curve, agent_steps = time.perf_counter(), [], 0
     while agent_steps < args.agent_steps:
         results = algo.train()

@@ -69,6 +69,21 @@ def test_the_value_clip_is_rllibs_unless_the_one_option_changes_it():
         assert getattr(default, name) == getattr(changed, name), name
 
 
+def test_the_training_batch_is_rllibs_unless_an_option_changes_it():
+    from ray.rllib.algorithms.ppo import PPOConfig
+
+    rllib_ppo, stock = _example(), PPOConfig()
+    given = dict(batch_size=None, minibatch_size=None, epochs=None, vf_clip_param=None)
+    given.update(envs_per_runner=2, seed=0)
+    default = rllib_ppo.build_config(argparse.Namespace(**given))
+    for setting in rllib_ppo.CHANGEABLE.values():
+        assert getattr(default, setting) == getattr(stock, setting), setting
+    assert default.train_batch_size_per_learner == 4000 and default.minibatch_size == 128
+    changed = rllib_ppo.build_config(argparse.Namespace(**{**given, "batch_size": 1000}))
+    assert changed.train_batch_size_per_learner == 1000
+    assert (changed.minibatch_size, changed.num_epochs) == (stock.minibatch_size, stock.num_epochs)
+
+
 def test_an_unclipped_value_loss_and_missing_statistics_are_written_as_json():
     rllib_ppo = _example()
     options = dict(out=Path("runs"), seed=0)

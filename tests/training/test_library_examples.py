@@ -92,6 +92,17 @@ def test_the_page_shows_every_example():
         assert f'--8<-- "examples/{script}"' in page, script
 
 
+def _rllib_label(args: dict) -> str:
+    """The results table's label of an RLlib run: on RLlib's own training batch (4,000
+    environment steps in 30 epochs of 128, the example's default), or on the batch of 20,000 in
+    10 epochs of 1,000 that the example took before, with the value clip RLlib's or lifted."""
+    if (args["batch_size"], args["minibatch_size"], args["epochs"]) == (4000, 128, 30):
+        return "RLlib PPO (`examples/rllib_ppo.py`)"
+    if args.get("vf_clip_param") == "inf":
+        return "RLlib PPO, the same batch, value clip lifted"
+    return "RLlib PPO, a batch of 20,000 in 10 epochs of 1,000"
+
+
 def test_the_curves_of_the_committed_runs_are_drawn(tmp_path):
     runs = sorted((ROOT / "docs" / "eval" / "stock_trainers").glob("*.json"))
     page = (ROOT / "docs" / "train_with_your_library.md").read_text()
@@ -102,22 +113,17 @@ def test_the_curves_of_the_committed_runs_are_drawn(tmp_path):
         seed, straight = report["args"]["seed"], report["capture"]["straight"]
         if report["library"] == "benchmarl":  # each BenchMARL and RLlib run is in the table
             label = f"BenchMARL {report['algorithm'].upper()}"
-        elif report["library"] == "rllib":  # on its defaults, or with the value clip lifted
-            lifted = report["args"].get("vf_clip_param") == "inf"
-            label = (
-                "RLlib PPO, value clip lifted"
-                if lifted
-                else r"RLlib PPO \(`examples/rllib_ppo.py`\)"
-            )
+        elif report["library"] == "rllib":  # the value clip lifted, RLlib's batch, or neither
+            label = _rllib_label(report["args"])
         else:  # the page: the nine runs of TorchRL and SB3 capture the whole suite
             assert min(report["capture"].values()) == 1.0, run.name
             continue
-        assert re.search(rf"\| {label} [^|]*\| {seed} \| {straight:.0%} ", page), run.name
-    out = tmp_path / "curves.png"
-    result = subprocess.run(
-        [sys.executable, str(EXAMPLES / "plot_curves.py"), *map(str, runs), "--out", str(out)],
-        capture_output=True,
-        text=True,
-    )
-    assert result.returncode == 0, result.stderr
-    assert out.stat().st_size > 10_000
+        row = rf"\| {re.escape(label)} [^|]*\| {seed} \| {straight:.0%} "
+        assert re.search(row, page), run.name
+    for metric in ("capture_rate", "episode_return_mean"):
+        out = tmp_path / f"{metric}.png"
+        command = [sys.executable, str(EXAMPLES / "plot_curves.py"), *map(str, runs)]
+        command += ["--metric", metric, "--out", str(out)]
+        result = subprocess.run(command, capture_output=True, text=True)
+        assert result.returncode == 0, result.stderr
+        assert out.stat().st_size > 10_000
