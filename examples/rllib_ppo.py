@@ -23,6 +23,12 @@ changes one algorithm setting, RLlib's clip of the value loss (10 on the squared
 measurement there. The curve records the critic's explained variance and its unclipped loss
 beside the return.
 
+Every ``--checkpoint-every`` training iterations (and at the end) the run saves RLlib's whole
+algorithm (``Algorithm.save_to_path``: the module, Adam's state, the counters) in
+``--out``/``checkpoint`` with the curve so far in ``--out``/``progress.json``; ``--resume``
+restores both and trains on to ``--agent-steps``, so that a run longer than a sitting is trained
+in parts (a part stopped by a kill loses the iterations since its last checkpoint).
+
 The run writes ``result.json`` (capture rates, ``suite.py``; agent-steps, wall-clock, the curve of
 training iterations) in ``--out``, and the shared module's actor as a run the package plays
 without Ray (``model.pt`` and ``run.json``, ``hunting_env/training/backends/rllib/actor.py``),
@@ -61,6 +67,9 @@ CHANGEABLE = {
 """The options that change a ``PPOConfig()`` setting when given (its training batch and value
 clip), by the setting each changes; left out, the setting is RLlib's."""
 ENVS_PER_RUNNER = 40
+CHECKPOINT, PROGRESS = "checkpoint", "progress.json"
+TRAINING_SETTINGS = (*CHANGEABLE, "envs_per_runner", "seed")
+"""The settings a resumed run must share with the run it goes on with."""
 CRITIC_STATISTICS = ("vf_explained_var", "vf_loss_unclipped")
 """What the curve records of the learner's critic (RLlib's PPO learner results)."""
 
@@ -153,27 +162,35 @@ def write_actor(module, args: argparse.Namespace, agent_steps: int) -> None:
     (args.out / "run.json").write_text(json.dumps(record, indent=2, default=str))
 
 
-def main(argv: list[str] | None = None) -> dict:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--agent-steps", type=int, default=3_000_000, help="training budget")
-    parser.add_argument("--batch-size", type=int, help="environment steps a batch (4,000)")
-    parser.add_argument("--minibatch-size", type=int, help="RLlib's minibatch (128)")
-    parser.add_argument("--epochs", type=int, help="RLlib's epochs over a batch (30)")
-    parser.add_argument("--envs-per-runner", type=int, default=ENVS_PER_RUNNER)
-    parser.add_argument("--vf-clip-param", type=float, help="RLlib's value-loss clip (10)")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--eval-episodes", type=int, default=100)
-    parser.add_argument("--out", type=Path, default=Path("runs/examples/rllib"))
-    args = parser.parse_args(argv)
-    args.out.mkdir(parents=True, exist_ok=True)
-    import ray
+def progress(args: argparse.Namespace) -> tuple[list[dict], float]:
+    """The curve and the training seconds of the run in ``args.out`` that ``--resume`` goes on
+    with, refused if that run was trained with other settings than ``args``."""
+    path = args.out / PROGRESS
+    if not path.is_file() or not (args.out / CHECKPOINT).is_dir():
+        raise SystemExit(
+            f"--resume: {args.out} holds no {CHECKPOINT}/ and {PROGRESS} to go on from"
+        )
+    saved = json.loads(path.read_text())
+    ours = settings(args)
+    differ = [key for key in TRAINING_SETTINGS if saved["args"].get(key) != ours.get(key)]
+    if differ:
+        raise SystemExit(f"--resume: {args.out} was trained with other {', '.join(differ)}")
+    return saved["curve"], saved["seconds"]
 
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    config = build_config(args)
-    for option, setting in CHANGEABLE.items():  # result.json records the settings trained with
-        setattr(args, option, getattr(config, setting))
-    algo = config.build_algo()
-    started, curve, agent_steps = time.perf_counter(), [], 0
+
+def save(algo, args: argparse.Namespace, curve: list[dict], seconds: float) -> None:
+    """RLlib's algorithm as ``args.out``/checkpoint and the curve so far beside it."""
+    algo.save_to_path((args.out / CHECKPOINT).resolve())
+    record = {"args": settings(args), "curve": curve, "seconds": seconds}
+    (args.out / PROGRESS).write_text(json.dumps(record, indent=2, allow_nan=False))
+
+
+def train(algo, args: argparse.Namespace, curve: list[dict], seconds: float) -> float:
+    """Training iterations until ``args.agent_steps`` agent-steps have been sampled (RLlib's
+    lifetime count, which a checkpoint carries), each appended to ``curve``, a checkpoint every
+    ``args.checkpoint_every``; returns the training seconds, ``seconds`` of them before."""
+    started = time.perf_counter() - seconds
+    agent_steps = curve[-1]["agent_steps"] if curve else 0
     while agent_steps < args.agent_steps:
         results = algo.train()
         runners, learner = results["env_runners"], results.get("learners", {}).get("shared", {})
@@ -188,13 +205,48 @@ def main(argv: list[str] | None = None) -> dict:
             }
         )
         print(json.dumps(curve[-1]), flush=True)
-    seconds = time.perf_counter() - started
-    write_actor(algo.get_module("shared"), args, agent_steps)
+        if len(curve) % args.checkpoint_every == 0:
+            save(algo, args, curve, curve[-1]["seconds"])
+    seconds = curve[-1]["seconds"] if curve else 0.0
+    save(algo, args, curve, seconds)
+    return seconds
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--agent-steps", type=int, default=3_000_000, help="training budget")
+    parser.add_argument("--batch-size", type=int, help="environment steps a batch (4,000)")
+    parser.add_argument("--minibatch-size", type=int, help="RLlib's minibatch (128)")
+    parser.add_argument("--epochs", type=int, help="RLlib's epochs over a batch (30)")
+    parser.add_argument("--envs-per-runner", type=int, default=ENVS_PER_RUNNER)
+    parser.add_argument("--vf-clip-param", type=float, help="RLlib's value-loss clip (10)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--checkpoint-every", type=int, default=25, help="training iterations")
+    parser.add_argument("--resume", action="store_true", help="go on with the run in --out")
+    parser.add_argument("--out", type=Path, default=Path("runs/examples/rllib"))
+    args = parser.parse_args(argv)
+    for option in ("agent_steps", "checkpoint_every"):
+        if getattr(args, option) < 1:
+            parser.error(f"--{option.replace('_', '-')} must be >= 1, not {getattr(args, option)}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    import ray
+
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    config = build_config(args)
+    for option, setting in CHANGEABLE.items():  # result.json records the settings trained with
+        setattr(args, option, getattr(config, setting))
+    curve, seconds = progress(args) if args.resume else ([], 0.0)
+    algo = config.build_algo()
+    if args.resume:
+        algo.restore_from_path((args.out / CHECKPOINT).resolve())
+    seconds = train(algo, args, curve, seconds)
+    write_actor(algo.get_module("shared"), args, curve[-1]["agent_steps"])
     result = {
         "library": "rllib",
         "algorithm": "ppo",
         "args": settings(args),
-        "agent_steps": agent_steps,
+        "agent_steps": curve[-1]["agent_steps"],
         "seconds": seconds,
         "curve": curve,
         "capture": capture_rates(deterministic(algo.get_module("shared")), args.eval_episodes),
