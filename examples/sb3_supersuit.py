@@ -10,6 +10,11 @@ but for the rollout's shape, as in ``sb3_vec_env.py`` (docs/train_with_your_libr
 SuperSuit steps one episode at a time: the same run took about twice as long as through
 ``HuntingVecEnv``, which steps the copies as one batch. The evaluation is that of
 ``suite.py``; the run writes ``result.json`` in ``--out``.
+
+SuperSuit's vector environment merges the infos of the reset that starts the next episode over
+those of the step that ended the last one, so that an ended episode's ``is_success`` (which SB3's
+success rate and the curve read) would always be the new episode's ``False``; ``FinalInfos``
+leaves the reset's infos empty, and the ended episode's infos reach SB3 as they were.
 """
 
 from __future__ import annotations
@@ -17,11 +22,30 @@ from __future__ import annotations
 import argparse
 
 import supersuit
+from pettingzoo.utils.wrappers import BaseParallelWrapper
 from sb3_vec_env import learn_and_report
 from stable_baselines3 import PPO
 from stable_baselines3.common.utils import set_random_seed
 
 from hunting_env import hunting_v2
+
+
+class FinalInfos(BaseParallelWrapper):
+    """The parallel environment with empty infos at reset, so that SuperSuit's merge of the
+    reset's infos over an ended episode's last ones keeps the latter (``is_success`` above)."""
+
+    def reset(self, seed=None, options=None):
+        observations, _ = self.env.reset(seed=seed, options=options)
+        return observations, {agent: {} for agent in self.env.agents}
+
+
+def vector_env(scenario: str, copies: int, **config):
+    """``copies`` of ``hunting_v2``'s ``scenario`` (with any ``HuntingConfig`` fields) as one
+    SB3 vector environment, a slot per pursuer and copy."""
+    env = supersuit.pettingzoo_env_to_vec_env_v1(
+        FinalInfos(hunting_v2.parallel_env(scenario=scenario, **config))
+    )
+    return supersuit.concat_vec_envs_v1(env, copies, num_cpus=0, base_class="stable_baselines3")
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -36,10 +60,7 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--out", default="runs/examples/sb3_supersuit")
     args = parser.parse_args(argv)
 
-    env = supersuit.pettingzoo_env_to_vec_env_v1(hunting_v2.parallel_env(scenario=args.scenario))
-    venv = supersuit.concat_vec_envs_v1(
-        env, args.copies, num_cpus=0, base_class="stable_baselines3"
-    )
+    venv = vector_env(args.scenario, args.copies)
     # SuperSuit's concatenated environment has no seed(), which PPO(seed=...) would call:
     # the seed goes to the policy and the sampling, the episodes draw fresh starts
     set_random_seed(args.seed)

@@ -70,6 +70,33 @@ def test_an_example_trains_and_reports_the_suite(tmp_path, script):
         assert task_scores("straight", lambda cfg: policy, episodes=2)["episodes"] == 2
 
 
+def test_the_supersuit_path_reports_an_ended_episodes_capture():
+    """SuperSuit merges the reset's infos over an ended episode's; the example's wrapper keeps the
+    ended episode's ``is_success`` (SB3's success rate, the curve). Tolerances this wide capture
+    at the first step."""
+    import supersuit
+
+    sys.path.insert(0, str(EXAMPLES))
+    try:
+        import sb3_supersuit
+    finally:
+        sys.path.remove(str(EXAMPLES))
+    wide = dict(capture_tol_r=1000.0, capture_tol_beta=np.pi, capture_hold_time=0.0)
+
+    def first_step(venv):
+        venv.reset()
+        _, rewards, dones, infos = venv.step(np.zeros((venv.num_envs, 2), dtype=np.float32))
+        assert dones.all() and (rewards > 5.0).all()  # ended by the capture, its reward paid
+        return [info["is_success"] for info in infos]
+
+    assert first_step(sb3_supersuit.vector_env("straight", 2, **wide)) == [True] * 6
+    plain = supersuit.pettingzoo_env_to_vec_env_v1(
+        sb3_supersuit.hunting_v2.parallel_env(scenario="straight", **wide)
+    )
+    plain = supersuit.concat_vec_envs_v1(plain, 1, num_cpus=0, base_class="stable_baselines3")
+    assert first_step(plain) == [False] * 3  # what the wrapper mends
+
+
 def test_the_value_scale_counts_the_returns_beyond_a_clip():
     def share(clip):
         result = subprocess.run(
