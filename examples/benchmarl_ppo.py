@@ -16,9 +16,10 @@ machine (docs/train_with_your_library.md):
 - the budget: ``max_n_frames`` from ``--agent-steps`` (a frame is one step of one episode, three
   agent-steps);
 - the batch: 20,000 frames from 100 episodes at once (``--frames-per-batch``; BenchMARL's 6,000
-  from 10), and 10 passes over it in BenchMARL's minibatches of 400 (``--minibatch-iters``;
-  BenchMARL's 45 passes take about 29 s a batch of 6,000 frames on one core here, two hours a
-  million frames);
+  from 10), in BenchMARL's 45 passes of minibatches of 400 (about 70 s a batch on one core
+  here, 4.5 M agent-steps in about 90 minutes); ``--minibatch-iters`` changes the passes (10
+  take a fifth of the time and left one seed of three without a capture,
+  docs/train_with_your_library.md, "Results");
 - the logging: the CSV logger only, no rendering, about ten evaluations a run, and a
   checkpoint at the end (BenchMARL's ``restore_file`` restores it).
 
@@ -55,7 +56,6 @@ TASK_CONFIG = Path(__file__).parent / "benchmarl" / "conf" / "task" / "hunting" 
 ALGORITHMS = {"mappo": MappoConfig, "ippo": IppoConfig}
 FRAMES_PER_BATCH = 20_000
 ENVS_PER_BATCH = 100
-MINIBATCH_ITERS = 10
 
 
 def task_config(path: Path = TASK_CONFIG) -> dict:
@@ -87,6 +87,12 @@ class TrainingCurve(Callback):
             }
         )
         print(json.dumps(self.points[-1]), flush=True)
+
+
+def passes(given: int | None) -> int:
+    """The passes over each batch: ``given``, or BenchMARL's own (``base_experiment.yaml``'s
+    ``on_policy_n_minibatch_iters``, 45) when not given."""
+    return ExperimentConfig.get_from_yaml().on_policy_n_minibatch_iters if given is None else given
 
 
 def experiment_config(args: argparse.Namespace, n_agents: int) -> ExperimentConfig:
@@ -130,12 +136,15 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--agent-steps", type=int, default=10_000_000, help="training budget")
     parser.add_argument("--frames-per-batch", type=int, default=FRAMES_PER_BATCH)
     parser.add_argument("--envs-per-batch", type=int, default=ENVS_PER_BATCH)
-    parser.add_argument("--minibatch-iters", type=int, default=MINIBATCH_ITERS)
+    parser.add_argument("--minibatch-iters", type=int, help="passes over a batch (BenchMARL's 45)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--out", type=Path, default=Path("runs/examples/benchmarl"))
     parser.add_argument("--restore", type=Path, help="a finished run's BenchMARL checkpoint")
     args = parser.parse_args(argv)
+    args.minibatch_iters = passes(args.minibatch_iters)  # result.json records what was trained
+    if args.minibatch_iters < 1 or args.agent_steps < 1:
+        parser.error("--minibatch-iters and --agent-steps must be >= 1")
     config = task_config()
     n = config["n_pursuers"]
     args.out.mkdir(parents=True, exist_ok=True)

@@ -72,3 +72,25 @@ def test_the_task_config_is_benchmarls_layout_and_is_checked(tmp_path):
     bad.write_text("n_pursuers: 3\nreward_verison: 2\n")
     with pytest.raises(ValueError, match="reward_verison"):
         task_config(bad)
+
+
+def test_the_passes_are_benchmarls_unless_the_option_changes_them(tmp_path):
+    from benchmarl.experiment import ExperimentConfig
+
+    sys.path.insert(0, str(EXAMPLES))
+    try:
+        from benchmarl_ppo import passes
+    finally:
+        sys.path.remove(str(EXAMPLES))
+    stock = ExperimentConfig.get_from_yaml().on_policy_n_minibatch_iters
+    assert passes(None) == stock == 45 and passes(10) == 10
+    for option in ("--minibatch-iters", "--agent-steps"):  # refused before any work
+        result = subprocess.run(
+            [sys.executable, str(EXAMPLES / "benchmarl_ppo.py"), option, "0"]
+            + ["--out", str(tmp_path / "refused")],
+            capture_output=True,
+            text=True,
+            cwd=tmp_path,
+        )
+        assert result.returncode == 2 and "must be >= 1" in result.stderr, option
+        assert not (tmp_path / "refused").exists()

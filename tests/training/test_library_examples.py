@@ -139,7 +139,9 @@ def test_the_curves_of_the_committed_runs_are_drawn(tmp_path):
         assert set(report["capture"]) == SUITE
         seed, straight = report["args"]["seed"], report["capture"]["straight"]
         if report["library"] == "benchmarl":  # each BenchMARL and RLlib run is in the table
-            label = f"BenchMARL {report['algorithm'].upper()}"
+            passes = report["args"]["minibatch_iters"]  # 45: BenchMARL's own, the default
+            passes = "BenchMARL's 45 passes" if passes == 45 else f"{passes} passes"
+            label = f"BenchMARL {report['algorithm'].upper()}, {passes}"
         elif report["library"] == "rllib":  # the value clip lifted, RLlib's batch, or neither
             label = _rllib_label(report["args"])
         else:  # the page: the nine runs of TorchRL and SB3 capture the whole suite
