@@ -111,9 +111,7 @@ def make_env(env_config=None) -> ParallelPettingZooEnv:
 def build_config(args: argparse.Namespace) -> PPOConfig:
     """``PPOConfig()`` with the environment, the shared module, the sampling above and the
     settings of the ``CHANGEABLE`` options that ``args`` gives."""
-    register_env(
-        ENV_NAME, lambda _: ParallelPettingZooEnv(hunting_v2.parallel_env(scenario="mixed"))
-    )
+    register_env(ENV_NAME, make_env)
     return (
         PPOConfig()
         .environment(ENV_NAME)
@@ -207,7 +205,7 @@ def train(algo, args: argparse.Namespace, curve: list[dict], seconds: float) -> 
         print(json.dumps(curve[-1]), flush=True)
         if len(curve) % args.checkpoint_every == 0:
             save(algo, args, curve, curve[-1]["seconds"])
-    seconds = curve[-1]["seconds"] if curve else 0.0
+    seconds = curve[-1]["seconds"]  # a run trains at least once, a resumed one has trained
     save(algo, args, curve, seconds)
     return seconds
 
