@@ -28,7 +28,11 @@ wall-clock, the curve of the training batches) in ``--out``, beside BenchMARL's 
 the trained actor as a run that plays without BenchMARL (``model.pt`` and ``run.json``, read by
 ``hunting-env benchmark --learned NAME=FOLDER`` and ``hunting-env evaluate --policy FOLDER``).
 ``--restore CHECKPOINT`` loads a finished run's BenchMARL checkpoint instead of training, and
-writes its actor and plays its episodes again.
+writes its actor and plays its episodes again. ``--resume`` goes on training the finished run in
+``--out`` to a larger ``--agent-steps`` from its last checkpoint (BenchMARL's ``restore_file``:
+the losses, the collector's frame count, the iteration; Adam's state, which BenchMARL's
+checkpoint leaves out, is added to it by the run), so that a run longer than a sitting is
+trained in parts; the curve and the wall-clock go on from the finished part's.
 """
 
 from __future__ import annotations
@@ -56,6 +60,8 @@ TASK_CONFIG = Path(__file__).parent / "benchmarl" / "conf" / "task" / "hunting" 
 ALGORITHMS = {"mappo": MappoConfig, "ippo": IppoConfig}
 FRAMES_PER_BATCH = 20_000
 ENVS_PER_BATCH = 100
+RESUME_SETTINGS = ("algo", "seed", "frames_per_batch", "envs_per_batch", "minibatch_iters")
+"""The settings a resumed run must share with the run it goes on with."""
 
 
 def task_config(path: Path = TASK_CONFIG) -> dict:
@@ -70,9 +76,10 @@ def task_config(path: Path = TASK_CONFIG) -> dict:
 class TrainingCurve(Callback):
     """Each collected batch's mean step reward and share of ended episodes captured."""
 
-    def __init__(self, n_agents: int):
+    def __init__(self, n_agents: int, points: list | None = None, seconds: float = 0.0):
         super().__init__()
-        self.n_agents, self.points, self.started = n_agents, [], time.perf_counter()
+        self.n_agents, self.points = n_agents, list(points or [])
+        self.started = time.perf_counter() - seconds  # a resumed run's clock goes on
 
     def on_batch_collected(self, batch) -> None:
         done = batch.get(("next", "done")).squeeze(-1)
@@ -89,14 +96,53 @@ class TrainingCurve(Callback):
         print(json.dumps(self.points[-1]), flush=True)
 
 
+class OptimizerState(Callback):
+    """Adam's state in BenchMARL's checkpoint, which holds the losses but not their optimisers,
+    so that a resumed run takes the steps the uninterrupted run would have taken."""
+
+    KEY = "optimizers"
+
+    def on_state_dict(self, state_dict) -> None:
+        state_dict[self.KEY] = {
+            group: {name: optimizer.state_dict() for name, optimizer in optimizers.items()}
+            for group, optimizers in self.experiment.optimizers.items()
+        }
+
+    def on_load_state_dict(self, state_dict) -> None:
+        for group, optimizers in state_dict.get(self.KEY, {}).items():  # older runs have none
+            for name, state in optimizers.items():
+                self.experiment.optimizers[group][name].load_state_dict(state)
+
+
+def finished_run(args: argparse.Namespace) -> tuple[dict, Path]:
+    """The result and the last checkpoint of the run in ``args.out`` that ``--resume`` goes on
+    with, refused when it is missing, was trained with other settings or has the budget."""
+    result, found = args.out / "result.json", list(args.out.glob("*/checkpoints/checkpoint_*.pt"))
+    if not result.exists() or not found:
+        raise SystemExit(f"--resume: {args.out} holds no finished run (result.json, checkpoints/)")
+    finished = json.loads(result.read_text())
+    differ = [k for k in RESUME_SETTINGS if finished["args"][k] != getattr(args, k)]
+    if differ:
+        raise SystemExit(f"--resume: {args.out} was trained with other {', '.join(differ)}")
+    if finished["agent_steps"] >= args.agent_steps:
+        raise SystemExit(
+            f"--resume: {args.out} has trained {finished['agent_steps']} agent-steps;"
+            f" --agent-steps must be more, not {args.agent_steps}"
+        )
+    return finished, max(found, key=lambda path: int(path.stem.split("_")[-1]))
+
+
 def passes(given: int | None) -> int:
     """The passes over each batch: ``given``, or BenchMARL's own (``base_experiment.yaml``'s
     ``on_policy_n_minibatch_iters``, 45) when not given."""
     return ExperimentConfig.get_from_yaml().on_policy_n_minibatch_iters if given is None else given
 
 
-def experiment_config(args: argparse.Namespace, n_agents: int) -> ExperimentConfig:
-    """BenchMARL's ``base_experiment.yaml`` with the budget, batch shapes and logging above."""
+def experiment_config(
+    args: argparse.Namespace, n_agents: int, restore: Path | None = None
+) -> ExperimentConfig:
+    """BenchMARL's ``base_experiment.yaml`` with the budget, batch shapes and logging above,
+    restored from the checkpoint ``restore`` when given."""
     config = ExperimentConfig.get_from_yaml()
     config.max_n_frames = args.agent_steps // n_agents
     config.on_policy_collected_frames_per_batch = args.frames_per_batch
@@ -106,7 +152,7 @@ def experiment_config(args: argparse.Namespace, n_agents: int) -> ExperimentConf
     config.render = False
     config.save_folder = str(args.out)
     config.checkpoint_at_end = True  # the trained experiment, to restore or to play again
-    config.restore_file = str(args.restore) if args.restore else None
+    config.restore_file = str(restore) if restore else None
     per_batch = args.frames_per_batch
     config.evaluation_interval = max(config.max_n_frames // 10 // per_batch, 1) * per_batch
     return config
@@ -140,25 +186,27 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--out", type=Path, default=Path("runs/examples/benchmarl"))
-    parser.add_argument("--restore", type=Path, help="a finished run's BenchMARL checkpoint")
+    again = parser.add_mutually_exclusive_group()
+    again.add_argument("--restore", type=Path, help="a finished run's BenchMARL checkpoint")
+    again.add_argument("--resume", action="store_true", help="train the run in --out on")
     args = parser.parse_args(argv)
     args.minibatch_iters = passes(args.minibatch_iters)  # result.json records what was trained
     if args.minibatch_iters < 1 or args.agent_steps < 1:
         parser.error("--minibatch-iters and --agent-steps must be >= 1")
+    finished, checkpoint = finished_run(args) if args.resume else ({}, args.restore)
     config = task_config()
     n = config["n_pursuers"]
     args.out.mkdir(parents=True, exist_ok=True)
-    curve = TrainingCurve(n)
+    curve = TrainingCurve(n, finished.get("curve"), finished.get("seconds", 0.0))
     experiment = Experiment(
         task=HuntingTask.MIXED.get_task(config=config),
         algorithm_config=ALGORITHMS[args.algo].get_from_yaml(),
         model_config=MlpConfig.get_from_yaml(),
         critic_model_config=MlpConfig.get_from_yaml(),
         seed=args.seed,
-        config=experiment_config(args, n),
-        callbacks=[curve],
+        config=experiment_config(args, n, checkpoint),
+        callbacks=[curve, OptimizerState()],
     )
-    started = time.perf_counter()
     if args.restore is None:
         experiment.run()
     write_actor(experiment, args, config)
@@ -167,7 +215,7 @@ def main(argv: list[str] | None = None) -> dict:
         "algorithm": args.algo,
         "args": {**vars(args), "out": str(args.out)},
         "agent_steps": experiment.total_frames * n,
-        "seconds": time.perf_counter() - started,
+        "seconds": time.perf_counter() - curve.started,
         "curve": curve.points,
         "capture": capture_rates(batched_policy(experiment.policy), args.eval_episodes),
     }

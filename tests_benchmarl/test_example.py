@@ -53,6 +53,53 @@ def test_the_example_trains_and_reports_the_suite(tmp_path, algo):
     exported = torch.load(tmp_path / "model.pt")["actor"]
     original = torch.load(io.BytesIO(first))["actor"]
     assert all(torch.equal(exported[k], original[k]) for k in original)
+    # --resume trains the finished run on from its last checkpoint, Adam's state included
+    resumed = subprocess.run(
+        [sys.executable, str(EXAMPLES / "benchmarl_ppo.py"), "--algo", algo, *TINY[2:]]
+        + ["--agent-steps", "12000", "--minibatch-iters", "1", "--eval-episodes", "2"]
+        + ["--out", str(tmp_path), "--resume"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    longer = json.loads((tmp_path / "result.json").read_text())
+    assert longer["curve"][: len(report["curve"])] == report["curve"]
+    assert [point["agent_steps"] for point in longer["curve"]][-1] == longer["agent_steps"] == 12000
+    assert longer["seconds"] > report["seconds"] and longer["args"]["resume"]
+    trained_on = torch.load(tmp_path / "model.pt")["actor"]
+    assert not all(torch.equal(trained_on[k], original[k]) for k in original)
+    last = max(tmp_path.glob("*/checkpoints/checkpoint_*.pt"), key=lambda p: int(p.stem[11:]))
+    assert int(last.stem[11:]) == 12000 // 3
+    optimizers = torch.load(last, weights_only=False)["optimizers"]
+    assert optimizers and all(
+        state["state"] for group in optimizers.values() for state in group.values()
+    )
+
+
+@pytest.mark.parametrize(
+    ("change", "refusal"),
+    [
+        ([], "holds no finished run"),
+        (["--seed", "1"], "trained with other seed"),
+        (["--agent-steps", "3000"], "--agent-steps must be more"),
+    ],
+)
+def test_resume_refuses_a_run_it_cannot_go_on_with(tmp_path, change, refusal):
+    if change:  # a finished run's record: what --resume reads before any work
+        (tmp_path / "run" / "exp" / "checkpoints").mkdir(parents=True)
+        (tmp_path / "run" / "exp" / "checkpoints" / "checkpoint_1000.pt").write_bytes(b"")
+        finished = {"algo": "mappo", "seed": 0, "frames_per_batch": 1000, "envs_per_batch": 2}
+        record = {"args": {**finished, "minibatch_iters": 1}, "agent_steps": 3000}
+        (tmp_path / "run" / "result.json").write_text(json.dumps(record))
+    result = subprocess.run(
+        [sys.executable, str(EXAMPLES / "benchmarl_ppo.py"), *TINY[2:], "--minibatch-iters", "1"]
+        + ["--out", str(tmp_path / "run"), "--resume", *change],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert result.returncode != 0 and refusal in result.stderr, result.stderr[-2000:]
 
 
 def test_the_task_config_is_benchmarls_layout_and_is_checked(tmp_path):
