@@ -98,7 +98,8 @@ class TrainingCurve(Callback):
 
 class OptimizerState(Callback):
     """Adam's state in BenchMARL's checkpoint, which holds the losses but not their optimisers,
-    so that a resumed run takes the steps the uninterrupted run would have taken."""
+    so that a resumed run goes on with Adam's moments instead of starting them afresh (the
+    random streams are seeded again, so a resumed run is not the uninterrupted one bit for bit)."""
 
     KEY = "optimizers"
 
@@ -116,7 +117,8 @@ class OptimizerState(Callback):
 
 def finished_run(args: argparse.Namespace) -> tuple[dict, Path]:
     """The result and the last checkpoint of the run in ``args.out`` that ``--resume`` goes on
-    with, refused when it is missing, was trained with other settings or has the budget."""
+    with, refused when it is missing, was trained with other settings or has already trained
+    ``args.agent_steps``."""
     result, found = args.out / "result.json", list(args.out.glob("*/checkpoints/checkpoint_*.pt"))
     if not result.exists() or not found:
         raise SystemExit(f"--resume: {args.out} holds no finished run (result.json, checkpoints/)")
