@@ -123,7 +123,7 @@ def finished_run(args: argparse.Namespace) -> tuple[dict, Path]:
     if not result.exists() or not found:
         raise SystemExit(f"--resume: {args.out} holds no finished run (result.json, checkpoints/)")
     finished = json.loads(result.read_text())
-    differ = [k for k in RESUME_SETTINGS if finished["args"][k] != getattr(args, k)]
+    differ = [k for k in RESUME_SETTINGS if finished["args"].get(k) != getattr(args, k)]
     if differ:
         raise SystemExit(f"--resume: {args.out} was trained with other {', '.join(differ)}")
     if finished["agent_steps"] >= args.agent_steps:

@@ -78,20 +78,23 @@ def test_the_example_trains_and_reports_the_suite(tmp_path, algo):
 
 
 @pytest.mark.parametrize(
-    ("change", "refusal"),
+    ("record", "change", "refusal"),
     [
-        ([], "holds no finished run"),
-        (["--seed", "1"], "trained with other seed"),
-        (["--agent-steps", "3000"], "--agent-steps must be more"),
+        (None, [], "holds no finished run"),
+        ("whole", ["--seed", "1"], "trained with other seed"),
+        ("whole", ["--agent-steps", "3000"], "--agent-steps must be more"),
+        ("lacks minibatch_iters", [], "trained with other minibatch_iters"),  # older code's
     ],
 )
-def test_resume_refuses_a_run_it_cannot_go_on_with(tmp_path, change, refusal):
-    if change:  # a finished run's record: what --resume reads before any work
+def test_resume_refuses_a_run_it_cannot_go_on_with(tmp_path, record, change, refusal):
+    if record:  # a finished run's record: what --resume reads before any work
         (tmp_path / "run" / "exp" / "checkpoints").mkdir(parents=True)
         (tmp_path / "run" / "exp" / "checkpoints" / "checkpoint_1000.pt").write_bytes(b"")
         finished = {"algo": "mappo", "seed": 0, "frames_per_batch": 1000, "envs_per_batch": 2}
-        record = {"args": {**finished, "minibatch_iters": 1}, "agent_steps": 3000}
-        (tmp_path / "run" / "result.json").write_text(json.dumps(record))
+        settings = {**finished, "minibatch_iters": 1}
+        settings = {k: v for k, v in settings.items() if not record.endswith(" " + k)}
+        saved = {"args": settings, "agent_steps": 3000}
+        (tmp_path / "run" / "result.json").write_text(json.dumps(saved))
     result = subprocess.run(
         [sys.executable, str(EXAMPLES / "benchmarl_ppo.py"), *TINY[2:], "--minibatch-iters", "1"]
         + ["--out", str(tmp_path / "run"), "--resume", *change],
